@@ -1,0 +1,91 @@
+//! Held-Karp dynamic programming over subsets, for the order in which to visit targets.
+//!
+//! Given the cost of going from the start to each target, between targets and from each target
+//! to the end (each typically a shortest-path cost), finds the cheapest order to visit all
+//! targets. Complexity `O(2^k k^2)` time and `O(2^k k)` memory for `k` targets.
+//! Reference: M. Held and R. M. Karp, "A dynamic programming approach to sequencing problems",
+//! J. SIAM 10 (1962).
+
+use super::PathCost;
+use std::cmp::Ordering;
+
+/// Largest number of targets accepted (2^20 subsets).
+pub const MAX_TARGETS: usize = 20;
+
+/// Cheapest visiting order of `k` targets: returns `(total cost, order)`, or `None` when some
+/// leg is impossible (`None` costs). `k = 0` gives the direct start-to-end cost.
+///
+/// ```
+/// use agvplan::algo::held_karp::held_karp;
+/// // start 0, targets at 1 and 2 on a line, end at 3: go 1 then 2.
+/// let pos = [1.0, 2.0];
+/// let (cost, order) = held_karp(2, |i| Some(pos[i]), |i, j| Some((pos[i] - pos[j]) as f64).map(f64::abs),
+///     |i| Some(3.0 - pos[i]), Some(3.0)).unwrap();
+/// assert_eq!((cost, order), (3.0, vec![0, 1]));
+/// ```
+pub fn held_karp<C: PathCost>(
+    k: usize,
+    from_start: impl Fn(usize) -> Option<C>,
+    between: impl Fn(usize, usize) -> Option<C>,
+    to_end: impl Fn(usize) -> Option<C>,
+    start_to_end: Option<C>,
+) -> Option<(C, Vec<usize>)> {
+    assert!(k <= MAX_TARGETS, "held_karp: at most {MAX_TARGETS} targets");
+    if k == 0 {
+        return start_to_end.map(|c| (c, Vec::new()));
+    }
+    let full = (1usize << k) - 1;
+    let less = |a: &C, b: &C| a.total_cmp(b) == Ordering::Less;
+    // best[mask * k + j]: cheapest walk from the start through exactly the targets in `mask`,
+    // ending at target j (j in mask).
+    let mut best: Vec<Option<C>> = vec![None; (full + 1) * k];
+    let mut parent: Vec<u8> = vec![u8::MAX; (full + 1) * k];
+    for j in 0..k {
+        best[(1 << j) * k + j] = from_start(j);
+    }
+    let legs: Vec<Option<C>> = (0..k * k).map(|x| between(x / k, x % k)).collect();
+    for mask in 1..=full {
+        for j in 0..k {
+            if mask & (1 << j) == 0 {
+                continue;
+            }
+            let Some(here) = best[mask * k + j] else {
+                continue;
+            };
+            for next in 0..k {
+                if mask & (1 << next) != 0 {
+                    continue;
+                }
+                let Some(leg) = legs[j * k + next] else {
+                    continue;
+                };
+                let cand = here + leg;
+                let slot = (mask | (1 << next)) * k + next;
+                if best[slot].is_none_or(|old| less(&cand, &old)) {
+                    best[slot] = Some(cand);
+                    parent[slot] = j as u8;
+                }
+            }
+        }
+    }
+    let mut answer: Option<(C, usize)> = None;
+    for j in 0..k {
+        if let (Some(c), Some(e)) = (best[full * k + j], to_end(j)) {
+            let total = c + e;
+            if answer.is_none_or(|(old, _)| less(&total, &old)) {
+                answer = Some((total, j));
+            }
+        }
+    }
+    let (total, mut last) = answer?;
+    let mut order = vec![last];
+    let mut mask = full;
+    while parent[mask * k + last] != u8::MAX {
+        let p = parent[mask * k + last] as usize;
+        mask &= !(1 << last);
+        last = p;
+        order.push(last);
+    }
+    order.reverse();
+    Some((total, order))
+}

@@ -1,0 +1,7 @@
+//! Graph algorithms, one a file, with costs passed as closures.
+
+pub mod cost;
+pub mod dijkstra;
+pub mod held_karp;
+
+pub use cost::{Lex, PathCost};

@@ -1,0 +1,182 @@
+//! `agvplan bench`: solve times of the engines on seeded random geometric graphs, as Markdown.
+
+use crate::error::Result;
+use crate::graph::generate::{random_geometric, random_nodes};
+use crate::graph::Graph;
+use crate::mission::Mission;
+use crate::planning::{solve, Engine, Objective, SolveReport, SolveSettings, SolveStatus};
+use std::fmt::Write;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct BenchConfig {
+    pub sizes: Vec<usize>,
+    pub mandatory: Vec<usize>,
+    /// Seeded instances per configuration; medians are reported.
+    pub repeats: usize,
+    /// Time limit per solve, seconds.
+    pub time_limit: f64,
+    pub seed: u64,
+}
+
+/// One measured solve.
+#[derive(Debug, Clone)]
+struct Sample {
+    seconds: f64,
+    lp_seconds: f64,
+    lp_gap: Option<f64>,
+    status: SolveStatus,
+    distance: Option<f64>,
+}
+
+fn sample(report: &SolveReport) -> Sample {
+    let lp_seconds: f64 = report.stages.iter().filter_map(|s| s.lp_seconds).sum();
+    Sample {
+        seconds: report.solve_seconds - lp_seconds,
+        lp_seconds,
+        lp_gap: report.gap(),
+        status: report.status,
+        distance: report.plan.as_ref().map(|p| p.distance),
+    }
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// The seeded instance `repeat` of a configuration: graph, and mission with `k` mandatory nodes.
+pub fn instance(n: usize, k: usize, repeat: usize, seed: u64) -> (Graph, Mission) {
+    let graph_seed = seed
+        .wrapping_mul(1_000_003)
+        .wrapping_add((n * 1000 + repeat) as u64);
+    let graph = random_geometric(n, 6.0, 1000.0 * (n as f64 / 100.0).sqrt(), graph_seed);
+    let picks = random_nodes(&graph, k + 2, graph_seed ^ 0x5eed);
+    let mission = Mission::new(picks[0], picks[1], picks[2..].to_vec());
+    (graph, mission)
+}
+
+/// Runs the benchmark; `progress` receives one line per solve. Returns the Markdown report.
+pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<String> {
+    let methods: [(&str, Objective, Engine); 3] = [
+        ("distance", Objective::Distance, Engine::Milp),
+        ("distance", Objective::Distance, Engine::Dp),
+        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Milp),
+    ];
+    let mut rows = String::new();
+    let mut mismatches = Vec::new();
+    for &n in &config.sizes {
+        for &k in &config.mandatory {
+            let mut samples: Vec<Vec<Sample>> = vec![Vec::new(); methods.len()];
+            for r in 0..config.repeats {
+                let (graph, mission) = instance(n, k, r, config.seed);
+                for (mi, (name, objective, engine)) in methods.iter().enumerate() {
+                    let settings = SolveSettings::default()
+                        .objective(*objective)
+                        .engine(*engine)
+                        .time_limit(Some(config.time_limit))
+                        .lp_bound(*engine == Engine::Milp);
+                    let report = solve(&graph, &mission, &settings)?;
+                    let s = sample(&report);
+                    progress(format!(
+                        "n={n} |M|={k} #{r} {name} {engine:?}: {:?} {:.3} s (LP {:.3} s)",
+                        s.status, s.seconds, s.lp_seconds
+                    ));
+                    samples[mi].push(s);
+                }
+                // The two exact engines must agree on the shortest distance.
+                if let (Some(a), Some(b)) = (samples[0][r].distance, samples[1][r].distance) {
+                    let both_optimal = samples[0][r].status == SolveStatus::Optimal;
+                    if both_optimal && (a - b).abs() > 1e-6 * a.max(1.0) {
+                        mismatches.push(format!("n={n} |M|={k} #{r}: MILP {a} vs DP {b}"));
+                    }
+                }
+            }
+            for (mi, (name, _, engine)) in methods.iter().enumerate() {
+                let s = &samples[mi];
+                let optimal = s
+                    .iter()
+                    .filter(|x| x.status == SolveStatus::Optimal)
+                    .count();
+                let fmt = |x: Option<f64>, unit: &str, scale: f64| {
+                    x.map_or("-".to_string(), |v| format!("{:.3}{unit}", v * scale))
+                };
+                let t = median(s.iter().map(|x| x.seconds).collect());
+                let tmax = s.iter().map(|x| x.seconds).fold(f64::NAN, f64::max);
+                let lp = median(s.iter().map(|x| x.lp_seconds).collect());
+                let gap = median(s.iter().filter_map(|x| x.lp_gap).collect());
+                let engine_name = match engine {
+                    Engine::Milp => "MILP (HiGHS)",
+                    Engine::Dp => "DP (Held-Karp)",
+                };
+                let _ = writeln!(
+                    rows,
+                    "| {n} | {k} | {name} | {engine_name} | {} | {} | {optimal}/{} | {} | {} |",
+                    fmt(t, " s", 1.0),
+                    fmt(Some(tmax), " s", 1.0),
+                    s.len(),
+                    if *engine == Engine::Milp {
+                        fmt(lp, " s", 1.0)
+                    } else {
+                        "-".into()
+                    },
+                    if *engine == Engine::Milp {
+                        fmt(gap, " %", 100.0)
+                    } else {
+                        "-".into()
+                    },
+                );
+            }
+        }
+    }
+    let mut out = String::new();
+    let _ = writeln!(out, "# Solve times\n");
+    let _ = writeln!(
+        out,
+        "Generated by `agvplan bench --sizes {} --mandatory {} --repeats {} --time-limit {} --seed {}` \
+         (release build). Seeded random geometric graphs (mean degree 6, side 1 km x sqrt(n/100)), \
+         start, end and mandatory nodes drawn at random. Times are wall-clock medians over the \
+         instances of a row; the MILP time excludes the LP relaxation, whose time is its own column. \
+         `LP gap` is `(optimum - LP bound) / optimum` for the last stage. Every solve has the time \
+         limit above; `optimal` counts proven optima.\n",
+        join(&config.sizes),
+        join(&config.mandatory),
+        config.repeats,
+        config.time_limit,
+        config.seed
+    );
+    let _ = writeln!(
+        out,
+        "| nodes | \\|M\\| | objective | engine | median time | max time | optimal | median LP time | median LP gap |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
+    out.push_str(&rows);
+    let _ = writeln!(out);
+    if mismatches.is_empty() {
+        let _ = writeln!(
+            out,
+            "The MILP and DP distances agree on every instance solved to optimality by both."
+        );
+    } else {
+        let _ = writeln!(out, "MISMATCHES between MILP and DP (a bug):");
+        for m in mismatches {
+            let _ = writeln!(out, "- {m}");
+        }
+    }
+    Ok(out)
+}
+
+fn join(v: &[usize]) -> String {
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(",")
+}

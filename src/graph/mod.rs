@@ -1,0 +1,176 @@
+//! The undirected terrain graph: labelled nodes with optional coordinates, edges with a distance and
+//! optional slope, preference and hidden attributes.
+//!
+//! Each edge `e = {u, v}` gives two arcs: `2e` (from the edge's first endpoint to its second) and
+//! `2e + 1` (back). The planner's variables live on arcs.
+
+mod builder;
+pub mod generate;
+
+pub use builder::GraphBuilder;
+
+use petgraph::graph::{EdgeIndex, NodeIndex, UnGraph};
+use petgraph::visit::EdgeRef;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashMap};
+
+/// Index of a node in a [`Graph`].
+pub type NodeId = NodeIndex<u32>;
+/// Index of an edge in a [`Graph`].
+pub type EdgeId = EdgeIndex<u32>;
+
+/// A waypoint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Node {
+    /// The label as written in the input file; unique in a graph.
+    pub label: String,
+    /// Optional coordinates `(x, y, z)` in metres (or the input's own unit).
+    pub coords: Option<[f64; 3]>,
+}
+
+/// An undirected edge between two distinct waypoints.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Edge {
+    /// Length of the edge, strictly positive and finite.
+    pub distance: f64,
+    /// Steepest slope along the edge in degrees, if known.
+    pub max_slope: Option<f64>,
+    /// Preference cost (the second criterion), non-negative and finite, if known.
+    pub preference: Option<f64>,
+    /// Further named attributes (e.g. hidden terrain attributes); kept and written back unchanged.
+    pub attributes: BTreeMap<String, f64>,
+}
+
+/// A directed use of an edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Arc {
+    pub edge: EdgeId,
+    pub from: NodeId,
+    pub to: NodeId,
+}
+
+impl Arc {
+    /// Dense arc index: `2 * edge + (0 forward | 1 backward)`.
+    pub fn index(&self, graph: &Graph) -> usize {
+        let (a, _) = graph.endpoints(self.edge);
+        2 * self.edge.index() + usize::from(a != self.from)
+    }
+}
+
+/// An undirected graph with unique node labels, no self-loops and no parallel edges.
+#[derive(Debug, Clone, Default)]
+pub struct Graph {
+    inner: UnGraph<Node, Edge, u32>,
+    by_label: HashMap<String, NodeId>,
+}
+
+impl Graph {
+    pub fn node_count(&self) -> usize {
+        self.inner.node_count()
+    }
+    pub fn edge_count(&self) -> usize {
+        self.inner.edge_count()
+    }
+    pub fn arc_count(&self) -> usize {
+        2 * self.inner.edge_count()
+    }
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.inner[id]
+    }
+    pub fn edge(&self, id: EdgeId) -> &Edge {
+        &self.inner[id]
+    }
+    pub fn edge_mut(&mut self, id: EdgeId) -> &mut Edge {
+        &mut self.inner[id]
+    }
+    pub fn label(&self, id: NodeId) -> &str {
+        &self.inner[id].label
+    }
+    /// The node with this label, if any.
+    pub fn find(&self, label: &str) -> Option<NodeId> {
+        self.by_label.get(label).copied()
+    }
+    /// Endpoints of an edge, in the order they were added.
+    pub fn endpoints(&self, id: EdgeId) -> (NodeId, NodeId) {
+        self.inner
+            .edge_endpoints(id)
+            .expect("edge id belongs to this graph")
+    }
+    pub fn node_ids(&self) -> impl Iterator<Item = NodeId> + '_ {
+        self.inner.node_indices()
+    }
+    pub fn edge_ids(&self) -> impl Iterator<Item = EdgeId> + '_ {
+        self.inner.edge_indices()
+    }
+    /// The edge joining `u` and `v`, if any.
+    pub fn find_edge(&self, u: NodeId, v: NodeId) -> Option<EdgeId> {
+        self.inner.find_edge(u, v)
+    }
+    /// Arc with dense index `i` (see [`Arc::index`]).
+    pub fn arc(&self, i: usize) -> Arc {
+        let edge = EdgeId::new(i / 2);
+        let (a, b) = self.endpoints(edge);
+        if i.is_multiple_of(2) {
+            Arc {
+                edge,
+                from: a,
+                to: b,
+            }
+        } else {
+            Arc {
+                edge,
+                from: b,
+                to: a,
+            }
+        }
+    }
+    /// All arcs in dense index order.
+    pub fn arcs(&self) -> impl Iterator<Item = Arc> + '_ {
+        (0..self.arc_count()).map(|i| self.arc(i))
+    }
+    /// Arcs leaving `v`, as `(neighbour, edge)`, in a deterministic order (by edge index).
+    pub fn neighbours(&self, v: NodeId) -> Vec<(NodeId, EdgeId)> {
+        let mut out: Vec<(NodeId, EdgeId)> = self
+            .inner
+            .edges(v)
+            .map(|e| {
+                let other = if e.source() == v {
+                    e.target()
+                } else {
+                    e.source()
+                };
+                (other, e.id())
+            })
+            .collect();
+        out.sort_by_key(|&(_, e)| e);
+        out
+    }
+    /// Compressed adjacency: for each node, the `(neighbour, edge)` pairs sorted by edge index.
+    pub fn adjacency(&self) -> Vec<Vec<(NodeId, EdgeId)>> {
+        self.node_ids().map(|v| self.neighbours(v)).collect()
+    }
+    /// True when every edge has a preference cost.
+    pub fn has_preferences(&self) -> bool {
+        self.inner.edge_weights().all(|e| e.preference.is_some())
+    }
+    /// Preference of an edge, 0 when unset (callers check [`Graph::has_preferences`] first).
+    pub fn preference(&self, id: EdgeId) -> f64 {
+        self.inner[id].preference.unwrap_or(0.0)
+    }
+    pub fn distance(&self, id: EdgeId) -> f64 {
+        self.inner[id].distance
+    }
+    /// The underlying petgraph graph, for algorithms petgraph already provides.
+    pub fn as_petgraph(&self) -> &UnGraph<Node, Edge, u32> {
+        &self.inner
+    }
+    /// Nodes reachable from `source` (breadth-first search), as a membership vector.
+    pub fn reachable_from(&self, source: NodeId) -> Vec<bool> {
+        let mut seen = vec![false; self.node_count()];
+        let mut bfs = petgraph::visit::Bfs::new(&self.inner, source);
+        while let Some(v) = bfs.next(&self.inner) {
+            seen[v.index()] = true;
+        }
+        seen
+    }
+}

@@ -1,0 +1,67 @@
+//! Readers and writers of graph files. Every error names the file, the line and the problem.
+
+pub mod edgelist;
+pub mod json;
+pub mod tsplib;
+
+use crate::error::{Error, Result};
+use crate::graph::Graph;
+use std::path::Path;
+
+/// The graph file formats agvplan reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GraphFormat {
+    /// The project's own JSON format (`instances/README.md`).
+    Json,
+    /// Lines `u v distance [preference]`, whitespace- or tab-separated, `#` comments.
+    EdgeList,
+    /// TSPLIB95 `.tsp` (symmetric TSP): a complete graph on labels `1..n`.
+    Tsplib,
+}
+
+impl GraphFormat {
+    /// The format implied by a file name's extension.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "json" => Some(Self::Json),
+            "tsv" | "txt" | "edges" => Some(Self::EdgeList),
+            "tsp" => Some(Self::Tsplib),
+            _ => None,
+        }
+    }
+
+    /// Parses a format name as given to `--format`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "json" => Some(Self::Json),
+            "edgelist" | "edge-list" | "tsv" | "txt" => Some(Self::EdgeList),
+            "tsplib" | "tsp" => Some(Self::Tsplib),
+            _ => None,
+        }
+    }
+}
+
+/// Reads a graph file, choosing the format from `format` or else the extension.
+pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
+    let format = match format.or_else(|| GraphFormat::from_path(path)) {
+        Some(f) => f,
+        None => {
+            return Err(Error::InvalidSetting(format!(
+                "cannot tell the format of {} from its extension (.json, .tsp, .tsv, .txt); pass --format",
+                path.display()
+            )))
+        }
+    };
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let file = Some(path.to_path_buf());
+    match format {
+        GraphFormat::Json => json::parse(&text, file),
+        GraphFormat::EdgeList => edgelist::parse(&text, file),
+        GraphFormat::Tsplib => tsplib::parse(&text, file),
+    }
+}

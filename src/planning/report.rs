@@ -1,0 +1,202 @@
+//! What a solve returns: a status (as Clarabel does, not an error), the plan if any, and one
+//! report per solved stage.
+
+use super::formulation::{Cap, StageObjective};
+use super::settings::{Engine, Objective};
+use crate::graph::{Graph, NodeId};
+use serde::Serialize;
+
+/// A validated walk with its costs (recomputed by the validator).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub walk: Vec<NodeId>,
+    pub distance: f64,
+    pub preference: f64,
+}
+
+impl Plan {
+    pub fn labels(&self, graph: &Graph) -> Vec<String> {
+        self.walk
+            .iter()
+            .map(|&v| graph.label(v).to_string())
+            .collect()
+    }
+}
+
+/// Overall outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolveStatus {
+    /// Every stage proven optimal.
+    Optimal,
+    /// A stage stopped at the time limit: the plan (if any) is the best incumbent, not proven.
+    TimeLimit,
+    /// No walk satisfies the mission; `infeasible_reason` says why.
+    Infeasible,
+}
+
+/// Outcome of one stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StageStatus {
+    Optimal,
+    TimeLimit,
+    Infeasible,
+    /// A heuristic stage (the probe walk): feasible, with no optimality claim.
+    Heuristic,
+}
+
+/// One solved stage.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageReport {
+    pub name: String,
+    pub minimise: Option<StageObjective>,
+    pub caps: Vec<Cap>,
+    pub status: StageStatus,
+    /// Objective value of the stage's best solution.
+    pub objective: Option<f64>,
+    /// Best proven lower bound from the solver (HiGHS's dual bound; the exact value for dp).
+    pub dual_bound: Option<f64>,
+    pub mip_gap: Option<f64>,
+    /// The LP relaxation's optimum (clarabel).
+    pub lp_bound: Option<f64>,
+    /// Time spent on the LP relaxation (included in `seconds`).
+    pub lp_seconds: Option<f64>,
+    /// Cut rounds solved (cut-round connectivity only).
+    pub cut_rounds: Option<usize>,
+    pub columns: Option<usize>,
+    pub rows: Option<usize>,
+    pub seconds: f64,
+}
+
+impl StageReport {
+    pub fn new(name: &str) -> Self {
+        Self {
+            name: name.into(),
+            minimise: None,
+            caps: Vec::new(),
+            status: StageStatus::Optimal,
+            objective: None,
+            dual_bound: None,
+            mip_gap: None,
+            lp_bound: None,
+            lp_seconds: None,
+            cut_rounds: None,
+            columns: None,
+            rows: None,
+            seconds: 0.0,
+        }
+    }
+}
+
+/// Everything a solve returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveReport {
+    pub status: SolveStatus,
+    pub objective_kind: Objective,
+    pub engine: Engine,
+    pub plan: Option<Plan>,
+    /// Value of the last stage's objective for the plan.
+    pub objective: Option<f64>,
+    /// LP relaxation bound of the last stage (clarabel), if computed.
+    pub lower_bound: Option<f64>,
+    pub stages: Vec<StageReport>,
+    pub infeasible_reason: Option<String>,
+    pub notes: Vec<String>,
+    pub solve_seconds: f64,
+}
+
+impl SolveReport {
+    /// Relative gap between the objective and the LP bound: `(objective - bound) / |objective|`.
+    pub fn gap(&self) -> Option<f64> {
+        let (o, b) = (self.objective?, self.lower_bound?);
+        Some(if o.abs() < 1e-12 {
+            (o - b).max(0.0)
+        } else {
+            (o - b) / o.abs()
+        })
+    }
+
+    /// The JSON view (labels instead of node ids).
+    pub fn to_json(&self, graph: &Graph) -> serde_json::Value {
+        serde_json::json!({
+            "status": self.status,
+            "objective_kind": self.objective_kind,
+            "engine": self.engine,
+            "objective": self.objective,
+            "distance": self.plan.as_ref().map(|p| p.distance),
+            "preference": self.plan.as_ref().map(|p| p.preference),
+            "walk": self.plan.as_ref().map(|p| p.labels(graph)),
+            "lower_bound": self.lower_bound,
+            "gap": self.gap(),
+            "solve_seconds": self.solve_seconds,
+            "stages": self.stages,
+            "infeasible_reason": self.infeasible_reason,
+            "notes": self.notes,
+        })
+    }
+}
+
+impl SolveReport {
+    /// A short human-readable summary.
+    pub fn summary(&self, graph: &Graph) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let status = match self.status {
+            SolveStatus::Optimal => "optimal (proven)",
+            SolveStatus::TimeLimit => "time limit reached (best incumbent, not proven optimal)",
+            SolveStatus::Infeasible => "infeasible",
+        };
+        let _ = writeln!(s, "status: {status}");
+        let _ = writeln!(
+            s,
+            "objective: {:?}, engine: {:?}",
+            self.objective_kind, self.engine
+        );
+        if let Some(reason) = &self.infeasible_reason {
+            let _ = writeln!(s, "reason: {reason}");
+        }
+        match &self.plan {
+            Some(p) => {
+                let _ = writeln!(s, "distance: {}", p.distance);
+                let _ = writeln!(s, "preference: {}", p.preference);
+                let labels = p.labels(graph);
+                let shown = if labels.len() > 40 {
+                    format!(
+                        "{} ... {}",
+                        labels[..20].join(" -> "),
+                        labels[labels.len() - 5..].join(" -> ")
+                    )
+                } else {
+                    labels.join(" -> ")
+                };
+                let _ = writeln!(s, "walk ({} steps): {shown}", labels.len() - 1);
+            }
+            None if self.status != SolveStatus::Infeasible => {
+                let _ = writeln!(s, "no incumbent walk was found");
+            }
+            None => {}
+        }
+        if let (Some(lb), Some(gap)) = (self.lower_bound, self.gap()) {
+            let _ = writeln!(s, "LP relaxation bound: {lb} (gap {:.3} %)", 100.0 * gap);
+        }
+        for st in &self.stages {
+            let fmt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v}"));
+            let _ = writeln!(
+                s,
+                "  stage {:<24} {:<10} objective {:<14} dual bound {:<14} LP {:<14} {:.3} s",
+                st.name,
+                format!("{:?}", st.status).to_lowercase(),
+                fmt(st.objective),
+                fmt(st.dual_bound),
+                fmt(st.lp_bound),
+                st.seconds
+            );
+        }
+        for n in &self.notes {
+            let _ = writeln!(s, "note: {n}");
+        }
+        let _ = writeln!(s, "solve time: {:.3} s", self.solve_seconds);
+        s
+    }
+}

@@ -1,0 +1,180 @@
+//! Solve settings with documented defaults, checked before any solve (as linfa checks its
+//! hyper-parameters before `fit`).
+
+use super::formulation::Connectivity;
+use crate::error::{Error, Result};
+use serde::Serialize;
+
+/// What to optimise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "mode")]
+pub enum Objective {
+    /// Minimise distance (the paper's PCO).
+    Distance,
+    /// Minimise distance (`D*`), then preference subject to `distance <= (1 + eps) D*`, then
+    /// (for `eps > 0`) distance at that preference. `eps = 0` is the exact lexicographic optimum.
+    Lex { eps: f64 },
+    /// The paper's PCMCO: a probe walk gives `P0`; minimise distance subject to
+    /// `preference <= P0`, then preference at that distance.
+    Probe,
+    /// Minimise `distance + lambda * preference`.
+    Weighted { lambda: f64 },
+}
+
+impl Objective {
+    /// Whether the objective reads edge preferences.
+    pub fn needs_preferences(&self) -> bool {
+        !matches!(self, Objective::Distance)
+    }
+    pub fn name(&self) -> &'static str {
+        match self {
+            Objective::Distance => "distance",
+            Objective::Lex { .. } => "lex",
+            Objective::Probe => "probe",
+            Objective::Weighted { .. } => "weighted",
+        }
+    }
+}
+
+/// Which exact method solves the mission.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Engine {
+    /// The flow MILP on the whole graph, solved with HiGHS.
+    Milp,
+    /// Terminal shortest paths and Held-Karp over the mandatory set (exact for `distance`,
+    /// `lex` with `eps = 0` and `weighted`; no pass limit; at most
+    /// [`crate::algo::held_karp::MAX_TARGETS`] mandatory nodes).
+    Dp,
+}
+
+/// How the MILP enforces connectivity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConnectivityChoice {
+    /// Multi-commodity flow up to [`SolveSettings::MULTI_COMMODITY_MAX_TARGETS`] mandatory
+    /// nodes, cut rounds above.
+    Auto,
+    Fixed(Connectivity),
+}
+
+/// Settings of a solve. Defaults: `objective` Distance, `engine` Milp, no pass limit, no time
+/// limit, HiGHS's default threads, LP bound on, connectivity Auto.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolveSettings {
+    pub objective: Objective,
+    pub engine: Engine,
+    /// At most this many passes through any node (`None`: unbounded).
+    pub max_passes: Option<u32>,
+    /// Wall-clock budget in seconds for all stages together (`None`: none).
+    pub time_limit: Option<f64>,
+    /// HiGHS threads (`None`: HiGHS's default).
+    pub threads: Option<u32>,
+    /// Solve each stage's LP relaxation with clarabel and report it as the lower bound.
+    pub lp_bound: bool,
+    pub connectivity: ConnectivityChoice,
+}
+
+impl Default for SolveSettings {
+    fn default() -> Self {
+        Self {
+            objective: Objective::Distance,
+            engine: Engine::Milp,
+            max_passes: None,
+            time_limit: None,
+            threads: None,
+            lp_bound: true,
+            connectivity: ConnectivityChoice::Auto,
+        }
+    }
+}
+
+/// Settings that passed [`SolveSettings::check`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CheckedSettings(pub(crate) SolveSettings);
+
+impl CheckedSettings {
+    pub fn get(&self) -> &SolveSettings {
+        &self.0
+    }
+}
+
+impl SolveSettings {
+    /// Above this many mandatory nodes (besides the start), `Auto` connectivity uses cut rounds.
+    pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
+
+    pub fn objective(mut self, o: Objective) -> Self {
+        self.objective = o;
+        self
+    }
+    pub fn engine(mut self, e: Engine) -> Self {
+        self.engine = e;
+        self
+    }
+    pub fn max_passes(mut self, n: Option<u32>) -> Self {
+        self.max_passes = n;
+        self
+    }
+    pub fn time_limit(mut self, t: Option<f64>) -> Self {
+        self.time_limit = t;
+        self
+    }
+    pub fn threads(mut self, t: Option<u32>) -> Self {
+        self.threads = t;
+        self
+    }
+    pub fn lp_bound(mut self, on: bool) -> Self {
+        self.lp_bound = on;
+        self
+    }
+    pub fn connectivity(mut self, c: ConnectivityChoice) -> Self {
+        self.connectivity = c;
+        self
+    }
+
+    /// Validates every setting against its documented range.
+    pub fn check(&self) -> Result<CheckedSettings> {
+        let bad = |m: String| Err(Error::InvalidSetting(m));
+        match self.objective {
+            Objective::Lex { eps } if !(eps.is_finite() && eps >= 0.0) => {
+                return bad(format!("eps must be finite and >= 0, got {eps}"))
+            }
+            Objective::Weighted { lambda } if !(lambda.is_finite() && lambda >= 0.0) => {
+                return bad(format!("lambda must be finite and >= 0, got {lambda}"))
+            }
+            _ => {}
+        }
+        if self.max_passes == Some(0) {
+            return bad("max passes must be at least 1".into());
+        }
+        if let Some(t) = self.time_limit {
+            if !(t.is_finite() && t > 0.0) {
+                return bad(format!(
+                    "time limit must be a positive number of seconds, got {t}"
+                ));
+            }
+        }
+        if self.threads == Some(0) {
+            return bad("threads must be at least 1".into());
+        }
+        if self.engine == Engine::Dp {
+            if self.max_passes.is_some() {
+                return bad(
+                    "the dp engine does not support a pass limit; use --engine milp".into(),
+                );
+            }
+            match self.objective {
+                Objective::Distance | Objective::Weighted { .. } => {}
+                Objective::Lex { eps: 0.0 } => {}
+                o => {
+                    return bad(format!(
+                        "the dp engine is exact only for distance, lex with eps 0 and weighted, not {}{}; use --engine milp",
+                        o.name(),
+                        if let Objective::Lex { eps } = o { format!(" with eps {eps}") } else { String::new() }
+                    ))
+                }
+            }
+        }
+        Ok(CheckedSettings(*self))
+    }
+}

@@ -1,0 +1,520 @@
+//! Solve strategies: the stages each objective runs, on the MILP or the DP engine, and the
+//! validation every returned plan passes.
+
+use super::dp;
+use super::formulation::{
+    Cap, CompiledModel, Connectivity, Criterion, FlowFormulation, StageObjective,
+};
+use super::milp::{self, MilpSettings, MilpStatus};
+use super::probe::probe_walk;
+use super::relaxation::lp_relaxation;
+use super::report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
+use super::settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, SolveSettings};
+use super::validation::{validate, Requirements};
+use super::walk::{arc_counts, extract_walk};
+use crate::error::{Error, Result};
+use crate::graph::{Graph, NodeId};
+use crate::mission::Mission;
+use std::time::{Duration, Instant};
+
+/// Relative slack added to a cap taken from a previous stage's optimum, so that float
+/// summation order cannot cut off that optimum.
+const CAP_SLACK: f64 = 1e-9;
+
+fn with_slack(v: f64) -> f64 {
+    v + CAP_SLACK * v.abs().max(1.0)
+}
+
+/// Plans a mission. Every returned plan has passed [`validate`].
+///
+/// ```
+/// use agvplan::planning::{solve, Objective, SolveSettings, SolveStatus};
+/// let g = agvplan::io::edgelist::parse("s a 1 5\na d 1 5\ns b 2 0\nb d 2 0\n", None).unwrap();
+/// let m = agvplan::mission::Mission::new(g.find("s").unwrap(), g.find("d").unwrap(), vec![]);
+/// let r = solve(&g, &m, &SolveSettings::default().objective(Objective::Lex { eps: 1.0 })).unwrap();
+/// assert_eq!(r.status, SolveStatus::Optimal);
+/// let p = r.plan.unwrap();
+/// assert_eq!((p.distance, p.preference), (4.0, 0.0)); // within twice the shortest distance
+/// ```
+pub fn solve(graph: &Graph, mission: &Mission, settings: &SolveSettings) -> Result<SolveReport> {
+    let checked = settings.check()?;
+    solve_checked(graph, mission, &checked)
+}
+
+/// As [`solve`], with settings already checked.
+pub fn solve_checked(
+    graph: &Graph,
+    mission: &Mission,
+    checked: &CheckedSettings,
+) -> Result<SolveReport> {
+    let settings = checked.get();
+    let started = Instant::now();
+    check_mission(graph, mission)?;
+    if settings.objective.needs_preferences() {
+        if let Some(e) = graph
+            .edge_ids()
+            .find(|&e| graph.edge(e).preference.is_none())
+        {
+            let (u, v) = graph.endpoints(e);
+            return Err(Error::InvalidSetting(format!(
+                "objective {} needs a preference on every edge; edge {}-{} has none",
+                settings.objective.name(),
+                graph.label(u),
+                graph.label(v)
+            )));
+        }
+    }
+    let mut report = SolveReport {
+        status: SolveStatus::Infeasible,
+        objective_kind: settings.objective,
+        engine: settings.engine,
+        plan: None,
+        objective: None,
+        lower_bound: None,
+        stages: Vec::new(),
+        infeasible_reason: None,
+        notes: Vec::new(),
+        solve_seconds: 0.0,
+    };
+    if let Some(v) = mission.unreachable_node(graph) {
+        let role = if mission.mandatory.contains(&v) {
+            "mandatory node"
+        } else {
+            "end"
+        };
+        report.infeasible_reason = Some(format!(
+            "{role} '{}' is not reachable from the start '{}'",
+            graph.label(v),
+            graph.label(mission.start)
+        ));
+        report.solve_seconds = started.elapsed().as_secs_f64();
+        return Ok(report);
+    }
+    match settings.engine {
+        Engine::Dp => solve_dp(graph, mission, settings, &mut report)?,
+        Engine::Milp => MilpRun::new(graph, mission, settings, started).run(&mut report)?,
+    }
+    report.solve_seconds = started.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+fn check_mission(graph: &Graph, mission: &Mission) -> Result<()> {
+    let n = graph.node_count();
+    if n == 0 {
+        return Err(Error::InvalidGraph("the graph is empty".into()));
+    }
+    let bad = std::iter::once(mission.start)
+        .chain(std::iter::once(mission.end))
+        .chain(mission.mandatory.iter().copied())
+        .find(|v| v.index() >= n);
+    match bad {
+        Some(v) => Err(Error::InvalidMission(format!(
+            "node index {} is not in the graph ({n} nodes)",
+            v.index()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Validates a walk and turns it into a plan; a failure is a bug.
+fn validated_plan(
+    graph: &Graph,
+    mission: &Mission,
+    walk: Vec<NodeId>,
+    reported: (f64, f64),
+    req: &Requirements,
+) -> Result<Plan> {
+    let costs = validate(graph, mission, &walk, Some(reported), req).map_err(Error::Validation)?;
+    Ok(Plan {
+        walk,
+        distance: costs.distance,
+        preference: costs.preference,
+    })
+}
+
+fn solve_dp(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let Some(answer) = dp::solve(graph, mission, settings.objective)? else {
+        report.infeasible_reason = Some("a terminal is unreachable".into());
+        return Ok(());
+    };
+    let plan = validated_plan(
+        graph,
+        mission,
+        answer.walk,
+        (answer.distance, answer.preference),
+        &Requirements::default(),
+    )?;
+    report.objective = answer.stages.last().and_then(|s| s.objective);
+    report.lower_bound = None;
+    report.stages = answer.stages;
+    report.status = SolveStatus::Optimal;
+    report.plan = Some(plan);
+    Ok(())
+}
+
+/// The best solution of a MILP stage, as a walk with its arc-based costs.
+struct StageSolution {
+    values: Vec<f64>,
+    walk: Vec<NodeId>,
+    distance: f64,
+    preference: f64,
+}
+
+struct StageResult {
+    report: StageReport,
+    solution: Option<StageSolution>,
+}
+
+struct MilpRun<'a> {
+    graph: &'a Graph,
+    mission: &'a Mission,
+    settings: &'a SolveSettings,
+    connectivity: Connectivity,
+    deadline: Option<Instant>,
+    /// Cut sets found so far (cut rounds); valid for every stage.
+    cuts: Vec<Vec<NodeId>>,
+}
+
+impl<'a> MilpRun<'a> {
+    fn new(
+        graph: &'a Graph,
+        mission: &'a Mission,
+        settings: &'a SolveSettings,
+        started: Instant,
+    ) -> Self {
+        let connectivity = match settings.connectivity {
+            ConnectivityChoice::Fixed(c) => c,
+            ConnectivityChoice::Auto => {
+                if mission.targets().count() <= SolveSettings::MULTI_COMMODITY_MAX_TARGETS {
+                    Connectivity::MultiCommodity
+                } else {
+                    Connectivity::CutRounds
+                }
+            }
+        };
+        Self {
+            graph,
+            mission,
+            settings,
+            connectivity,
+            deadline: settings
+                .time_limit
+                .map(|t| started + Duration::from_secs_f64(t)),
+            cuts: Vec::new(),
+        }
+    }
+
+    fn remaining(&self) -> Option<f64> {
+        self.deadline
+            .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
+    }
+
+    fn compile(&self, objective: StageObjective, caps: &[Cap]) -> CompiledModel {
+        FlowFormulation::new(self.graph, self.mission)
+            .max_passes(self.settings.max_passes)
+            .connectivity(self.connectivity)
+            .caps(caps)
+            .cuts(&self.cuts)
+            .minimise(objective)
+    }
+
+    /// Components of the used arcs that do not contain the start but contain a mandatory node.
+    fn disconnected_targets(&self, counts: &[u32]) -> Vec<Vec<NodeId>> {
+        let n = self.graph.node_count();
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn find(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        let mut used = vec![false; n];
+        for (i, &c) in counts.iter().enumerate() {
+            if c > 0 {
+                let a = self.graph.arc(i);
+                used[a.from.index()] = true;
+                used[a.to.index()] = true;
+                let (x, y) = (
+                    find(&mut parent, a.from.index()),
+                    find(&mut parent, a.to.index()),
+                );
+                parent[x] = y;
+            }
+        }
+        let root_s = find(&mut parent, self.mission.start.index());
+        let mut groups: std::collections::BTreeMap<usize, Vec<NodeId>> = Default::default();
+        for (v, &is_used) in used.iter().enumerate() {
+            if is_used {
+                let r = find(&mut parent, v);
+                if r != root_s {
+                    groups.entry(r).or_default().push(NodeId::new(v));
+                }
+            }
+        }
+        let is_target: Vec<bool> = {
+            let mut t = vec![false; n];
+            for m in self.mission.targets() {
+                t[m.index()] = true;
+            }
+            t
+        };
+        groups
+            .into_values()
+            .filter(|g| g.iter().any(|v| is_target[v.index()]))
+            .collect()
+    }
+
+    fn stage(
+        &mut self,
+        name: &str,
+        objective: StageObjective,
+        caps: Vec<Cap>,
+        initial: Option<&[f64]>,
+    ) -> Result<StageResult> {
+        let started = Instant::now();
+        let mut report = StageReport::new(name);
+        report.minimise = Some(objective);
+        report.caps = caps.clone();
+        let mut initial = initial.map(<[f64]>::to_vec);
+        let mut rounds = 0usize;
+        let (compiled, outcome) = loop {
+            let compiled = self.compile(objective, &caps);
+            let remaining = self.remaining();
+            let settings = MilpSettings {
+                time_limit: remaining,
+                threads: self.settings.threads,
+            };
+            let outcome = milp::solve(&compiled.model, &settings, initial.as_deref())?;
+            rounds += 1;
+            if self.connectivity == Connectivity::CutRounds {
+                if let Some(x) = &outcome.values {
+                    let counts = arc_counts(&column_values(&compiled, x))?;
+                    let new_cuts = self.disconnected_targets(&counts);
+                    if !new_cuts.is_empty() {
+                        self.cuts.extend(new_cuts);
+                        initial = None;
+                        if outcome.status == MilpStatus::TimeLimit {
+                            // The incumbent is disconnected: no valid walk, stop here.
+                            let mut o = outcome;
+                            o.values = None;
+                            o.objective = None;
+                            break (compiled, o);
+                        }
+                        continue;
+                    }
+                }
+            }
+            break (compiled, outcome);
+        };
+        report.status = match outcome.status {
+            MilpStatus::Optimal => StageStatus::Optimal,
+            MilpStatus::TimeLimit => StageStatus::TimeLimit,
+            MilpStatus::Infeasible => StageStatus::Infeasible,
+        };
+        report.objective = outcome.objective;
+        report.dual_bound = outcome.dual_bound;
+        report.mip_gap = outcome.mip_gap;
+        report.columns = Some(compiled.model.columns.len());
+        report.rows = Some(compiled.model.rows.len());
+        if self.connectivity == Connectivity::CutRounds {
+            report.cut_rounds = Some(rounds);
+        }
+        if self.settings.lp_bound && outcome.status != MilpStatus::Infeasible {
+            let lp_started = Instant::now();
+            let lp = lp_relaxation(&compiled.model, self.remaining())?;
+            report.lp_bound = lp.bound().map(|b| b.value);
+            report.lp_seconds = Some(lp_started.elapsed().as_secs_f64());
+        }
+        let solution = match outcome.values {
+            None => None,
+            Some(values) => {
+                let counts = arc_counts(&column_values(&compiled, &values))?;
+                let walk = extract_walk(self.graph, self.mission.start, self.mission.end, &counts)?;
+                let kept = |costs: &dyn Fn(crate::graph::EdgeId) -> f64| -> f64 {
+                    walk.arcs.iter().map(|a| costs(a.edge)).sum()
+                };
+                let distance = kept(&|e| self.graph.distance(e));
+                let preference = kept(&|e| self.graph.preference(e));
+                if walk.dropped_arcs == 0 {
+                    // Without dropped cycles, the walk's costs must equal the MILP's.
+                    let d_milp = compiled.distance.eval(&values);
+                    if (d_milp - distance).abs() > 1e-6 * distance.abs().max(1.0) {
+                        return Err(Error::Validation(format!(
+                            "MILP distance {d_milp} differs from its walk's {distance}"
+                        )));
+                    }
+                }
+                Some(StageSolution {
+                    values,
+                    walk: walk.nodes,
+                    distance,
+                    preference,
+                })
+            }
+        };
+        report.seconds = started.elapsed().as_secs_f64();
+        Ok(StageResult { report, solution })
+    }
+
+    fn run(mut self, report: &mut SolveReport) -> Result<()> {
+        let objective = self.settings.objective;
+        let mut stages: Vec<StageResult> = Vec::new();
+        let push = |stages: &mut Vec<StageResult>, r: StageResult| {
+            let ok = r.solution.is_some();
+            stages.push(r);
+            ok
+        };
+        match objective {
+            Objective::Distance => {
+                let s1 = self.stage("distance", StageObjective::Distance, vec![], None)?;
+                push(&mut stages, s1);
+            }
+            Objective::Weighted { lambda } => {
+                let s1 = self.stage("weighted", StageObjective::Weighted(lambda), vec![], None)?;
+                push(&mut stages, s1);
+            }
+            Objective::Lex { eps } => {
+                let s1 = self.stage("distance", StageObjective::Distance, vec![], None)?;
+                let best = s1.solution.as_ref().map(|s| (s.distance, s.values.clone()));
+                if push(&mut stages, s1) {
+                    let (d, x) = best.expect("stage 1 has a solution");
+                    let cap_d = with_slack((1.0 + eps) * d);
+                    let caps = vec![Cap {
+                        criterion: Criterion::Distance,
+                        value: cap_d,
+                    }];
+                    let s2 =
+                        self.stage("preference", StageObjective::Preference, caps, Some(&x))?;
+                    let next = s2
+                        .solution
+                        .as_ref()
+                        .map(|s| (s.preference, s.values.clone()));
+                    if push(&mut stages, s2) && eps > 0.0 {
+                        let (p, x) = next.expect("stage 2 has a solution");
+                        let caps = vec![Cap {
+                            criterion: Criterion::Preference,
+                            value: with_slack(p),
+                        }];
+                        let s3 = self.stage(
+                            "distance-at-preference",
+                            StageObjective::Distance,
+                            caps,
+                            Some(&x),
+                        )?;
+                        push(&mut stages, s3);
+                    }
+                }
+            }
+            Objective::Probe => {
+                let started = Instant::now();
+                let walk = probe_walk(self.graph, self.mission)
+                    .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
+                let probe = validate(
+                    self.graph,
+                    self.mission,
+                    &walk,
+                    None,
+                    &Requirements::default(),
+                )
+                .map_err(Error::Validation)?;
+                let mut r = StageReport::new("probe");
+                r.status = StageStatus::Heuristic;
+                r.objective = Some(probe.preference);
+                r.seconds = started.elapsed().as_secs_f64();
+                stages.push(StageResult {
+                    report: r,
+                    solution: None,
+                });
+                let caps = vec![Cap {
+                    criterion: Criterion::Preference,
+                    value: with_slack(probe.preference),
+                }];
+                let mut s1 = self.stage("distance", StageObjective::Distance, caps, None)?;
+                if s1.report.status == StageStatus::Infeasible && self.settings.max_passes.is_some()
+                {
+                    report.notes.push("no walk within the pass limit is as good by preference as the probe walk (which breaks the limit): distance is minimised without the probe's cap".into());
+                    s1 = self.stage("distance-uncapped", StageObjective::Distance, vec![], None)?;
+                }
+                let best = s1.solution.as_ref().map(|s| (s.distance, s.values.clone()));
+                if push(&mut stages, s1) {
+                    let (d, x) = best.expect("stage has a solution");
+                    let caps = vec![Cap {
+                        criterion: Criterion::Distance,
+                        value: with_slack(d),
+                    }];
+                    let s2 =
+                        self.stage("preference", StageObjective::Preference, caps, Some(&x))?;
+                    push(&mut stages, s2);
+                }
+            }
+        }
+        self.finish(stages, report)
+    }
+
+    fn finish(&self, stages: Vec<StageResult>, report: &mut SolveReport) -> Result<()> {
+        let milp_stages: Vec<&StageResult> = stages
+            .iter()
+            .filter(|s| s.report.status != StageStatus::Heuristic)
+            .collect();
+        let first = milp_stages.first().expect("at least one MILP stage");
+        if first.report.status == StageStatus::Infeasible {
+            report.status = SolveStatus::Infeasible;
+            report.infeasible_reason = Some(match self.settings.max_passes {
+                Some(n) => {
+                    format!("no walk visits every mandatory node with at most {n} passes per node")
+                }
+                None => "the MILP is infeasible".into(),
+            });
+        } else {
+            let all_optimal = milp_stages
+                .iter()
+                .all(|s| s.report.status == StageStatus::Optimal);
+            report.status = if all_optimal {
+                SolveStatus::Optimal
+            } else {
+                SolveStatus::TimeLimit
+            };
+            if let Some(best) = stages.iter().rev().find(|s| s.solution.is_some()) {
+                let sol = best.solution.as_ref().expect("found with a solution");
+                let mut req = Requirements {
+                    max_passes: self.settings.max_passes,
+                    ..Requirements::default()
+                };
+                for cap in &best.report.caps {
+                    match cap.criterion {
+                        Criterion::Distance => req.distance_cap = Some(cap.value),
+                        Criterion::Preference => req.preference_cap = Some(cap.value),
+                    }
+                }
+                report.plan = Some(validated_plan(
+                    self.graph,
+                    self.mission,
+                    sol.walk.clone(),
+                    (sol.distance, sol.preference),
+                    &req,
+                )?);
+                report.objective = best.report.objective;
+                report.lower_bound = best.report.lp_bound;
+                if !std::ptr::eq(best, *milp_stages.last().expect("non-empty")) {
+                    report.notes.push(format!(
+                        "the last stage found no solution; the plan is that of stage '{}'",
+                        best.report.name
+                    ));
+                }
+            }
+        }
+        report.stages = stages.into_iter().map(|s| s.report).collect();
+        Ok(())
+    }
+}
+
+/// Values of the arc columns, in dense arc order.
+fn column_values(compiled: &CompiledModel, x: &[f64]) -> Vec<f64> {
+    compiled.arc_cols.iter().map(|c| x[c.0]).collect()
+}

@@ -1,0 +1,114 @@
+//! Property tests: the MILP against the independent DP engine and an exhaustive search.
+
+mod common;
+
+use agvplan::planning::formulation::Connectivity;
+use agvplan::planning::validation::{validate, Requirements};
+use agvplan::planning::{solve, ConnectivityChoice, Engine, Objective, SolveSettings, SolveStatus};
+use common::{least_preference_by_distance, small_case, Case};
+use proptest::prelude::*;
+
+fn run(
+    case: &Case,
+    objective: Objective,
+    engine: Engine,
+    conn: Connectivity,
+) -> agvplan::planning::SolveReport {
+    let settings = SolveSettings::default()
+        .objective(objective)
+        .engine(engine)
+        .connectivity(ConnectivityChoice::Fixed(conn))
+        .lp_bound(engine == Engine::Milp);
+    let r = solve(&case.graph, &case.mission, &settings).expect("solve succeeds");
+    if let Some(p) = &r.plan {
+        // The library validated it; check again from outside.
+        validate(
+            &case.graph,
+            &case.mission,
+            &p.walk,
+            Some((p.distance, p.preference)),
+            &Requirements::default(),
+        )
+        .expect("returned walk is valid");
+    }
+    r
+}
+
+fn costs(r: &agvplan::planning::SolveReport) -> (f64, f64) {
+    let p = r.plan.as_ref().expect("connected cases have a plan");
+    (p.distance, p.preference)
+}
+
+fn lp_bound_holds(r: &agvplan::planning::SolveReport) -> bool {
+    r.stages.iter().all(|s| match (s.lp_bound, s.objective) {
+        (Some(lb), Some(obj)) => lb <= obj + 1e-6 * obj.abs().max(1.0),
+        _ => true,
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    #[test]
+    fn distance_milp_equals_dp(case in small_case(8, 5)) {
+        let dp = run(&case, Objective::Distance, Engine::Dp, Connectivity::MultiCommodity);
+        for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds] {
+            let milp = run(&case, Objective::Distance, Engine::Milp, conn);
+            prop_assert_eq!(milp.status, SolveStatus::Optimal);
+            prop_assert_eq!(costs(&milp).0, costs(&dp).0);
+            prop_assert!(lp_bound_holds(&milp));
+        }
+    }
+
+    #[test]
+    fn lex_eps0_milp_equals_dp(case in small_case(8, 5)) {
+        let dp = run(&case, Objective::Lex { eps: 0.0 }, Engine::Dp, Connectivity::MultiCommodity);
+        for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds] {
+            let milp = run(&case, Objective::Lex { eps: 0.0 }, Engine::Milp, conn);
+            prop_assert_eq!(milp.status, SolveStatus::Optimal);
+            prop_assert_eq!(costs(&milp), costs(&dp));
+            prop_assert!(lp_bound_holds(&milp));
+        }
+    }
+
+    #[test]
+    fn weighted_milp_equals_dp(case in small_case(8, 4), lambda in 0u32..=4) {
+        let objective = Objective::Weighted { lambda: f64::from(lambda) };
+        let dp = run(&case, objective, Engine::Dp, Connectivity::MultiCommodity);
+        let milp = run(&case, objective, Engine::Milp, Connectivity::MultiCommodity);
+        let value = |r: &agvplan::planning::SolveReport| { let (d, p) = costs(r); d + f64::from(lambda) * p };
+        prop_assert_eq!(value(&milp), value(&dp));
+        prop_assert!(lp_bound_holds(&milp));
+    }
+
+    #[test]
+    fn lex_eps_positive_matches_exhaustive_search(case in small_case(6, 3), eps_tenths in 1u32..=6) {
+        let eps = f64::from(eps_tenths) / 10.0;
+        let milp = run(&case, Objective::Lex { eps }, Engine::Milp, Connectivity::MultiCommodity);
+        prop_assert_eq!(milp.status, SolveStatus::Optimal);
+        let (d, p) = costs(&milp);
+        let shortest = milp.stages[0].objective.unwrap();
+        let cap = ((1.0 + eps) * shortest + 1e-9).floor() as u32;
+        let table = least_preference_by_distance(&case, cap);
+        prop_assert_eq!(table.iter().position(Option::is_some).map(|t| t as f64), Some(shortest));
+        let best_p = table.iter().flatten().cloned().fold(f64::INFINITY, f64::min);
+        let best_d = table.iter().position(|x| *x == Some(best_p)).unwrap() as f64;
+        // No walk within the cap has less preference, and none with that preference is shorter.
+        prop_assert_eq!((d, p), (best_d, best_p));
+        prop_assert!(d <= (1.0 + eps) * shortest + 1e-9);
+        prop_assert!(lp_bound_holds(&milp));
+    }
+
+    #[test]
+    fn probe_is_feasible_and_no_worse_than_its_probe(case in small_case(7, 4)) {
+        let milp = run(&case, Objective::Probe, Engine::Milp, Connectivity::MultiCommodity);
+        prop_assert_eq!(milp.status, SolveStatus::Optimal);
+        let (d, p) = costs(&milp);
+        let probe_p = milp.stages[0].objective.unwrap();
+        prop_assert!(p <= probe_p + 1e-9);
+        // Distance is the least among walks with preference <= P0: check exhaustively.
+        let table = least_preference_by_distance(&case, d as u32);
+        let shorter = table[..d as usize].iter().flatten().any(|&q| q <= probe_p + 1e-9);
+        prop_assert!(!shorter);
+    }
+}
