@@ -126,3 +126,53 @@ pub fn validate(
         preference,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> (Graph, Mission) {
+        let g = crate::io::edgelist::parse("s a 1 1\na d 2 1\ns d 5 0\nd e 1 0\n", None).unwrap();
+        let m = Mission::new(g.find("s").unwrap(), g.find("d").unwrap(), vec![g.find("a").unwrap()]);
+        (g, m)
+    }
+
+    #[test]
+    fn accepts_a_valid_walk_and_recomputes_costs() {
+        let (g, m) = setup();
+        let w: Vec<_> = ["s", "a", "d"].iter().map(|l| g.find(l).unwrap()).collect();
+        let c = validate(&g, &m, &w, Some((3.0, 2.0)), &Requirements::default()).unwrap();
+        assert_eq!((c.distance, c.preference), (3.0, 2.0));
+    }
+
+    #[test]
+    fn rejects_each_kind_of_bad_walk() {
+        let (g, m) = setup();
+        let ids = |ls: &[&str]| ls.iter().map(|l| g.find(l).unwrap()).collect::<Vec<_>>();
+        let none = Requirements::default();
+        let cases: Vec<(Vec<NodeId>, Option<(f64, f64)>, Requirements, &str)> = vec![
+            (vec![], None, none, "empty"),
+            (ids(&["a", "d"]), None, none, "starts at"),
+            (ids(&["s", "a"]), None, none, "ends at"),
+            (ids(&["s", "d"]), None, none, "not visited"),
+            (ids(&["s", "a", "e", "d"]), None, none, "is not an edge"),
+            (ids(&["s", "a", "d"]), Some((4.0, 2.0)), none, "reported distance"),
+            (ids(&["s", "a", "d"]), Some((3.0, 1.0)), none, "reported preference"),
+            (ids(&["s", "a", "d"]), None, Requirements { distance_cap: Some(2.5), ..none }, "exceeds the cap"),
+            (ids(&["s", "a", "d", "a", "d"]), None, Requirements { max_passes: Some(1), ..none }, "passed 2 times"),
+        ];
+        for (walk, reported, req, needle) in cases {
+            let err = validate(&g, &m, &walk, reported, &req).unwrap_err();
+            assert!(err.contains(needle), "{needle}: {err}");
+        }
+    }
+
+    #[test]
+    fn closed_walk_start_is_one_pass() {
+        let g = crate::io::edgelist::parse("c x 1\n", None).unwrap();
+        let w: Vec<_> = ["x", "c", "x"].iter().map(|l| g.find(l).unwrap()).collect();
+        let p = passes(&g, &w);
+        assert_eq!(p[g.find("x").unwrap().index()], 1);
+        assert_eq!(p[g.find("c").unwrap().index()], 1);
+    }
+}

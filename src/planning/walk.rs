@@ -113,3 +113,47 @@ pub fn extract_walk(
         dropped_arcs,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn disconnected_cycles_are_dropped() {
+        // s-a-d path plus a separate triangle x-y-z used as a cycle.
+        let g = crate::io::edgelist::parse("s a 1\na d 1\nx y 1\ny z 1\nz x 1\nd x 5\n", None).unwrap();
+        let id = |l: &str| g.find(l).unwrap();
+        let mut counts = vec![0u32; g.arc_count()];
+        let mut use_arc = |u: &str, v: &str| {
+            let i = g.arcs().position(|a| a.from == id(u) && a.to == id(v)).unwrap();
+            counts[i] += 1;
+        };
+        use_arc("s", "a");
+        use_arc("a", "d");
+        use_arc("x", "y");
+        use_arc("y", "z");
+        use_arc("z", "x");
+        let w = extract_walk(&g, id("s"), id("d"), &counts).unwrap();
+        assert_eq!(w.nodes, vec![id("s"), id("a"), id("d")]);
+        assert_eq!(w.dropped_arcs, 3);
+    }
+
+    #[test]
+    fn closed_walk_with_revisits() {
+        let g = crate::io::edgelist::parse("c x 1\nc y 1\nc z 1\n", None).unwrap();
+        let id = |l: &str| g.find(l).unwrap();
+        let counts = vec![1u32; g.arc_count()]; // every edge both ways
+        let w = extract_walk(&g, id("x"), id("x"), &counts).unwrap();
+        assert_eq!(w.nodes.len(), 7);
+        assert_eq!(w.nodes.first(), Some(&id("x")));
+        assert_eq!(w.nodes.last(), Some(&id("x")));
+    }
+
+    #[test]
+    fn unbalanced_arcs_are_an_error() {
+        let g = crate::io::edgelist::parse("s a 1\na d 1\n", None).unwrap();
+        let mut counts = vec![0u32; g.arc_count()];
+        counts[0] = 1; // s -> a only
+        assert!(extract_walk(&g, g.find("s").unwrap(), g.find("d").unwrap(), &counts).is_err());
+    }
+}

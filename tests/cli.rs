@@ -1,0 +1,208 @@
+//! The command line end to end.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::PathBuf;
+
+fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn agvplan() -> Command {
+    Command::cargo_bin("agvplan").unwrap()
+}
+
+fn json_of(out: &[u8]) -> serde_json::Value {
+    serde_json::from_slice(out).expect("stdout is one JSON object")
+}
+
+#[test]
+fn solve_json_on_tsplib() {
+    let out = agvplan()
+        .args(["solve", "--graph"])
+        .arg(repo("instances/tsplib/gr17.tsp"))
+        .args(["--start", "1", "--end", "1", "--mandatory", "all", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = json_of(&out);
+    assert_eq!(v["status"], "optimal");
+    assert_eq!(v["distance"], 2085.0);
+    assert_eq!(v["objective"], 2085.0);
+    let walk = v["walk"].as_array().unwrap();
+    assert_eq!(walk.len(), 18);
+    assert_eq!(walk[0], "1");
+    assert_eq!(walk[17], "1");
+    for key in ["preference", "lower_bound", "gap", "solve_seconds", "stages"] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    assert!(v["lower_bound"].as_f64().unwrap() <= 2085.0 + 1e-3);
+}
+
+#[test]
+fn solve_json_on_edge_list_lex() {
+    let out = agvplan()
+        .args(["solve", "--graph"])
+        .arg(repo("instances/sample.tsv"))
+        .args(["--start", "depot", "--end", "goal", "--mandatory", "c,d"])
+        .args(["--objective", "lex", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let v = json_of(&out);
+    assert_eq!(v["status"], "optimal");
+    let stages = v["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), 2);
+    assert_eq!(stages[0]["name"], "distance");
+    assert_eq!(stages[1]["name"], "preference");
+    // The lexicographic optimum has the shortest distance.
+    assert_eq!(v["distance"], stages[0]["objective"]);
+    let dp = agvplan()
+        .args(["solve", "--graph"])
+        .arg(repo("instances/sample.tsv"))
+        .args(["--start", "depot", "--end", "goal", "--mandatory", "c,d"])
+        .args(["--objective", "lex", "--engine", "dp", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let w = json_of(&dp);
+    assert_eq!(v["distance"], w["distance"]);
+    assert_eq!(v["preference"], w["preference"]);
+}
+
+#[test]
+fn summary_is_human_readable() {
+    agvplan()
+        .args(["solve", "--graph"])
+        .arg(repo("instances/sample.tsv"))
+        .args(["--start", "depot", "--end", "goal", "--mandatory", "e"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("status: optimal").and(predicate::str::contains("walk (")));
+}
+
+#[test]
+fn export_does_not_overwrite_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.lp");
+    std::fs::write(&out, "keep me").unwrap();
+    agvplan()
+        .args(["export-lp", "--graph"])
+        .arg(repo("instances/sample.tsv"))
+        .args(["--start", "depot", "--end", "goal", "--mandatory", "c", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--force"));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
+    agvplan()
+        .args(["export-lp", "--graph"])
+        .arg(repo("instances/sample.tsv"))
+        .args(["--start", "depot", "--end", "goal", "--mandatory", "c", "--force", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(std::fs::read_to_string(&out).unwrap().contains("x_0_1"));
+}
+
+/// Bad input: each case exits with the expected code and a message naming the problem.
+#[test]
+fn bad_input_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let cases: Vec<(PathBuf, [&str; 3], i32, Vec<&str>)> = vec![
+        (write("short.tsv", "a b 1\nb c\n"), ["a", "c", ""], 2, vec!["short.tsv:2", "field"]),
+        (write("nan.tsv", "a b 1\nb c NaN\n"), ["a", "c", ""], 2, vec!["nan.tsv:2", "distance"]),
+        (write("neg.tsv", "a b -3\n"), ["a", "b", ""], 2, vec!["neg.tsv:1", "distance must be finite and > 0"]),
+        (write("word.tsv", "a b x\n"), ["a", "b", ""], 2, vec!["word.tsv:1", "'x' is not a number"]),
+        (write("negpref.tsv", "a b 1 -1\n"), ["a", "b", ""], 2, vec!["negpref.tsv:1", "preference"]),
+        (write("loop.tsv", "a a 1\n"), ["a", "a", ""], 2, vec!["loop.tsv:1", "self-loop"]),
+        (write("par.tsv", "a b 1\nb a 2\n"), ["a", "b", ""], 2, vec!["par.tsv:2", "parallel"]),
+        (write("empty.tsv", "# nothing\n"), ["a", "b", ""], 2, vec!["empty.tsv", "empty graph"]),
+        (write("ok.tsv", "a b 1\nb c 1\n"), ["zz", "c", ""], 2, vec!["start 'zz'"]),
+        (write("ok2.tsv", "a b 1\nb c 1\n"), ["a", "yy", ""], 2, vec!["end 'yy'"]),
+        (write("ok3.tsv", "a b 1\nb c 1\n"), ["a", "c", "b,q"], 2, vec!["mandatory node 'q'"]),
+        (write("disc.tsv", "a b 1\nc d 1\n"), ["a", "b", "d"], 1, vec!["mandatory node 'd' is not reachable"]),
+        (write("disc2.tsv", "a b 1\nc d 1\n"), ["a", "d", ""], 1, vec!["end 'd' is not reachable"]),
+        (write("bad.json", "{\"format\": \"agvplan-graph\", \"version\": 1,\n \"nodes\": [\n  {\"label\": \"a\"},\n  {\"label\": \"b\"}\n ],\n \"edges\": [\n  {\"u\": \"a\", \"v\": \"q\", \"distance\": 1}\n ]\n}\n"), ["a", "b", ""], 2, vec!["bad.json:7", "unknown node 'q'"]),
+        (write("syntax.json", "{\n\"format\": \"agvplan-graph\",\n\"version\": 1,\n\"nodes\": [,\n"), ["a", "b", ""], 2, vec!["syntax.json:4"]),
+        (write("v2.json", "{\"format\": \"agvplan-graph\", \"version\": 2, \"nodes\": [], \"edges\": []}"), ["a", "b", ""], 2, vec!["version 2"]),
+        (write("bad.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 oops\n3 2 2\nEOF\n"), ["1", "1", "all"], 2, vec!["bad.tsp:7", "oops"]),
+        (write("zero.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEDGE_WEIGHT_SECTION\n1 2\n0\nEOF\n"), ["1", "1", "all"], 2, vec!["zero.tsp:8", "distance"]),
+        (write("atsp.tsp", "NAME: x\nTYPE: ATSP\nDIMENSION: 3\n"), ["1", "1", "all"], 2, vec!["atsp.tsp:2", "ATSP"]),
+    ];
+    for (path, [s, d, m], code, needles) in cases {
+        let mut cmd = agvplan();
+        cmd.args(["solve", "--graph"]).arg(&path).args(["--start", s, "--end", d]);
+        if !m.is_empty() {
+            cmd.args(["--mandatory", m]);
+        }
+        let assert = cmd.assert().code(code);
+        let out = assert.get_output();
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stderr),
+            String::from_utf8_lossy(&out.stdout)
+        );
+        for needle in needles {
+            assert!(text.contains(needle), "{}: expected '{needle}' in: {text}", path.display());
+        }
+    }
+}
+
+#[test]
+fn bad_settings_are_usage_errors() {
+    let g = repo("instances/sample.tsv");
+    for args in [
+        vec!["--objective", "lex", "--eps", "-1"],
+        vec!["--max-passes", "0"],
+        vec!["--time-limit", "0"],
+        vec!["--engine", "dp", "--max-passes", "2"],
+        vec!["--engine", "dp", "--objective", "probe"],
+        vec!["--objective", "nonsense"],
+    ] {
+        agvplan()
+            .args(["solve", "--graph"])
+            .arg(&g)
+            .args(["--start", "depot", "--end", "goal"])
+            .args(&args)
+            .assert()
+            .code(2);
+    }
+    // Preference objectives need preferences on every edge.
+    agvplan()
+        .args(["solve", "--graph"])
+        .arg(repo("instances/tsplib/gr17.tsp"))
+        .args(["--start", "1", "--end", "2", "--objective", "lex"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("needs a preference"));
+}
+
+#[test]
+fn pass_limit_infeasible_exits_1() {
+    // A star: visiting two leaves from a third passes the centre twice.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("star.tsv");
+    std::fs::write(&p, "c x 1\nc y 1\nc z 1\n").unwrap();
+    let run = |passes: &str| {
+        agvplan()
+            .args(["solve", "--graph"])
+            .arg(&p)
+            .args(["--start", "x", "--end", "x", "--mandatory", "y,z", "--max-passes", passes, "--json"])
+            .assert()
+    };
+    run("1").code(1).stdout(predicate::str::contains("at most 1 passes"));
+    let out = run("3").success().get_output().stdout.clone();
+    assert_eq!(json_of(&out)["distance"], 6.0);
+}
