@@ -30,7 +30,11 @@ struct Sample {
 }
 
 fn sample(report: &SolveReport) -> Sample {
-    let lp_seconds: f64 = report.stages.iter().filter_map(|s| s.lp_seconds).fold(0.0, |a, b| a + b);
+    let lp_seconds: f64 = report
+        .stages
+        .iter()
+        .filter_map(|s| s.lp_seconds)
+        .fold(0.0, |a, b| a + b);
     Sample {
         seconds: report.solve_seconds - lp_seconds,
         lp_seconds,

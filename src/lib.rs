@@ -11,5 +11,8 @@ pub mod graph;
 pub mod io;
 pub mod mission;
 pub mod planning;
+pub mod plot;
+pub mod sim;
+pub mod terrain;
 
 pub use error::{Error, Result};

@@ -28,6 +28,59 @@ enum Command {
     ExportLp(ExportArgs),
     /// Time the engines on seeded random geometric graphs and write a Markdown table.
     Bench(BenchArgs),
+    /// Build a waypoint graph on a DEM (default: the shipped one) or a procedural terrain.
+    Terrain(TerrainArgs),
+    /// Simulate random missions on a terrain graph and write one CSV row per traversed edge.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// Terrain graph JSON (from `agvplan terrain`).
+    #[arg(long)]
+    graph: PathBuf,
+    #[arg(long, default_value_t = 3000)]
+    missions: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Dataset CSV to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Random missions per weather class for the intervention calibration summary.
+    #[arg(long, default_value_t = 50)]
+    calibration: usize,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct TerrainArgs {
+    /// DEM file (.npz); default instances/dem/jacksboro_fault_dem.npz.
+    #[arg(long, conflicts_with = "procedural")]
+    dem: Option<PathBuf>,
+    /// Use a seeded procedural terrain of SIZE x SIZE cells (30 m) instead of a DEM.
+    #[arg(long)]
+    procedural: Option<usize>,
+    /// DEM window ROW0,COL0,ROWS,COLS; default for the shipped DEM: 120,140,100,120; `full` for all.
+    #[arg(long)]
+    window: Option<String>,
+    #[arg(long, default_value_t = 300)]
+    waypoints: usize,
+    /// Steepest passable edge, degrees.
+    #[arg(long, default_value_t = 25.0)]
+    max_slope: f64,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Graph JSON to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Map to write (.png or .svg).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -242,12 +295,124 @@ fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn refuse_overwrite(path: &std::path::Path, force: bool) -> anyhow::Result<()> {
+    if path.exists() && !force {
+        bail!("{} exists; pass --force to overwrite it", path.display());
+    }
+    Ok(())
+}
+
+fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::terrain::{TerrainSource, DEFAULT_WINDOW};
+    refuse_overwrite(&args.out, args.force)?;
+    if let Some(m) = &args.map {
+        refuse_overwrite(m, args.force)?;
+    }
+    let window = match args.window.as_deref() {
+        Some("full") => None,
+        Some(text) => {
+            let v: Vec<usize> = text
+                .split(',')
+                .map(|x| x.trim().parse::<usize>())
+                .collect::<Result<_, _>>()
+                .with_context(|| format!("--window '{text}' must be ROW0,COL0,ROWS,COLS"))?;
+            let [a, b, c, d] = v[..] else {
+                bail!("--window '{text}' must be ROW0,COL0,ROWS,COLS");
+            };
+            Some([a, b, c, d])
+        }
+        None if args.dem.is_none() => Some(DEFAULT_WINDOW),
+        None => None,
+    };
+    let source = match args.procedural {
+        Some(size) => TerrainSource::Procedural { size },
+        None => TerrainSource::Dem {
+            path: args
+                .dem
+                .clone()
+                .unwrap_or_else(agvplan::terrain::default_dem_path),
+            window,
+        },
+    };
+    let params = agvplan::terrain::waypoints::WaypointParams {
+        waypoints: args.waypoints,
+        max_slope: args.max_slope,
+        seed: args.seed,
+        ..Default::default()
+    };
+    let (terrain, doc) = agvplan::terrain::build(&source, &params)?;
+    std::fs::write(&args.out, agvplan::io::json::write(&doc))
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    eprintln!(
+        "wrote {}: {} waypoints, {} edges ({})",
+        args.out.display(),
+        doc.graph.node_count(),
+        doc.graph.edge_count(),
+        terrain.source
+    );
+    if let Some(m) = &args.map {
+        agvplan::plot::map::write_map(m, &terrain, &doc.graph, &[])?;
+        eprintln!("wrote {}", m.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::sim::dataset::{intervention_calibration, simulate, write_csv, DatasetParams};
+    refuse_overwrite(&args.out, args.force)?;
+    let graph = read_graph(&args.graph, None)?;
+    let teacher = agvplan::sim::FailureModel::default();
+    let params = DatasetParams {
+        missions: args.missions,
+        seed: args.seed,
+        ..DatasetParams::default()
+    };
+    let started = std::time::Instant::now();
+    let rows = simulate(&graph, &teacher, &params)?;
+    write_csv(&args.out, &rows)?;
+    let feasible = rows.iter().filter(|r| r.label == 1).count();
+    println!(
+        "wrote {}: {} rows from {} missions in {:.2} s; feasible rate {:.4}",
+        args.out.display(),
+        rows.len(),
+        args.missions,
+        started.elapsed().as_secs_f64(),
+        feasible as f64 / rows.len().max(1) as f64
+    );
+    for class in agvplan::sim::WeatherClass::ALL {
+        let of: Vec<_> = rows.iter().filter(|r| r.weather_class == class).collect();
+        let ok = of.iter().filter(|r| r.label == 1).count();
+        println!(
+            "  {:<9} rows {:>6}, feasible rate {:.4}",
+            class.name(),
+            of.len(),
+            ok as f64 / of.len().max(1) as f64
+        );
+    }
+    if args.calibration > 0 {
+        println!("interventions of distance-optimal walks ({} random missions per class, 1-10 mandatory nodes):", args.calibration);
+        for c in intervention_calibration(&graph, &teacher, args.calibration, 10, args.seed)? {
+            println!(
+                "  {:<9} sampled mean {:.2}, expected mean {:.2}, mean walk {:.0} m in {:.1} steps",
+                c.class.name(),
+                c.mean_sampled,
+                c.mean_expected,
+                c.mean_distance_m,
+                c.mean_steps
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve(a) => solve(a),
         Command::ExportLp(a) => export(a),
         Command::Bench(a) => bench(a),
+        Command::Terrain(a) => terrain(a),
+        Command::Simulate(a) => simulate(a),
     };
     match result {
         Ok(code) => code,

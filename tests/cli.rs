@@ -35,7 +35,13 @@ fn solve_json_on_tsplib() {
     assert_eq!(walk.len(), 18);
     assert_eq!(walk[0], "1");
     assert_eq!(walk[17], "1");
-    for key in ["preference", "lower_bound", "gap", "solve_seconds", "stages"] {
+    for key in [
+        "preference",
+        "lower_bound",
+        "gap",
+        "solve_seconds",
+        "stages",
+    ] {
         assert!(v.get(key).is_some(), "{key}");
     }
     assert!(v["lower_bound"].as_f64().unwrap() <= 2085.0 + 1e-3);
@@ -84,7 +90,9 @@ fn summary_is_human_readable() {
         .args(["--start", "depot", "--end", "goal", "--mandatory", "e"])
         .assert()
         .success()
-        .stdout(predicate::str::contains("status: optimal").and(predicate::str::contains("walk (")));
+        .stdout(
+            predicate::str::contains("status: optimal").and(predicate::str::contains("walk (")),
+        );
 }
 
 #[test]
@@ -95,7 +103,15 @@ fn export_does_not_overwrite_without_force() {
     agvplan()
         .args(["export-lp", "--graph"])
         .arg(repo("instances/sample.tsv"))
-        .args(["--start", "depot", "--end", "goal", "--mandatory", "c", "--out"])
+        .args([
+            "--start",
+            "depot",
+            "--end",
+            "goal",
+            "--mandatory",
+            "c",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .code(2)
@@ -104,7 +120,16 @@ fn export_does_not_overwrite_without_force() {
     agvplan()
         .args(["export-lp", "--graph"])
         .arg(repo("instances/sample.tsv"))
-        .args(["--start", "depot", "--end", "goal", "--mandatory", "c", "--force", "--out"])
+        .args([
+            "--start",
+            "depot",
+            "--end",
+            "goal",
+            "--mandatory",
+            "c",
+            "--force",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -143,7 +168,9 @@ fn bad_input_is_reported() {
     ];
     for (path, [s, d, m], code, needles) in cases {
         let mut cmd = agvplan();
-        cmd.args(["solve", "--graph"]).arg(&path).args(["--start", s, "--end", d]);
+        cmd.args(["solve", "--graph"])
+            .arg(&path)
+            .args(["--start", s, "--end", d]);
         if !m.is_empty() {
             cmd.args(["--mandatory", m]);
         }
@@ -155,7 +182,11 @@ fn bad_input_is_reported() {
             String::from_utf8_lossy(&out.stdout)
         );
         for needle in needles {
-            assert!(text.contains(needle), "{}: expected '{needle}' in: {text}", path.display());
+            assert!(
+                text.contains(needle),
+                "{}: expected '{needle}' in: {text}",
+                path.display()
+            );
         }
     }
 }
@@ -199,10 +230,22 @@ fn pass_limit_infeasible_exits_1() {
         agvplan()
             .args(["solve", "--graph"])
             .arg(&p)
-            .args(["--start", "x", "--end", "x", "--mandatory", "y,z", "--max-passes", passes, "--json"])
+            .args([
+                "--start",
+                "x",
+                "--end",
+                "x",
+                "--mandatory",
+                "y,z",
+                "--max-passes",
+                passes,
+                "--json",
+            ])
             .assert()
     };
-    run("1").code(1).stdout(predicate::str::contains("at most 1 passes"));
+    run("1")
+        .code(1)
+        .stdout(predicate::str::contains("at most 1 passes"));
     let out = run("3").success().get_output().stdout.clone();
     assert_eq!(json_of(&out)["distance"], 6.0);
 }

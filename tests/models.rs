@@ -48,8 +48,15 @@ fn clarabel_lp_bound_equals_highs_lp_relaxation() {
                 panic!("clarabel did not solve the LP");
             };
             let rel = (c.value - h).abs() / h.abs().max(1e-9);
-            assert!(rel <= 1e-6, "seed {seed} {objective:?}: clarabel {} vs HiGHS {h}", c.value);
-            let mip = milp::solve(&model, &NO_LIMIT, None).unwrap().objective.unwrap();
+            assert!(
+                rel <= 1e-6,
+                "seed {seed} {objective:?}: clarabel {} vs HiGHS {h}",
+                c.value
+            );
+            let mip = milp::solve(&model, &NO_LIMIT, None)
+                .unwrap()
+                .objective
+                .unwrap();
             assert!(c.value <= mip + 1e-6 * mip.abs().max(1.0));
         }
     }
@@ -63,7 +70,12 @@ fn highs_solves_file(path: &std::path::Path) -> f64 {
         let h = Highs_create();
         let flag = CString::new("output_flag").unwrap();
         Highs_setBoolOptionValue(h, flag.as_ptr(), 0);
-        assert_eq!(Highs_readModel(h, file.as_ptr()), 0, "HiGHS reads {}", path.display());
+        assert_eq!(
+            Highs_readModel(h, file.as_ptr()),
+            0,
+            "HiGHS reads {}",
+            path.display()
+        );
         assert_eq!(Highs_run(h), 0);
         let obj = Highs_getObjectiveValue(h);
         Highs_destroy(h);
@@ -81,13 +93,23 @@ fn exported_models_solve_to_the_same_optimum_in_highs() {
                 .connectivity(conn)
                 .minimise(StageObjective::Distance)
                 .model;
-            let ours = milp::solve(&model, &NO_LIMIT, None).unwrap().objective.unwrap();
+            let ours = milp::solve(&model, &NO_LIMIT, None)
+                .unwrap()
+                .objective
+                .unwrap();
             for format in [ModelFormat::Lp, ModelFormat::Mps] {
-                let ext = if format == ModelFormat::Lp { "lp" } else { "mps" };
+                let ext = if format == ModelFormat::Lp {
+                    "lp"
+                } else {
+                    "mps"
+                };
                 let path = dir.path().join(format!("m{seed}.{ext}"));
                 std::fs::write(&path, write_model(&model, format, "test")).unwrap();
                 let theirs = highs_solves_file(&path);
-                assert!((ours - theirs).abs() <= 1e-6 * ours.max(1.0), "{ext}: {ours} vs {theirs}");
+                assert!(
+                    (ours - theirs).abs() <= 1e-6 * ours.max(1.0),
+                    "{ext}: {ours} vs {theirs}"
+                );
             }
         }
     }

@@ -7,7 +7,9 @@ use agvplan::planning::{solve, Engine, SolveSettings, SolveStatus};
 use std::path::PathBuf;
 
 fn instance(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("instances/tsplib").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("instances/tsplib")
+        .join(name)
 }
 
 fn tour(name: &str) -> Vec<String> {
@@ -56,7 +58,10 @@ fn optimal_tours_have_published_lengths() {
         assert_eq!(t.len(), g.node_count(), "{name}: tour visits every node");
         let mut length = 0.0;
         for i in 0..t.len() {
-            let (a, b) = (g.find(&t[i]).unwrap(), g.find(&t[(i + 1) % t.len()]).unwrap());
+            let (a, b) = (
+                g.find(&t[i]).unwrap(),
+                g.find(&t[(i + 1) % t.len()]).unwrap(),
+            );
             length += g.distance(g.find_edge(a, b).unwrap());
         }
         assert_eq!(length, expected, "{name}");
@@ -107,5 +112,8 @@ fn closed_walk_optima_match_tour_optima() {
 #[test]
 fn dp_engine_agrees_on_burma14() {
     // 13 targets: Held-Karp over 2^13 subsets.
-    assert_eq!(closed_walk_optimum("burma14", Engine::Dp), (SolveStatus::Optimal, 3323.0));
+    assert_eq!(
+        closed_walk_optimum("burma14", Engine::Dp),
+        (SolveStatus::Optimal, 3323.0)
+    );
 }

@@ -97,6 +97,11 @@ impl GraphBuilder {
         Ok(())
     }
 
+    /// Nodes added so far.
+    pub fn build_len(&self) -> usize {
+        self.graph.node_count()
+    }
+
     pub fn build(self) -> Graph {
         self.graph
     }

@@ -263,12 +263,14 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
                 }
             })
         }
-        other => return Err(Error::parse(
-            whole(),
-            format!(
+        other => {
+            return Err(Error::parse(
+                whole(),
+                format!(
                 "EDGE_WEIGHT_TYPE '{other}' is not supported (EUC_2D, CEIL_2D, ATT, GEO, EXPLICIT)"
             ),
-        )),
+            ))
+        }
     };
 
     // Distance matrix (upper triangle used), with the line each explicit entry came from.

@@ -133,7 +133,11 @@ mod tests {
 
     fn setup() -> (Graph, Mission) {
         let g = crate::io::edgelist::parse("s a 1 1\na d 2 1\ns d 5 0\nd e 1 0\n", None).unwrap();
-        let m = Mission::new(g.find("s").unwrap(), g.find("d").unwrap(), vec![g.find("a").unwrap()]);
+        let m = Mission::new(
+            g.find("s").unwrap(),
+            g.find("d").unwrap(),
+            vec![g.find("a").unwrap()],
+        );
         (g, m)
     }
 
@@ -150,16 +154,43 @@ mod tests {
         let (g, m) = setup();
         let ids = |ls: &[&str]| ls.iter().map(|l| g.find(l).unwrap()).collect::<Vec<_>>();
         let none = Requirements::default();
-        let cases: Vec<(Vec<NodeId>, Option<(f64, f64)>, Requirements, &str)> = vec![
+        type BadWalk<'a> = (Vec<NodeId>, Option<(f64, f64)>, Requirements, &'a str);
+        let cases: Vec<BadWalk> = vec![
             (vec![], None, none, "empty"),
             (ids(&["a", "d"]), None, none, "starts at"),
             (ids(&["s", "a"]), None, none, "ends at"),
             (ids(&["s", "d"]), None, none, "not visited"),
             (ids(&["s", "a", "e", "d"]), None, none, "is not an edge"),
-            (ids(&["s", "a", "d"]), Some((4.0, 2.0)), none, "reported distance"),
-            (ids(&["s", "a", "d"]), Some((3.0, 1.0)), none, "reported preference"),
-            (ids(&["s", "a", "d"]), None, Requirements { distance_cap: Some(2.5), ..none }, "exceeds the cap"),
-            (ids(&["s", "a", "d", "a", "d"]), None, Requirements { max_passes: Some(1), ..none }, "passed 2 times"),
+            (
+                ids(&["s", "a", "d"]),
+                Some((4.0, 2.0)),
+                none,
+                "reported distance",
+            ),
+            (
+                ids(&["s", "a", "d"]),
+                Some((3.0, 1.0)),
+                none,
+                "reported preference",
+            ),
+            (
+                ids(&["s", "a", "d"]),
+                None,
+                Requirements {
+                    distance_cap: Some(2.5),
+                    ..none
+                },
+                "exceeds the cap",
+            ),
+            (
+                ids(&["s", "a", "d", "a", "d"]),
+                None,
+                Requirements {
+                    max_passes: Some(1),
+                    ..none
+                },
+                "passed 2 times",
+            ),
         ];
         for (walk, reported, req, needle) in cases {
             let err = validate(&g, &m, &walk, reported, &req).unwrap_err();

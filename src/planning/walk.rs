@@ -121,11 +121,15 @@ mod tests {
     #[test]
     fn disconnected_cycles_are_dropped() {
         // s-a-d path plus a separate triangle x-y-z used as a cycle.
-        let g = crate::io::edgelist::parse("s a 1\na d 1\nx y 1\ny z 1\nz x 1\nd x 5\n", None).unwrap();
+        let g =
+            crate::io::edgelist::parse("s a 1\na d 1\nx y 1\ny z 1\nz x 1\nd x 5\n", None).unwrap();
         let id = |l: &str| g.find(l).unwrap();
         let mut counts = vec![0u32; g.arc_count()];
         let mut use_arc = |u: &str, v: &str| {
-            let i = g.arcs().position(|a| a.from == id(u) && a.to == id(v)).unwrap();
+            let i = g
+                .arcs()
+                .position(|a| a.from == id(u) && a.to == id(v))
+                .unwrap();
             counts[i] += 1;
         };
         use_arc("s", "a");

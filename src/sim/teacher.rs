@@ -1,0 +1,211 @@
+//! The teacher: the probability that one traversal of an edge needs a human, and seeded
+//! traversals. A trait, so that a real simulator's logs can replace the default model.
+//!
+//! The default [`FailureModel`] combines independent mechanisms; an edge is feasible when none
+//! fires: `p = 1 - prod(1 - p_i)`. With `r, f, w` the rain, fog and wind divided by 10:
+//!
+//! - **traction**: the vehicle slips above a critical slope that falls with rain, more on wet
+//!   soil: `theta_c = theta_0 (1 - traction_rain r^2 (0.4 + wetness))`,
+//!   `p = sigmoid((max_slope - theta_c) / traction_width)`;
+//! - **mud**: `p = 1 - exp(-mud_rate r^2 wetness^2 d)` with `d` the distance in km;
+//! - **perception**: fog blinds the LIDAR, worse in vegetation:
+//!   `p = 1 - exp(-fog_rate f^2 (0.2 + vegetation) d)`;
+//! - **wind**: corrections on exposed ridges: `p = wind_max sigmoid((w exposure - wind_threshold) / wind_width)`;
+//! - **timeout**: speed `v = v_0 / (1 + slow_rain r + slow_fog f + roughness / 10)`; the
+//!   traversal times out when `d / v` exceeds `timeout` minutes: `p = sigmoid((t - timeout) / 1 min)`;
+//! - **glitch**: a small rate of random faults, `p = 1 - exp(-glitch_rate d)`.
+//!
+//! Every mechanism is non-decreasing in rain, fog and wind, so more of any never makes an edge
+//! easier. The hidden attributes (wetness, vegetation, exposure, roughness) matter, so the five
+//! visible features cannot explain the outcome fully.
+
+use super::Weather;
+use crate::error::{Error, Result};
+use crate::graph::Edge;
+use rand::Rng;
+use serde::Serialize;
+
+/// What the teacher knows of an edge.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EdgeConditions {
+    pub distance: f64,
+    pub max_slope: f64,
+    pub wetness: f64,
+    pub vegetation: f64,
+    pub exposure: f64,
+    pub roughness: f64,
+}
+
+impl EdgeConditions {
+    /// Reads the conditions from an edge of a terrain graph; a missing attribute is an error.
+    pub fn of(edge: &Edge) -> Result<Self> {
+        let attr = |k: &str| {
+            edge.attributes.get(k).copied().ok_or_else(|| {
+                Error::InvalidGraph(format!(
+                    "edge has no '{k}' attribute: not a terrain graph (see agvplan terrain)"
+                ))
+            })
+        };
+        Ok(Self {
+            distance: edge.distance,
+            max_slope: edge.max_slope.ok_or_else(|| {
+                Error::InvalidGraph("edge has no max_slope: not a terrain graph".into())
+            })?,
+            wetness: attr("wetness")?,
+            vegetation: attr("vegetation")?,
+            exposure: attr("exposure")?,
+            roughness: attr("roughness")?,
+        })
+    }
+}
+
+/// Why a traversal needed a human.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cause {
+    Traction,
+    Mud,
+    Perception,
+    Wind,
+    Timeout,
+    Glitch,
+}
+
+/// One traversal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Outcome {
+    Feasible,
+    Intervention(Cause),
+}
+
+impl Outcome {
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, Outcome::Feasible)
+    }
+}
+
+/// A source of autonomous-feasibility labels.
+pub trait Teacher {
+    /// The exact probability that one traversal needs a human.
+    fn failure_probability(&self, edge: &EdgeConditions, weather: Weather) -> f64;
+    /// One seeded stochastic traversal.
+    fn traverse(
+        &self,
+        edge: &EdgeConditions,
+        weather: Weather,
+        rng: &mut dyn rand::RngCore,
+    ) -> Outcome;
+}
+
+/// The default failure model; parameters and their defaults are documented on each field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FailureModel {
+    /// Critical slope in dry weather, degrees (default 27).
+    pub theta_0: f64,
+    /// Fraction of the critical slope lost at full rain on soil of wetness 0.6 (default 0.6).
+    pub traction_rain: f64,
+    /// Width of the traction transition, degrees (default 1.5).
+    pub traction_width: f64,
+    /// Mud rate per km at full rain and full wetness (default 2.0).
+    pub mud_rate: f64,
+    /// Perception failure rate per km at full fog and vegetation 0.8 (default 1.2).
+    pub fog_rate: f64,
+    /// Largest wind failure probability (default 0.5).
+    pub wind_max: f64,
+    /// Wind times exposure above which corrections fail (default 0.6).
+    pub wind_threshold: f64,
+    /// Width of the wind transition (default 0.06).
+    pub wind_width: f64,
+    /// Speed in dry, clear weather on smooth ground, km per minute (default 0.2, 12 km/h).
+    pub speed: f64,
+    /// Slow-down per unit rain (default 1.0) and fog (default 1.5).
+    pub slow_rain: f64,
+    pub slow_fog: f64,
+    /// Time limit of one traversal, minutes (default 15).
+    pub timeout: f64,
+    /// Random faults per km (default 0.02).
+    pub glitch_rate: f64,
+}
+
+impl Default for FailureModel {
+    fn default() -> Self {
+        Self {
+            theta_0: 27.0,
+            traction_rain: 0.6,
+            traction_width: 1.5,
+            mud_rate: 2.0,
+            fog_rate: 1.2,
+            wind_max: 0.5,
+            wind_threshold: 0.6,
+            wind_width: 0.06,
+            speed: 0.2,
+            slow_rain: 1.0,
+            slow_fog: 1.5,
+            timeout: 15.0,
+            glitch_rate: 0.02,
+        }
+    }
+}
+
+fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+impl FailureModel {
+    /// Probability of each mechanism, in [`Cause`] order.
+    pub fn mechanisms(&self, e: &EdgeConditions, weather: Weather) -> [f64; 6] {
+        let (r, f, w) = (
+            f64::from(weather.rain) / 10.0,
+            f64::from(weather.fog) / 10.0,
+            f64::from(weather.wind) / 10.0,
+        );
+        let km = e.distance / 1000.0;
+        let theta_c = self.theta_0 * (1.0 - self.traction_rain * r * r * (0.4 + e.wetness));
+        let traction = sigmoid((e.max_slope - theta_c) / self.traction_width);
+        let mud = 1.0 - (-self.mud_rate * r * r * e.wetness * e.wetness * km).exp();
+        let perception = 1.0 - (-self.fog_rate * f * f * (0.2 + e.vegetation) * km).exp();
+        let wind =
+            self.wind_max * sigmoid((w * e.exposure - self.wind_threshold) / self.wind_width);
+        let speed =
+            self.speed / (1.0 + self.slow_rain * r + self.slow_fog * f + e.roughness / 10.0);
+        let timeout = sigmoid(km / speed - self.timeout);
+        let glitch = 1.0 - (-self.glitch_rate * km).exp();
+        [traction, mud, perception, wind, timeout, glitch]
+    }
+}
+
+const CAUSES: [Cause; 6] = [
+    Cause::Traction,
+    Cause::Mud,
+    Cause::Perception,
+    Cause::Wind,
+    Cause::Timeout,
+    Cause::Glitch,
+];
+
+impl Teacher for FailureModel {
+    fn failure_probability(&self, edge: &EdgeConditions, weather: Weather) -> f64 {
+        1.0 - self
+            .mechanisms(edge, weather)
+            .iter()
+            .map(|p| 1.0 - p)
+            .product::<f64>()
+    }
+
+    fn traverse(
+        &self,
+        edge: &EdgeConditions,
+        weather: Weather,
+        rng: &mut dyn rand::RngCore,
+    ) -> Outcome {
+        // One uniform draw per mechanism, in a fixed order, so a seed replays exactly.
+        let mut first = None;
+        for (p, cause) in self.mechanisms(edge, weather).iter().zip(CAUSES) {
+            let u: f64 = rng.random();
+            if u < *p && first.is_none() {
+                first = Some(cause);
+            }
+        }
+        first.map_or(Outcome::Feasible, Outcome::Intervention)
+    }
+}

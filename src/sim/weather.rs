@@ -1,0 +1,98 @@
+//! Weather: rain, fog and wind, each an integer 0..=10 (the paper's x1, x2, x3), and three
+//! classes for the experiments.
+
+use crate::error::{Error, Result};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// A weather; each component is in `0..=10`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Weather {
+    pub rain: u8,
+    pub fog: u8,
+    pub wind: u8,
+}
+
+impl Weather {
+    /// Checks the range of each component.
+    pub fn new(rain: i64, fog: i64, wind: i64) -> Result<Self> {
+        let check = |name: &str, v: i64| {
+            if (0..=10).contains(&v) {
+                Ok(v as u8)
+            } else {
+                Err(Error::InvalidSetting(format!(
+                    "{name} must be an integer in 0..=10, got {v}"
+                )))
+            }
+        };
+        Ok(Self {
+            rain: check("rain", rain)?,
+            fog: check("fog", fog)?,
+            wind: check("wind", wind)?,
+        })
+    }
+
+    /// Parses `R,F,W`.
+    pub fn parse(text: &str) -> Result<Self> {
+        let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+        let bad = || {
+            Error::InvalidSetting(format!(
+                "weather must be 'rain,fog,wind' integers, got '{text}'"
+            ))
+        };
+        if parts.len() != 3 {
+            return Err(bad());
+        }
+        let num = |s: &str| s.parse::<i64>().map_err(|_| bad());
+        Self::new(num(parts[0])?, num(parts[1])?, num(parts[2])?)
+    }
+}
+
+/// The experiments' weather classes. Each component is drawn uniformly from the class's range:
+/// `fine` 0..=3, `moderate` 3..=6, `difficult` 6..=10.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WeatherClass {
+    Fine,
+    Moderate,
+    Difficult,
+}
+
+impl WeatherClass {
+    pub const ALL: [WeatherClass; 3] = [
+        WeatherClass::Fine,
+        WeatherClass::Moderate,
+        WeatherClass::Difficult,
+    ];
+
+    /// The inclusive range of each component.
+    pub fn range(self) -> (u8, u8) {
+        match self {
+            WeatherClass::Fine => (0, 3),
+            WeatherClass::Moderate => (3, 6),
+            WeatherClass::Difficult => (6, 10),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            WeatherClass::Fine => "fine",
+            WeatherClass::Moderate => "moderate",
+            WeatherClass::Difficult => "difficult",
+        }
+    }
+
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == text)
+    }
+
+    /// A weather drawn uniformly within the class.
+    pub fn sample(self, rng: &mut impl Rng) -> Weather {
+        let (lo, hi) = self.range();
+        Weather {
+            rain: rng.random_range(lo..=hi),
+            fog: rng.random_range(lo..=hi),
+            wind: rng.random_range(lo..=hi),
+        }
+    }
+}

@@ -1,0 +1,272 @@
+//! Waypoint graphs on a terrain: Poisson-disc waypoints, Delaunay edges (spade), filtered by the
+//! vehicle's slope limit and a length bound, restricted to the largest connected component, with
+//! each edge's visible features and hidden attributes computed from its terrain profile.
+
+use super::fields::HiddenFields;
+use super::Terrain;
+use crate::error::{Error, Result};
+use crate::graph::{Edge, Graph, GraphBuilder};
+use crate::io::json::GraphDocument;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+
+/// Parameters of the waypoint graph. Defaults: 300 waypoints, edges at most 2.5 times the
+/// waypoint spacing, slope limit 25 degrees, seed 1.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WaypointParams {
+    pub waypoints: usize,
+    /// Longest edge, as a multiple of the waypoint spacing.
+    pub max_edge_factor: f64,
+    /// Edges whose profile is steeper than this (degrees) are impassable and dropped.
+    pub max_slope: f64,
+    pub seed: u64,
+}
+
+impl Default for WaypointParams {
+    fn default() -> Self {
+        Self {
+            waypoints: 300,
+            max_edge_factor: 2.5,
+            max_slope: 25.0,
+            seed: 1,
+        }
+    }
+}
+
+/// Names of the hidden attributes written on each edge.
+pub const HIDDEN_ATTRIBUTES: [&str; 4] = ["wetness", "vegetation", "exposure", "roughness"];
+
+/// Poisson-disc sampling by dart throwing: uniform candidates, kept when at least `radius`
+/// from every kept point, until `count` points or 20,000 consecutive rejections.
+pub fn poisson_disc(
+    width: f64,
+    height: f64,
+    radius: f64,
+    count: usize,
+    seed: u64,
+) -> Vec<[f64; 2]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let cell = radius / std::f64::consts::SQRT_2;
+    let (gw, gh) = (
+        (width / cell).ceil() as usize + 1,
+        (height / cell).ceil() as usize + 1,
+    );
+    let mut grid: Vec<Option<usize>> = vec![None; gw * gh];
+    let mut pts: Vec<[f64; 2]> = Vec::new();
+    let mut misses = 0;
+    while pts.len() < count && misses < 20_000 {
+        let p = [rng.random::<f64>() * width, rng.random::<f64>() * height];
+        let (gx, gy) = ((p[0] / cell) as usize, (p[1] / cell) as usize);
+        let mut ok = true;
+        'scan: for y in gy.saturating_sub(2)..=(gy + 2).min(gh - 1) {
+            for x in gx.saturating_sub(2)..=(gx + 2).min(gw - 1) {
+                if let Some(i) = grid[y * gw + x] {
+                    if (pts[i][0] - p[0]).hypot(pts[i][1] - p[1]) < radius {
+                        ok = false;
+                        break 'scan;
+                    }
+                }
+            }
+        }
+        if ok {
+            grid[gy * gw + gx] = Some(pts.len());
+            pts.push(p);
+            misses = 0;
+        } else {
+            misses += 1;
+        }
+    }
+    pts
+}
+
+/// What a straight edge crosses: visible features and hidden attributes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Profile {
+    /// Length along the surface (3-D), metres.
+    pub distance: f64,
+    /// Steepest segment, degrees.
+    pub max_slope: f64,
+    pub wetness: f64,
+    pub vegetation: f64,
+    pub exposure: f64,
+    /// Standard deviation of segment slopes, degrees.
+    pub roughness: f64,
+}
+
+/// Samples the terrain along `a -> b` every half cell (bilinear interpolation).
+pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> Profile {
+    let flat = (b[0] - a[0]).hypot(b[1] - a[1]);
+    let step = 0.5 * t.cell_x.min(t.cell_y);
+    let n = ((flat / step).ceil() as usize).max(1);
+    let at = |i: usize| {
+        let f = i as f64 / n as f64;
+        [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+    };
+    let (mut distance, mut max_slope) = (0.0, 0.0f64);
+    let mut slopes = Vec::with_capacity(n);
+    let (mut wet, mut veg, mut exposure) = (0.0, 0.0, 0.0f64);
+    let mut prev = at(0);
+    let mut prev_z = t.elevation_at(prev[0], prev[1]);
+    for i in 0..=n {
+        let p = at(i);
+        wet += t.sample(&fields.wetness, p[0], p[1]);
+        veg += t.sample(&fields.vegetation, p[0], p[1]);
+        exposure = exposure.max(t.sample(&fields.exposure, p[0], p[1]));
+        if i > 0 {
+            let z = t.elevation_at(p[0], p[1]);
+            let run = (p[0] - prev[0]).hypot(p[1] - prev[1]);
+            let rise = z - prev_z;
+            distance += run.hypot(rise);
+            let s = rise.abs().atan2(run).to_degrees();
+            max_slope = max_slope.max(s);
+            slopes.push(s);
+            prev = p;
+            prev_z = z;
+        }
+    }
+    let mean = slopes.iter().sum::<f64>() / slopes.len() as f64;
+    let var = slopes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / slopes.len() as f64;
+    Profile {
+        distance,
+        max_slope,
+        wetness: wet / (n + 1) as f64,
+        vegetation: veg / (n + 1) as f64,
+        exposure,
+        roughness: var.sqrt(),
+    }
+}
+
+/// Builds the waypoint graph of a terrain. Labels are `w0, w1, ...`; coordinates are metres
+/// (`x` east, `y` north, `z` elevation).
+pub fn waypoint_graph(
+    t: &Terrain,
+    fields: &HiddenFields,
+    params: &WaypointParams,
+) -> Result<GraphDocument> {
+    if params.waypoints < 3 {
+        return Err(Error::InvalidSetting(
+            "at least 3 waypoints are needed".into(),
+        ));
+    }
+    if !(params.max_slope > 0.0 && params.max_edge_factor > 0.0) {
+        return Err(Error::InvalidSetting(
+            "max slope and edge factor must be positive".into(),
+        ));
+    }
+    let (w, h) = t.extent();
+    let spacing = (w * h / params.waypoints as f64).sqrt();
+    let pts = poisson_disc(w, h, 0.75 * spacing, params.waypoints, params.seed);
+    let mut tri: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
+    let mut index_of_vertex = Vec::new();
+    for (i, p) in pts.iter().enumerate() {
+        let handle = tri
+            .insert(Point2::new(p[0], p[1]))
+            .map_err(|e| Error::InvalidSetting(format!("Delaunay insertion failed: {e:?}")))?;
+        if handle.index() >= index_of_vertex.len() {
+            index_of_vertex.resize(handle.index() + 1, usize::MAX);
+        }
+        index_of_vertex[handle.index()] = i;
+    }
+    let max_len = params.max_edge_factor * spacing;
+    let mut pairs: Vec<(usize, usize, Profile)> = Vec::new();
+    let (mut too_long, mut too_steep) = (0usize, 0usize);
+    for e in tri.undirected_edges() {
+        let [va, vb] = e.vertices();
+        let (i, j) = (
+            index_of_vertex[va.fix().index()],
+            index_of_vertex[vb.fix().index()],
+        );
+        let (i, j) = (i.min(j), i.max(j));
+        let (a, b) = (pts[i], pts[j]);
+        if (b[0] - a[0]).hypot(b[1] - a[1]) > max_len {
+            too_long += 1;
+            continue;
+        }
+        let prof = profile(t, fields, a, b);
+        if prof.max_slope > params.max_slope {
+            too_steep += 1;
+            continue;
+        }
+        pairs.push((i, j, prof));
+    }
+    pairs.sort_by_key(|p| (p.0, p.1));
+    // Largest connected component.
+    let mut parent: Vec<usize> = (0..pts.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for &(i, j, _) in &pairs {
+        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+        parent[a] = b;
+    }
+    let mut size = vec![0usize; pts.len()];
+    for v in 0..pts.len() {
+        let r = find(&mut parent, v);
+        size[r] += 1;
+    }
+    let root = (0..pts.len())
+        .max_by_key(|&r| (size[r], std::cmp::Reverse(r)))
+        .expect("points");
+    let keep: Vec<bool> = (0..pts.len())
+        .map(|v| find(&mut parent, v) == root)
+        .collect();
+    let mut b = GraphBuilder::new();
+    let mut id = vec![None; pts.len()];
+    for (v, p) in pts.iter().enumerate() {
+        if keep[v] {
+            let label = format!("w{}", b.build_len());
+            let z = t.elevation_at(p[0], p[1]);
+            id[v] = Some(
+                b.add_node(&label, Some([p[0], p[1], z]))
+                    .map_err(Error::InvalidGraph)?,
+            );
+        }
+    }
+    for (i, j, p) in pairs {
+        let (Some(u), Some(v)) = (id[i], id[j]) else {
+            continue;
+        };
+        let mut edge = Edge {
+            distance: p.distance,
+            max_slope: Some(p.max_slope),
+            ..Edge::default()
+        };
+        for (k, val) in
+            HIDDEN_ATTRIBUTES
+                .iter()
+                .zip([p.wetness, p.vegetation, p.exposure, p.roughness])
+        {
+            edge.attributes.insert((*k).to_string(), val);
+        }
+        b.add_edge(u, v, edge).map_err(Error::InvalidGraph)?;
+    }
+    let graph: Graph = b.build();
+    let dropped = pts.len() - graph.node_count();
+    let mut doc = GraphDocument {
+        name: Some("waypoint graph".into()),
+        graph,
+        ..GraphDocument::default()
+    };
+    let meta = serde_json::json!({
+        "terrain": t.source,
+        "cell_x_m": t.cell_x,
+        "cell_y_m": t.cell_y,
+        "extent_m": [w, h],
+        "params": params,
+        "waypoint_spacing_m": spacing,
+        "waypoints_sampled": pts.len(),
+        "waypoints_outside_largest_component": dropped,
+        "edges_dropped_too_long": too_long,
+        "edges_dropped_too_steep": too_steep,
+        "hidden_attributes": HIDDEN_ATTRIBUTES,
+    });
+    if let serde_json::Value::Object(m) = meta {
+        doc.metadata = m.into_iter().collect();
+    }
+    Ok(doc)
+}
