@@ -39,7 +39,7 @@ struct SimulateArgs {
     /// Terrain graph JSON (from `agvplan terrain`).
     #[arg(long)]
     graph: PathBuf,
-    #[arg(long, default_value_t = 3000)]
+    #[arg(long, default_value_t = 6000)]
     missions: usize,
     #[arg(long, default_value_t = 1)]
     seed: u64,

@@ -41,7 +41,7 @@ impl Row {
     }
 }
 
-/// Parameters of a dataset. Defaults: 3000 missions, 1 to 10 mandatory nodes, 30 % randomised
+/// Parameters of a dataset. Defaults: 6000 missions, 1 to 10 mandatory nodes, 30 % randomised
 /// walks, seed 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DatasetParams {
@@ -56,7 +56,7 @@ pub struct DatasetParams {
 impl Default for DatasetParams {
     fn default() -> Self {
         Self {
-            missions: 3000,
+            missions: 6000,
             max_mandatory: 10,
             randomised_share: 0.3,
             seed: 1,

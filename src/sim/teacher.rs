@@ -102,17 +102,17 @@ pub trait Teacher {
 pub struct FailureModel {
     /// Critical slope in dry weather, degrees (default 27).
     pub theta_0: f64,
-    /// Fraction of the critical slope lost at full rain on soil of wetness 0.6 (default 0.6).
+    /// Fraction of the critical slope lost at full rain on soil of wetness 0.6 (default 0.45).
     pub traction_rain: f64,
     /// Width of the traction transition, degrees (default 1.5).
     pub traction_width: f64,
-    /// Mud rate per km at full rain and full wetness (default 2.0).
+    /// Mud rate per km at full rain and full wetness (default 1.2).
     pub mud_rate: f64,
-    /// Perception failure rate per km at full fog and vegetation 0.8 (default 1.2).
+    /// Perception failure rate per km at full fog and vegetation 0.8 (default 0.7).
     pub fog_rate: f64,
     /// Largest wind failure probability (default 0.5).
     pub wind_max: f64,
-    /// Wind times exposure above which corrections fail (default 0.6).
+    /// Wind times exposure above which corrections fail (default 0.45).
     pub wind_threshold: f64,
     /// Width of the wind transition (default 0.06).
     pub wind_width: f64,
@@ -123,7 +123,7 @@ pub struct FailureModel {
     pub slow_fog: f64,
     /// Time limit of one traversal, minutes (default 15).
     pub timeout: f64,
-    /// Random faults per km (default 0.02).
+    /// Random faults per km (default 0.1).
     pub glitch_rate: f64,
 }
 
@@ -131,10 +131,10 @@ impl Default for FailureModel {
     fn default() -> Self {
         Self {
             theta_0: 27.0,
-            traction_rain: 0.6,
+            traction_rain: 0.45,
             traction_width: 1.5,
-            mud_rate: 2.0,
-            fog_rate: 1.2,
+            mud_rate: 1.2,
+            fog_rate: 0.7,
             wind_max: 0.5,
             wind_threshold: 0.6,
             wind_width: 0.06,
@@ -142,7 +142,7 @@ impl Default for FailureModel {
             slow_rain: 1.0,
             slow_fog: 1.5,
             timeout: 15.0,
-            glitch_rate: 0.02,
+            glitch_rate: 0.1,
         }
     }
 }
