@@ -16,18 +16,27 @@ fn json_of(out: &[u8]) -> serde_json::Value {
     serde_json::from_slice(out).expect("stdout is one JSON object")
 }
 
-#[test]
-fn solve_json_on_tsplib() {
+/// `agvplan solve --graph GRAPH ARGS --json`, which must succeed; its JSON.
+fn solve_json(graph: &str, args: &[&str]) -> serde_json::Value {
     let out = agvplan()
         .args(["solve", "--graph"])
-        .arg(repo("instances/tsplib/gr17.tsp"))
-        .args(["--start", "1", "--end", "1", "--mandatory", "all", "--json"])
+        .arg(repo(graph))
+        .args(args)
+        .arg("--json")
         .assert()
         .success()
         .get_output()
         .stdout
         .clone();
-    let v = json_of(&out);
+    json_of(&out)
+}
+
+#[test]
+fn solve_json_on_tsplib() {
+    let v = solve_json(
+        "instances/tsplib/gr17.tsp",
+        &["--start", "1", "--end", "1", "--mandatory", "all"],
+    );
     assert_eq!(v["status"], "optimal");
     assert_eq!(v["distance"], 2085.0);
     assert_eq!(v["objective"], 2085.0);
@@ -49,17 +58,11 @@ fn solve_json_on_tsplib() {
 
 #[test]
 fn solve_json_on_edge_list_lex() {
-    let out = agvplan()
-        .args(["solve", "--graph"])
-        .arg(repo("instances/sample.tsv"))
-        .args(["--start", "depot", "--end", "goal", "--mandatory", "c,d"])
-        .args(["--objective", "lex", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let v = json_of(&out);
+    let mission = ["--start", "depot", "--end", "goal", "--mandatory", "c,d"];
+    let v = solve_json(
+        "instances/sample.tsv",
+        &[&mission[..], &["--objective", "lex"]].concat(),
+    );
     assert_eq!(v["status"], "optimal");
     let stages = v["stages"].as_array().unwrap();
     assert_eq!(stages.len(), 2);
@@ -67,17 +70,10 @@ fn solve_json_on_edge_list_lex() {
     assert_eq!(stages[1]["name"], "preference");
     // The lexicographic optimum has the shortest distance.
     assert_eq!(v["distance"], stages[0]["objective"]);
-    let dp = agvplan()
-        .args(["solve", "--graph"])
-        .arg(repo("instances/sample.tsv"))
-        .args(["--start", "depot", "--end", "goal", "--mandatory", "c,d"])
-        .args(["--objective", "lex", "--engine", "dp", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let w = json_of(&dp);
+    let w = solve_json(
+        "instances/sample.tsv",
+        &[&mission[..], &["--objective", "lex", "--engine", "dp"]].concat(),
+    );
     assert_eq!(v["distance"], w["distance"]);
     assert_eq!(v["preference"], w["preference"]);
 }
@@ -100,39 +96,21 @@ fn export_does_not_overwrite_without_force() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("m.lp");
     std::fs::write(&out, "keep me").unwrap();
-    agvplan()
-        .args(["export-lp", "--graph"])
-        .arg(repo("instances/sample.tsv"))
-        .args([
-            "--start",
-            "depot",
-            "--end",
-            "goal",
-            "--mandatory",
-            "c",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
+    let export = |extra: &[&str]| {
+        let mut cmd = agvplan();
+        cmd.args(["export-lp", "--graph"])
+            .arg(repo("instances/sample.tsv"))
+            .args(["--start", "depot", "--end", "goal", "--mandatory", "c"])
+            .args(extra)
+            .arg("--out")
+            .arg(&out);
+        cmd.assert()
+    };
+    export(&[])
         .code(2)
         .stderr(predicate::str::contains("--force"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
-    agvplan()
-        .args(["export-lp", "--graph"])
-        .arg(repo("instances/sample.tsv"))
-        .args([
-            "--start",
-            "depot",
-            "--end",
-            "goal",
-            "--mandatory",
-            "c",
-            "--force",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
+    export(&["--force"]).success();
     assert!(std::fs::read_to_string(&out).unwrap().contains("x_0_1"));
 }
 

@@ -1,6 +1,7 @@
 //! Seeded random graphs for tests and benchmarks.
 
 use super::{Edge, Graph, GraphBuilder, NodeId};
+use petgraph::unionfind::UnionFind;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -43,31 +44,18 @@ pub fn random_geometric(n: usize, mean_degree: f64, side: f64, seed: u64) -> Gra
     }
     pairs.sort_unstable();
     // Join components (union-find), closest pair first.
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
+    let mut sets = UnionFind::<usize>::new(n);
     for &(i, j) in &pairs {
-        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-        parent[a] = b;
+        sets.union(i, j);
     }
-    loop {
-        let root0 = find(&mut parent, 0);
-        let Some(other) = (0..n).find(|&v| find(&mut parent, v) != root0) else {
-            break;
-        };
-        let comp = find(&mut parent, other);
+    while let Some(other) = (0..n).find(|&v| !sets.equiv(0, v)) {
         let mut best: Option<(f64, usize, usize)> = None;
         for i in 0..n {
-            if find(&mut parent, i) != comp {
+            if !sets.equiv(i, other) {
                 continue;
             }
             for j in 0..n {
-                if find(&mut parent, j) == comp {
+                if sets.equiv(j, other) {
                     continue;
                 }
                 let d = dist(i, j);
@@ -78,8 +66,7 @@ pub fn random_geometric(n: usize, mean_degree: f64, side: f64, seed: u64) -> Gra
         }
         let (_, i, j) = best.expect("another component exists");
         pairs.push((i, j));
-        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-        parent[a] = b;
+        sets.union(i, j);
     }
     let mut b = GraphBuilder::new();
     let ids: Vec<NodeId> = (0..n)

@@ -15,6 +15,7 @@ use super::walk::{arc_counts, extract_walk};
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
+use petgraph::unionfind::UnionFind;
 use std::time::{Duration, Instant};
 
 /// Relative slack added to a cap taken from a previous stage's optimum, so that float
@@ -226,34 +227,27 @@ impl<'a> MilpRun<'a> {
     /// Components of the used arcs that do not contain the start but contain a mandatory node.
     fn disconnected_targets(&self, counts: &[u32]) -> Vec<Vec<NodeId>> {
         let n = self.graph.node_count();
-        let mut parent: Vec<usize> = (0..n).collect();
-        fn find(p: &mut [usize], mut x: usize) -> usize {
-            while p[x] != x {
-                p[x] = p[p[x]];
-                x = p[x];
-            }
-            x
-        }
+        let mut sets = UnionFind::<usize>::new(n);
         let mut used = vec![false; n];
         for (i, &c) in counts.iter().enumerate() {
             if c > 0 {
                 let a = self.graph.arc(i);
                 used[a.from.index()] = true;
                 used[a.to.index()] = true;
-                let (x, y) = (
-                    find(&mut parent, a.from.index()),
-                    find(&mut parent, a.to.index()),
-                );
-                parent[x] = y;
+                sets.union(a.from.index(), a.to.index());
             }
         }
-        let root_s = find(&mut parent, self.mission.start.index());
-        let mut groups: std::collections::BTreeMap<usize, Vec<NodeId>> = Default::default();
+        let root_s = sets.find_mut(self.mission.start.index());
+        // Groups in order of their smallest node, whatever the union-find's roots.
+        let mut groups: Vec<(usize, Vec<NodeId>)> = Vec::new();
         for (v, &is_used) in used.iter().enumerate() {
             if is_used {
-                let r = find(&mut parent, v);
+                let r = sets.find_mut(v);
                 if r != root_s {
-                    groups.entry(r).or_default().push(NodeId::new(v));
+                    match groups.iter_mut().find(|(root, _)| *root == r) {
+                        Some((_, g)) => g.push(NodeId::new(v)),
+                        None => groups.push((r, vec![NodeId::new(v)])),
+                    }
                 }
             }
         }
@@ -265,7 +259,8 @@ impl<'a> MilpRun<'a> {
             t
         };
         groups
-            .into_values()
+            .into_iter()
+            .map(|(_, g)| g)
             .filter(|g| g.iter().any(|v| is_target[v.index()]))
             .collect()
     }

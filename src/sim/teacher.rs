@@ -20,44 +20,9 @@
 //! visible features cannot explain the outcome fully.
 
 use super::Weather;
-use crate::error::{Error, Result};
-use crate::graph::Edge;
+pub use crate::terrain::conditions::EdgeConditions;
 use rand::Rng;
 use serde::Serialize;
-
-/// What the teacher knows of an edge.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct EdgeConditions {
-    pub distance: f64,
-    pub max_slope: f64,
-    pub wetness: f64,
-    pub vegetation: f64,
-    pub exposure: f64,
-    pub roughness: f64,
-}
-
-impl EdgeConditions {
-    /// Reads the conditions from an edge of a terrain graph; a missing attribute is an error.
-    pub fn of(edge: &Edge) -> Result<Self> {
-        let attr = |k: &str| {
-            edge.attributes.get(k).copied().ok_or_else(|| {
-                Error::InvalidGraph(format!(
-                    "edge has no '{k}' attribute: not a terrain graph (see agvplan terrain)"
-                ))
-            })
-        };
-        Ok(Self {
-            distance: edge.distance,
-            max_slope: edge.max_slope.ok_or_else(|| {
-                Error::InvalidGraph("edge has no max_slope: not a terrain graph".into())
-            })?,
-            wetness: attr("wetness")?,
-            vegetation: attr("vegetation")?,
-            exposure: attr("exposure")?,
-            roughness: attr("roughness")?,
-        })
-    }
-}
 
 /// Why a traversal needed a human.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

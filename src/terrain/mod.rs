@@ -1,5 +1,6 @@
 //! Terrain: elevation grids (a real DEM or a procedural one) and waypoint graphs built on them.
 
+pub mod conditions;
 pub mod dem;
 pub mod fields;
 pub mod procedural;

@@ -2,11 +2,13 @@
 //! vehicle's slope limit and a length bound, restricted to the largest connected component, with
 //! each edge's visible features and hidden attributes computed from its terrain profile.
 
+use super::conditions::{EdgeConditions, HIDDEN_ATTRIBUTES};
 use super::fields::HiddenFields;
 use super::Terrain;
 use crate::error::{Error, Result};
 use crate::graph::{Edge, Graph, GraphBuilder};
 use crate::io::json::GraphDocument;
+use petgraph::unionfind::UnionFind;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use spade::{DelaunayTriangulation, Point2, Triangulation};
@@ -33,9 +35,6 @@ impl Default for WaypointParams {
         }
     }
 }
-
-/// Names of the hidden attributes written on each edge.
-pub const HIDDEN_ATTRIBUTES: [&str; 4] = ["wetness", "vegetation", "exposure", "roughness"];
 
 /// Poisson-disc sampling by dart throwing: uniform candidates, kept when at least `radius`
 /// from every kept point, until `count` points or 20,000 consecutive rejections.
@@ -80,22 +79,8 @@ pub fn poisson_disc(
     pts
 }
 
-/// What a straight edge crosses: visible features and hidden attributes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Profile {
-    /// Length along the surface (3-D), metres.
-    pub distance: f64,
-    /// Steepest segment, degrees.
-    pub max_slope: f64,
-    pub wetness: f64,
-    pub vegetation: f64,
-    pub exposure: f64,
-    /// Standard deviation of segment slopes, degrees.
-    pub roughness: f64,
-}
-
 /// Samples the terrain along `a -> b` every half cell (bilinear interpolation).
-pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> Profile {
+pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> EdgeConditions {
     let flat = (b[0] - a[0]).hypot(b[1] - a[1]);
     let step = 0.5 * t.cell_x.min(t.cell_y);
     let n = ((flat / step).ceil() as usize).max(1);
@@ -127,7 +112,7 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
     }
     let mean = slopes.iter().sum::<f64>() / slopes.len() as f64;
     let var = slopes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / slopes.len() as f64;
-    Profile {
+    EdgeConditions {
         distance,
         max_slope,
         wetness: wet / (n + 1) as f64,
@@ -169,7 +154,7 @@ pub fn waypoint_graph(
         index_of_vertex[handle.index()] = i;
     }
     let max_len = params.max_edge_factor * spacing;
-    let mut pairs: Vec<(usize, usize, Profile)> = Vec::new();
+    let mut pairs: Vec<(usize, usize, EdgeConditions)> = Vec::new();
     let (mut too_long, mut too_steep) = (0usize, 0usize);
     for e in tri.undirected_edges() {
         let [va, vb] = e.vertices();
@@ -192,29 +177,23 @@ pub fn waypoint_graph(
     }
     pairs.sort_by_key(|p| (p.0, p.1));
     // Largest connected component.
-    let mut parent: Vec<usize> = (0..pts.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
+    let mut sets = UnionFind::<usize>::new(pts.len());
     for &(i, j, _) in &pairs {
-        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-        parent[a] = b;
+        sets.union(i, j);
     }
     let mut size = vec![0usize; pts.len()];
+    let mut smallest = vec![usize::MAX; pts.len()];
     for v in 0..pts.len() {
-        let r = find(&mut parent, v);
+        let r = sets.find_mut(v);
         size[r] += 1;
+        smallest[r] = smallest[r].min(v);
     }
+    // Largest component; ties go to the one with the smallest waypoint index.
     let root = (0..pts.len())
-        .max_by_key(|&r| (size[r], std::cmp::Reverse(r)))
+        .filter(|&r| size[r] > 0)
+        .max_by_key(|&r| (size[r], std::cmp::Reverse(smallest[r])))
         .expect("points");
-    let keep: Vec<bool> = (0..pts.len())
-        .map(|v| find(&mut parent, v) == root)
-        .collect();
+    let keep: Vec<bool> = (0..pts.len()).map(|v| sets.find_mut(v) == root).collect();
     let mut b = GraphBuilder::new();
     let mut id = vec![None; pts.len()];
     for (v, p) in pts.iter().enumerate() {
@@ -231,18 +210,8 @@ pub fn waypoint_graph(
         let (Some(u), Some(v)) = (id[i], id[j]) else {
             continue;
         };
-        let mut edge = Edge {
-            distance: p.distance,
-            max_slope: Some(p.max_slope),
-            ..Edge::default()
-        };
-        for (k, val) in
-            HIDDEN_ATTRIBUTES
-                .iter()
-                .zip([p.wetness, p.vegetation, p.exposure, p.roughness])
-        {
-            edge.attributes.insert((*k).to_string(), val);
-        }
+        let mut edge = Edge::default();
+        p.write_to(&mut edge);
         b.add_edge(u, v, edge).map_err(Error::InvalidGraph)?;
     }
     let graph: Graph = b.build();
