@@ -34,14 +34,14 @@ fn clarabel_lp_bound_equals_highs_lp_relaxation() {
         ] {
             let mut f = FlowFormulation::new(&g, &m);
             if let Some(factor) = cap {
-                let d = milp::solve(&f.minimise(StageObjective::Distance).model, &NO_LIMIT, None)
+                let d = milp::solve(&f.minimise(StageObjective::Distance).model, &NO_LIMIT)
                     .unwrap()
                     .objective
                     .unwrap();
                 f = f.cap(Criterion::Distance, factor * d);
             }
             let model = f.minimise(objective).model;
-            let highs_lp = milp::solve(&model.relaxed(), &NO_LIMIT, None).unwrap();
+            let highs_lp = milp::solve(&model.relaxed(), &NO_LIMIT).unwrap();
             assert_eq!(highs_lp.status, MilpStatus::Optimal);
             let h = highs_lp.objective.unwrap();
             let LpOutcome::Solved(c) = lp_relaxation(&model, None).unwrap() else {
@@ -53,10 +53,7 @@ fn clarabel_lp_bound_equals_highs_lp_relaxation() {
                 "seed {seed} {objective:?}: clarabel {} vs HiGHS {h}",
                 c.value
             );
-            let mip = milp::solve(&model, &NO_LIMIT, None)
-                .unwrap()
-                .objective
-                .unwrap();
+            let mip = milp::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
             assert!(c.value <= mip + 1e-6 * mip.abs().max(1.0));
         }
     }
@@ -93,10 +90,7 @@ fn exported_models_solve_to_the_same_optimum_in_highs() {
                 .connectivity(conn)
                 .minimise(StageObjective::Distance)
                 .model;
-            let ours = milp::solve(&model, &NO_LIMIT, None)
-                .unwrap()
-                .objective
-                .unwrap();
+            let ours = milp::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
             for format in [ModelFormat::Lp, ModelFormat::Mps] {
                 let ext = if format == ModelFormat::Lp {
                     "lp"

@@ -46,8 +46,15 @@ fn lp_bound_holds(r: &agvplan::planning::SolveReport) -> bool {
     })
 }
 
+/// 500 cases, or more when `PROPTEST_CASES` asks for more (for stress runs).
+fn at_least_500_cases() -> ProptestConfig {
+    let mut config = ProptestConfig::default();
+    config.cases = config.cases.max(500);
+    config
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+    #![proptest_config(at_least_500_cases())]
 
     #[test]
     fn distance_milp_equals_dp(case in small_case(8, 5)) {

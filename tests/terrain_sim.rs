@@ -130,8 +130,15 @@ fn bad_dataset_rows_are_reported_with_line_numbers() {
     assert!(missing.contains("missing column 'wind'"), "{missing}");
 }
 
+/// 500 cases, or more when `PROPTEST_CASES` asks for more (for stress runs).
+fn at_least_500_cases() -> ProptestConfig {
+    let mut config = ProptestConfig::default();
+    config.cases = config.cases.max(500);
+    config
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+    #![proptest_config(at_least_500_cases())]
     #[test]
     fn failure_probability_is_monotone_in_weather(
         distance in 10.0f64..2000.0, max_slope in 0.0f64..25.0, wetness in 0.0f64..1.0,

@@ -42,13 +42,74 @@ pub struct MilpOutcome {
     pub seconds: f64,
 }
 
-/// Solves `model` (minimisation) with HiGHS. `initial` is a feasible point to start from.
-pub fn solve(
+/// Solves `model` (minimisation) with HiGHS.
+///
+/// No warm start is passed: with a user solution set, HiGHS 1.16 was seen to report the new
+/// optimum's objective while returning the user's point as the solution. Every returned point
+/// is checked here against the model (bounds, rows, integrality, objective), and presolve
+/// failures and infeasibility claims are re-checked without presolve.
+pub fn solve(model: &LinearModel, settings: &MilpSettings) -> Result<MilpOutcome> {
+    let started = Instant::now();
+    // HiGHS 1.16's presolve was seen to fail in postsolve ("Solve error") on small feasibility
+    // problems, and to declare a feasible model infeasible. Both outcomes are therefore
+    // confirmed by a second solve without presolve; a proven optimum needs no second look.
+    let solved = match run_highs(model, settings, true)? {
+        Some(solved) if solved.status() != HighsModelStatus::Infeasible => solved,
+        _ => run_highs(model, settings, false)?
+            .ok_or_else(|| Error::Solver("HiGHS failed with and without presolve".into()))?,
+    };
+    let raw = solved.status();
+    let status = match raw {
+        HighsModelStatus::Optimal => MilpStatus::Optimal,
+        HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
+            MilpStatus::Infeasible
+        }
+        HighsModelStatus::ReachedTimeLimit
+        | HighsModelStatus::ReachedIterationLimit
+        | HighsModelStatus::ReachedSolutionLimit
+        | HighsModelStatus::ReachedInterrupt
+        | HighsModelStatus::ReachedMemoryLimit => MilpStatus::TimeLimit,
+        other => return Err(Error::Solver(format!("HiGHS ended with status {other:?}"))),
+    };
+    let has_point = solved.primal_solution_status() == highs::HighsSolutionStatus::Feasible;
+    let values = (has_point && status != MilpStatus::Infeasible)
+        .then(|| solved.get_solution().columns().to_vec());
+    let is_mip = model.integer_count() > 0;
+    let finite = |v: f64| v.is_finite().then_some(v);
+    let objective = values.as_ref().map(|_| solved.objective_value());
+    if let (Some(x), Some(obj)) = (&values, objective) {
+        check_point(model, x, obj)?;
+    }
+    let (dual_bound, mip_gap) = if status == MilpStatus::Infeasible {
+        (None, None)
+    } else if is_mip {
+        (
+            solved
+                .double_info_value(c"mip_dual_bound")
+                .ok()
+                .and_then(finite),
+            objective.and_then(|_| finite(solved.mip_gap())),
+        )
+    } else {
+        (objective, Some(0.0))
+    };
+    Ok(MilpOutcome {
+        status,
+        values,
+        objective,
+        dual_bound,
+        mip_gap,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Builds the model through good_lp and runs HiGHS; `Ok(None)` when HiGHS reports an error of
+/// its own (solve, presolve or postsolve error).
+fn run_highs(
     model: &LinearModel,
     settings: &MilpSettings,
-    initial: Option<&[f64]>,
-) -> Result<MilpOutcome> {
-    let started = Instant::now();
+    presolve: bool,
+) -> Result<Option<highs::SolvedModel>> {
     let mut vars = ProblemVariables::new();
     let cols: Vec<Variable> = model
         .columns
@@ -87,60 +148,24 @@ pub fn solve(
     // HiGHS's default relative gap (1e-4) would stop short of optimality.
     set_option(&mut highs_model, "mip_rel_gap", 0.0)?;
     set_option(&mut highs_model, "random_seed", 0)?;
+    if !presolve {
+        set_option(&mut highs_model, "presolve", "off")?;
+    }
     if let Some(t) = settings.time_limit {
         set_option(&mut highs_model, "time_limit", t.max(0.0))?;
     }
     if let Some(t) = settings.threads {
         set_option(&mut highs_model, "threads", t as i32)?;
     }
-    if let Some(x) = initial {
-        highs_model
-            .try_set_solution(Some(x), None, None, None)
-            .map_err(|e| Error::Solver(format!("passing the initial solution: {e:?}")))?;
+    match highs_model.try_solve() {
+        Err(_) => Ok(None),
+        Ok(solved) => Ok(match solved.status() {
+            HighsModelStatus::SolveError
+            | HighsModelStatus::PresolveError
+            | HighsModelStatus::PostsolveError => None,
+            _ => Some(solved),
+        }),
     }
-    let solved = highs_model
-        .try_solve()
-        .map_err(|e| Error::Solver(format!("HiGHS failed: {e:?}")))?;
-    let raw = solved.status();
-    let status = match raw {
-        HighsModelStatus::Optimal => MilpStatus::Optimal,
-        HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
-            MilpStatus::Infeasible
-        }
-        HighsModelStatus::ReachedTimeLimit
-        | HighsModelStatus::ReachedIterationLimit
-        | HighsModelStatus::ReachedSolutionLimit
-        | HighsModelStatus::ReachedInterrupt
-        | HighsModelStatus::ReachedMemoryLimit => MilpStatus::TimeLimit,
-        other => return Err(Error::Solver(format!("HiGHS ended with status {other:?}"))),
-    };
-    let has_point = solved.primal_solution_status() == highs::HighsSolutionStatus::Feasible;
-    let values = (has_point && status != MilpStatus::Infeasible)
-        .then(|| solved.get_solution().columns().to_vec());
-    let is_mip = model.integer_count() > 0;
-    let finite = |v: f64| v.is_finite().then_some(v);
-    let objective = values.as_ref().map(|_| solved.objective_value());
-    let (dual_bound, mip_gap) = if status == MilpStatus::Infeasible {
-        (None, None)
-    } else if is_mip {
-        (
-            solved
-                .double_info_value(c"mip_dual_bound")
-                .ok()
-                .and_then(finite),
-            objective.and_then(|_| finite(solved.mip_gap())),
-        )
-    } else {
-        (objective, Some(0.0))
-    };
-    Ok(MilpOutcome {
-        status,
-        values,
-        objective,
-        dual_bound,
-        mip_gap,
-        seconds: started.elapsed().as_secs_f64(),
-    })
 }
 
 fn set_option<V: highs::HighsOptionValue>(
@@ -151,4 +176,106 @@ fn set_option<V: highs::HighsOptionValue>(
     model
         .try_set_option(key, value)
         .map_err(|e| Error::Solver(format!("setting HiGHS option {key}: {e:?}")))
+}
+
+/// Tolerance of [`check_point`]: HiGHS's feasibility tolerances (1e-7 primal, 1e-6 integrality)
+/// with room for rounding.
+const POINT_TOLERANCE: f64 = 1e-5;
+
+/// Checks a solver's point against the model: bounds, integrality, every row, and the
+/// reported objective. A failure means the solver's answer cannot be trusted.
+fn check_point(model: &LinearModel, x: &[f64], objective: f64) -> Result<()> {
+    let bad = |m: String| {
+        Err(Error::Solver(format!(
+            "HiGHS returned an inconsistent solution: {m}"
+        )))
+    };
+    if x.len() != model.columns.len() {
+        return bad(format!(
+            "{} values for {} columns",
+            x.len(),
+            model.columns.len()
+        ));
+    }
+    for (c, &v) in model.columns.iter().zip(x) {
+        if v < c.lower - POINT_TOLERANCE || v > c.upper + POINT_TOLERANCE {
+            return bad(format!(
+                "{} = {v} is outside [{}, {}]",
+                c.name, c.lower, c.upper
+            ));
+        }
+        if c.integer && (v - v.round()).abs() > POINT_TOLERANCE {
+            return bad(format!("{} = {v} is not integer", c.name));
+        }
+    }
+    for row in &model.rows {
+        let lhs: f64 = row.terms.iter().map(|&(c, a)| a * x[c.0]).sum();
+        let scale = POINT_TOLERANCE * row.rhs.abs().max(1.0);
+        let ok = match row.sense {
+            Sense::Le => lhs <= row.rhs + scale,
+            Sense::Ge => lhs >= row.rhs - scale,
+            Sense::Eq => (lhs - row.rhs).abs() <= scale,
+        };
+        if !ok {
+            return bad(format!(
+                "row {} is violated: {lhs} vs {}",
+                row.name, row.rhs
+            ));
+        }
+    }
+    let value = model.objective.eval(x);
+    if (value - objective).abs() > POINT_TOLERANCE * value.abs().max(1.0) {
+        return bad(format!("its objective is {value}, reported {objective}"));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planning::linear::{LinExpr, LinearModel};
+
+    fn model() -> LinearModel {
+        let mut m = LinearModel::new("t");
+        let x = m.column("x".into(), 0.0, 1.0, true);
+        let y = m.column("y".into(), 0.0, 1.0, true);
+        let mut row = LinExpr::new();
+        row.add(x, 1.0).add(y, 1.0);
+        m.row("one".into(), row, Sense::Ge, 1.0);
+        let mut obj = LinExpr::new();
+        obj.add(x, 2.0).add(y, 3.0);
+        m.set_objective(obj);
+        m
+    }
+
+    #[test]
+    fn check_point_accepts_a_consistent_point() {
+        assert!(check_point(&model(), &[1.0, 0.0], 2.0).is_ok());
+        let solved = solve(
+            &model(),
+            &MilpSettings {
+                time_limit: None,
+                threads: None,
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            (solved.status, solved.objective),
+            (MilpStatus::Optimal, Some(2.0))
+        );
+    }
+
+    #[test]
+    fn check_point_rejects_each_inconsistency() {
+        let m = model();
+        for (x, obj, needle) in [
+            (vec![1.0, 0.0], 3.0, "objective"),
+            (vec![0.0, 0.0], 0.0, "row one"),
+            (vec![0.5, 0.5], 2.5, "not integer"),
+            (vec![2.0, 0.0], 4.0, "outside"),
+        ] {
+            let e = check_point(&m, &x, obj).unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+    }
 }

@@ -160,7 +160,6 @@ fn solve_dp(
 
 /// The best solution of a MILP stage, as a walk with its arc-based costs.
 struct StageSolution {
-    values: Vec<f64>,
     walk: Vec<NodeId>,
     distance: f64,
     preference: f64,
@@ -270,13 +269,11 @@ impl<'a> MilpRun<'a> {
         name: &str,
         objective: StageObjective,
         caps: Vec<Cap>,
-        initial: Option<&[f64]>,
     ) -> Result<StageResult> {
         let started = Instant::now();
         let mut report = StageReport::new(name);
         report.minimise = Some(objective);
         report.caps = caps.clone();
-        let mut initial = initial.map(<[f64]>::to_vec);
         let mut rounds = 0usize;
         let (compiled, outcome) = loop {
             let compiled = self.compile(objective, &caps);
@@ -285,7 +282,7 @@ impl<'a> MilpRun<'a> {
                 time_limit: remaining,
                 threads: self.settings.threads,
             };
-            let outcome = milp::solve(&compiled.model, &settings, initial.as_deref())?;
+            let outcome = milp::solve(&compiled.model, &settings)?;
             rounds += 1;
             if self.connectivity == Connectivity::CutRounds {
                 if let Some(x) = &outcome.values {
@@ -293,7 +290,6 @@ impl<'a> MilpRun<'a> {
                     let new_cuts = self.disconnected_targets(&counts);
                     if !new_cuts.is_empty() {
                         self.cuts.extend(new_cuts);
-                        initial = None;
                         if outcome.status == MilpStatus::TimeLimit {
                             // The incumbent is disconnected: no valid walk, stop here.
                             let mut o = outcome;
@@ -346,7 +342,6 @@ impl<'a> MilpRun<'a> {
                     }
                 }
                 Some(StageSolution {
-                    values,
                     walk: walk.nodes,
                     distance,
                     preference,
@@ -358,51 +353,39 @@ impl<'a> MilpRun<'a> {
     }
 
     fn run(mut self, report: &mut SolveReport) -> Result<()> {
-        let objective = self.settings.objective;
-        let mut stages: Vec<StageResult> = Vec::new();
-        let push = |stages: &mut Vec<StageResult>, r: StageResult| {
-            let ok = r.solution.is_some();
-            stages.push(r);
-            ok
+        let cap = |criterion, value| {
+            vec![Cap {
+                criterion,
+                value: with_slack(value),
+            }]
         };
-        match objective {
+        // Costs of a stage's walk, if it found one; the stage is kept either way.
+        let mut stages: Vec<StageResult> = Vec::new();
+        let mut push = |r: StageResult| {
+            let costs = r.solution.as_ref().map(|s| (s.distance, s.preference));
+            stages.push(r);
+            costs
+        };
+        match self.settings.objective {
             Objective::Distance => {
-                let s1 = self.stage("distance", StageObjective::Distance, vec![], None)?;
-                push(&mut stages, s1);
+                push(self.stage("distance", StageObjective::Distance, vec![])?);
             }
             Objective::Weighted { lambda } => {
-                let s1 = self.stage("weighted", StageObjective::Weighted(lambda), vec![], None)?;
-                push(&mut stages, s1);
+                push(self.stage("weighted", StageObjective::Weighted(lambda), vec![])?);
             }
             Objective::Lex { eps } => {
-                let s1 = self.stage("distance", StageObjective::Distance, vec![], None)?;
-                let best = s1.solution.as_ref().map(|s| (s.distance, s.values.clone()));
-                if push(&mut stages, s1) {
-                    let (d, x) = best.expect("stage 1 has a solution");
-                    let cap_d = with_slack((1.0 + eps) * d);
-                    let caps = vec![Cap {
-                        criterion: Criterion::Distance,
-                        value: cap_d,
-                    }];
-                    let s2 =
-                        self.stage("preference", StageObjective::Preference, caps, Some(&x))?;
-                    let next = s2
-                        .solution
-                        .as_ref()
-                        .map(|s| (s.preference, s.values.clone()));
-                    if push(&mut stages, s2) && eps > 0.0 {
-                        let (p, x) = next.expect("stage 2 has a solution");
-                        let caps = vec![Cap {
-                            criterion: Criterion::Preference,
-                            value: with_slack(p),
-                        }];
-                        let s3 = self.stage(
+                if let Some((d, _)) =
+                    push(self.stage("distance", StageObjective::Distance, vec![])?)
+                {
+                    let caps = cap(Criterion::Distance, (1.0 + eps) * d);
+                    let s2 = self.stage("preference", StageObjective::Preference, caps)?;
+                    if let (Some((_, p)), true) = (push(s2), eps > 0.0) {
+                        let caps = cap(Criterion::Preference, p);
+                        push(self.stage(
                             "distance-at-preference",
                             StageObjective::Distance,
                             caps,
-                            Some(&x),
-                        )?;
-                        push(&mut stages, s3);
+                        )?);
                     }
                 }
             }
@@ -422,30 +405,20 @@ impl<'a> MilpRun<'a> {
                 r.status = StageStatus::Heuristic;
                 r.objective = Some(probe.preference);
                 r.seconds = started.elapsed().as_secs_f64();
-                stages.push(StageResult {
+                push(StageResult {
                     report: r,
                     solution: None,
                 });
-                let caps = vec![Cap {
-                    criterion: Criterion::Preference,
-                    value: with_slack(probe.preference),
-                }];
-                let mut s1 = self.stage("distance", StageObjective::Distance, caps, None)?;
+                let caps = cap(Criterion::Preference, probe.preference);
+                let mut s1 = self.stage("distance", StageObjective::Distance, caps)?;
                 if s1.report.status == StageStatus::Infeasible && self.settings.max_passes.is_some()
                 {
                     report.notes.push("no walk within the pass limit is as good by preference as the probe walk (which breaks the limit): distance is minimised without the probe's cap".into());
-                    s1 = self.stage("distance-uncapped", StageObjective::Distance, vec![], None)?;
+                    s1 = self.stage("distance-uncapped", StageObjective::Distance, vec![])?;
                 }
-                let best = s1.solution.as_ref().map(|s| (s.distance, s.values.clone()));
-                if push(&mut stages, s1) {
-                    let (d, x) = best.expect("stage has a solution");
-                    let caps = vec![Cap {
-                        criterion: Criterion::Distance,
-                        value: with_slack(d),
-                    }];
-                    let s2 =
-                        self.stage("preference", StageObjective::Preference, caps, Some(&x))?;
-                    push(&mut stages, s2);
+                if let Some((d, _)) = push(s1) {
+                    let caps = cap(Criterion::Distance, d);
+                    push(self.stage("preference", StageObjective::Preference, caps)?);
                 }
             }
         }
@@ -458,6 +431,16 @@ impl<'a> MilpRun<'a> {
             .filter(|s| s.report.status != StageStatus::Heuristic)
             .collect();
         let first = milp_stages.first().expect("at least one MILP stage");
+        // A later stage is always feasible: the previous stage's walk satisfies its caps.
+        if let Some(late) = milp_stages[1..]
+            .iter()
+            .find(|s| s.report.status == StageStatus::Infeasible)
+        {
+            return Err(Error::Solver(format!(
+                "stage '{}' was reported infeasible, but the previous stage's walk satisfies it",
+                late.report.name
+            )));
+        }
         if first.report.status == StageStatus::Infeasible {
             report.status = SolveStatus::Infeasible;
             report.infeasible_reason = Some(match self.settings.max_passes {
