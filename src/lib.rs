@@ -9,6 +9,7 @@ pub mod bench;
 pub mod error;
 pub mod graph;
 pub mod io;
+pub mod learn;
 pub mod mission;
 pub mod planning;
 pub mod plot;

@@ -32,6 +32,80 @@ enum Command {
     Terrain(TerrainArgs),
     /// Simulate random missions on a terrain graph and write one CSV row per traversed edge.
     Simulate(SimulateArgs),
+    /// Train a learner of autonomous feasibility on a dataset.
+    Train(TrainArgs),
+    /// Time filling the preferences of a 10,000-edge graph from a model; writes Markdown.
+    BenchPredict(BenchPredictArgs),
+    /// Score a trained model on a dataset (every row).
+    Evaluate(EvaluateArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LearnerArg {
+    Mlp,
+    Logistic,
+}
+
+#[derive(Args)]
+struct TrainArgs {
+    #[arg(long, value_enum)]
+    model: LearnerArg,
+    /// Dataset CSV (from `agvplan simulate` or another simulator with the same columns).
+    #[arg(long)]
+    data: PathBuf,
+    /// Model file to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Metrics JSON to write.
+    #[arg(long)]
+    metrics: Option<PathBuf>,
+    /// Seed of the split and of the network's initialisation and shuffling.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// MLP hidden layer widths.
+    #[arg(long, value_delimiter = ',', default_value = "32,32,32")]
+    hidden: Vec<usize>,
+    #[arg(long, default_value_t = 0.05)]
+    learning_rate: f64,
+    #[arg(long, default_value_t = 0.9)]
+    momentum: f64,
+    #[arg(long, default_value_t = 64)]
+    batch_size: usize,
+    #[arg(long, default_value_t = 200)]
+    max_epochs: usize,
+    #[arg(long, default_value_t = 10)]
+    patience: usize,
+    /// Logistic regression: L2 weight.
+    #[arg(long, default_value_t = 1e-4)]
+    alpha: f64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct BenchPredictArgs {
+    /// Model file.
+    #[arg(long)]
+    model: PathBuf,
+    #[arg(long, default_value_t = 10_000)]
+    edges: usize,
+    #[arg(long, default_value_t = 50)]
+    repeats: usize,
+    /// Markdown file to write (rewritten).
+    #[arg(long, default_value = "results/bench-predict.md")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct EvaluateArgs {
+    #[arg(long)]
+    model: PathBuf,
+    #[arg(long)]
+    data: PathBuf,
 }
 
 #[derive(Args)]
@@ -157,6 +231,28 @@ struct SolveArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+    /// Fill edge preferences from this model file's predictions (needs --weather).
+    #[arg(long, conflicts_with = "oracle")]
+    model: Option<PathBuf>,
+    /// Fill edge preferences from the simulator's true failure probabilities (needs --weather).
+    #[arg(long)]
+    oracle: bool,
+    /// Weather RAIN,FOG,WIND (integers 0..10) for --model or --oracle.
+    #[arg(long)]
+    weather: Option<String>,
+    /// How predictions become preferences.
+    #[arg(long, value_enum, default_value_t = CostArg::Expected)]
+    cost: CostArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CostArg {
+    /// 1 - p: expected interventions.
+    Expected,
+    /// 1 if p < 0.5: the rounded prediction.
+    Binary,
+    /// -ln p: maximise the probability of no intervention.
+    Neglog,
 }
 
 #[derive(Args)]
@@ -222,7 +318,33 @@ fn connectivity(arg: ConnectivityArg) -> ConnectivityChoice {
 }
 
 fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
-    let (graph, mission) = load(&args.mission)?;
+    use agvplan::learn::costs::{apply_model, apply_oracle, CostKind};
+    let (mut graph, mission) = load(&args.mission)?;
+    let kind = match args.cost {
+        CostArg::Expected => CostKind::Expected,
+        CostArg::Binary => CostKind::Binary,
+        CostArg::Neglog => CostKind::Neglog,
+    };
+    if args.model.is_some() || args.oracle {
+        let Some(text) = &args.weather else {
+            bail!("--model and --oracle need --weather RAIN,FOG,WIND");
+        };
+        let weather = agvplan::sim::Weather::parse(text)?;
+        match &args.model {
+            Some(path) => {
+                let file = agvplan::learn::model_file::ModelFile::load(path)?;
+                apply_model(&mut graph, &file.model, weather, kind)?;
+            }
+            None => apply_oracle(
+                &mut graph,
+                &agvplan::sim::FailureModel::default(),
+                weather,
+                kind,
+            )?,
+        }
+    } else if args.weather.is_some() {
+        bail!("--weather is used with --model or --oracle");
+    }
     let objective = match args.objective {
         ObjectiveArg::Distance => Objective::Distance,
         ObjectiveArg::Lex => Objective::Lex { eps: args.eps },
@@ -405,6 +527,96 @@ fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn print_scores(name: &str, s: &agvplan::learn::metrics::Scores) {
+    println!(
+        "  {name:<10} rows {:>6}  accuracy {:.4}  majority {:.4}  log loss {:.4}  Brier {:.4}  AUC {:.4}",
+        s.rows, s.accuracy, s.majority_rate, s.log_loss, s.brier, s.auc
+    );
+}
+
+fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::learn::train::{train, LearnerKind};
+    refuse_overwrite(&args.out, args.force)?;
+    if let Some(m) = &args.metrics {
+        refuse_overwrite(m, args.force)?;
+    }
+    let rows = agvplan::sim::dataset::read_csv(&args.data)?;
+    let kind = match args.model {
+        LearnerArg::Mlp => LearnerKind::Mlp,
+        LearnerArg::Logistic => LearnerKind::Logistic,
+    };
+    let mlp = agvplan::learn::mlp::MlpParams {
+        hidden: args.hidden.clone(),
+        learning_rate: args.learning_rate,
+        momentum: args.momentum,
+        batch_size: args.batch_size,
+        max_epochs: args.max_epochs,
+        patience: args.patience,
+        seed: args.seed,
+    };
+    let logistic = agvplan::learn::logistic::LogisticParams {
+        alpha: args.alpha,
+        ..Default::default()
+    };
+    let bar = if args.quiet || kind == LearnerKind::Logistic {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(args.max_epochs as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} epoch {pos}/{len} {msg}")
+            .expect("valid template"),
+    );
+    let mut progress = |epoch: usize, tl: f64, vl: f64| {
+        bar.set_position(epoch as u64);
+        bar.set_message(format!("train loss {tl:.4} validation loss {vl:.4}"));
+    };
+    let (file, metrics) = train(&rows, kind, args.seed, &mlp, &logistic, &mut progress)?;
+    bar.finish_and_clear();
+    std::fs::write(&args.out, file.to_json())
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(m) = &args.metrics {
+        std::fs::write(m, serde_json::to_string_pretty(&metrics)? + "\n")
+            .with_context(|| format!("writing {}", m.display()))?;
+    }
+    println!(
+        "trained {} on {} rows in {:.2} s{}",
+        file.model.kind(),
+        metrics.train.rows,
+        metrics.train_seconds,
+        match (metrics.epochs, metrics.best_epoch, metrics.rows_per_second) {
+            (Some(e), Some(b), Some(r)) =>
+                format!(" ({e} epochs, best {b}, {:.2} M rows/s)", r / 1e6),
+            _ => String::new(),
+        }
+    );
+    print_scores("train", &metrics.train);
+    print_scores("validation", &metrics.validation);
+    print_scores("test", &metrics.test);
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_predict(args: BenchPredictArgs) -> anyhow::Result<ExitCode> {
+    let file = agvplan::learn::model_file::ModelFile::load(&args.model)?;
+    let table =
+        agvplan::bench::bench_prediction(&file.model, file.model.kind(), args.edges, args.repeats)?;
+    print!("{table}");
+    std::fs::write(&args.out, table).with_context(|| format!("writing {}", args.out.display()))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::learn::Predict;
+    let file = agvplan::learn::model_file::ModelFile::load(&args.model)?;
+    let rows = agvplan::sim::dataset::read_csv(&args.data)?;
+    let all: Vec<usize> = (0..rows.len()).collect();
+    let samples = agvplan::learn::Samples::from_rows(&rows, &all);
+    let s =
+        agvplan::learn::metrics::score(&file.model.predict_feasible(&samples.x), &samples.y, 10);
+    println!("{}", serde_json::to_string_pretty(&s)?);
+    Ok(ExitCode::SUCCESS)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -413,6 +625,9 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench(a),
         Command::Terrain(a) => terrain(a),
         Command::Simulate(a) => simulate(a),
+        Command::Train(a) => train(a),
+        Command::Evaluate(a) => evaluate(a),
+        Command::BenchPredict(a) => bench_predict(a),
     };
     match result {
         Ok(code) => code,

@@ -227,3 +227,145 @@ fn pass_limit_infeasible_exits_1() {
     let out = run("3").success().get_output().stdout.clone();
     assert_eq!(json_of(&out)["distance"], 6.0);
 }
+
+/// The whole pipeline on a small procedural terrain: terrain, simulate, train both learners,
+/// evaluate, and plan with learned and oracle preferences.
+#[test]
+fn terrain_simulate_train_solve_pipeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name);
+    agvplan()
+        .args([
+            "terrain",
+            "--procedural",
+            "70",
+            "--waypoints",
+            "90",
+            "--seed",
+            "2",
+            "--out",
+        ])
+        .arg(p("g.json"))
+        .arg("--map")
+        .arg(p("map.png"))
+        .assert()
+        .success();
+    assert!(std::fs::metadata(p("map.png")).unwrap().len() > 1000);
+    agvplan()
+        .args([
+            "simulate",
+            "--missions",
+            "400",
+            "--calibration",
+            "5",
+            "--graph",
+        ])
+        .arg(p("g.json"))
+        .arg("--out")
+        .arg(p("d.csv"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("feasible rate"));
+    for learner in ["mlp", "logistic"] {
+        let model = p(&format!("{learner}.json"));
+        let metrics = p(&format!("{learner}-metrics.json"));
+        agvplan()
+            .args(["train", "--quiet", "--model", learner, "--data"])
+            .arg(p("d.csv"))
+            .arg("--out")
+            .arg(&model)
+            .arg("--metrics")
+            .arg(&metrics)
+            .assert()
+            .success();
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&metrics).unwrap()).unwrap();
+        for split in ["validation", "test"] {
+            for key in ["accuracy", "log_loss", "brier", "auc"] {
+                let v = m[split][key]
+                    .as_f64()
+                    .unwrap_or_else(|| panic!("{split}.{key}"));
+                assert!(
+                    (0.0..=1.0).contains(&v) || key == "log_loss",
+                    "{split}.{key} = {v}"
+                );
+            }
+        }
+        agvplan()
+            .args(["evaluate", "--model"])
+            .arg(&model)
+            .arg("--data")
+            .arg(p("d.csv"))
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("\"auc\""));
+        let out = agvplan()
+            .args(["solve", "--graph"])
+            .arg(p("g.json"))
+            .args([
+                "--start",
+                "w0",
+                "--end",
+                "w5",
+                "--mandatory",
+                "w9",
+                "--objective",
+                "probe",
+            ])
+            .args(["--weather", "7,3,2", "--json", "--model"])
+            .arg(&model)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let v = json_of(&out);
+        assert_eq!(v["status"], "optimal");
+        assert!(v["preference"].as_f64().unwrap() > 0.0);
+    }
+    agvplan()
+        .args(["solve", "--graph"])
+        .arg(p("g.json"))
+        .args([
+            "--start",
+            "w0",
+            "--end",
+            "w5",
+            "--objective",
+            "lex",
+            "--oracle",
+            "--weather",
+            "7,3,2",
+        ])
+        .assert()
+        .success();
+    // Errors: a corrupt model, a missing weather, a weather out of range, an overwrite.
+    std::fs::write(p("bad.json"), "{\"format\": \"agvplan-model\",").unwrap();
+    let solve_with = |extra: &[&str]| {
+        let mut cmd = agvplan();
+        cmd.args(["solve", "--graph"])
+            .arg(p("g.json"))
+            .args(["--start", "w0", "--end", "w5", "--objective", "lex"])
+            .args(extra);
+        cmd.assert()
+    };
+    let bad = p("bad.json");
+    let bad = bad.to_str().unwrap();
+    solve_with(&["--model", bad, "--weather", "1,1,1"])
+        .code(2)
+        .stderr(predicate::str::contains("bad.json"));
+    solve_with(&["--oracle"])
+        .code(2)
+        .stderr(predicate::str::contains("--weather"));
+    solve_with(&["--oracle", "--weather", "1,11,1"])
+        .code(2)
+        .stderr(predicate::str::contains("fog must be an integer in 0..=10"));
+    agvplan()
+        .args(["simulate", "--graph"])
+        .arg(p("g.json"))
+        .arg("--out")
+        .arg(p("d.csv"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--force"));
+}

@@ -130,8 +130,9 @@ pub fn simulate(graph: &Graph, teacher: &dyn Teacher, params: &DatasetParams) ->
     for m in 0..params.missions {
         let mut rng =
             ChaCha8Rng::seed_from_u64(params.seed.wrapping_mul(0x9e37_79b9).wrapping_add(m as u64));
-        let class = WeatherClass::ALL[rng.random_range(0..3)];
-        let weather = class.sample(&mut rng);
+        // Each component independent: the data then hold weathers bad in one respect only.
+        let weather = Weather::random(&mut rng);
+        let class = WeatherClass::of(weather);
         let mission = random_mission(graph, params.max_mandatory, &mut rng);
         let factors: Option<Vec<f64>> =
             (rng.random::<f64>() < params.randomised_share).then(|| {

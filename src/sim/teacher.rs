@@ -7,16 +7,19 @@
 //! - **traction**: the vehicle slips above a critical slope that falls with rain, more on wet
 //!   soil: `theta_c = theta_0 (1 - traction_rain r^2 (0.4 + wetness))`,
 //!   `p = sigmoid((max_slope - theta_c) / traction_width)`;
-//! - **mud**: `p = 1 - exp(-mud_rate r^2 wetness^2 d)` with `d` the distance in km;
-//! - **perception**: fog blinds the LIDAR, worse in vegetation:
-//!   `p = 1 - exp(-fog_rate f^2 (0.2 + vegetation) d)`;
+//! - **mud**: the vehicle bogs down once rain has soaked wet ground:
+//!   `p = mud_max sigmoid((r (0.5 + wetness) - mud_threshold) / 0.05) min(1, d / 0.5 km)`,
+//!   with `d` the distance;
+//! - **perception**: fog blinds the LIDAR once it is thicker than what the vegetation allows:
+//!   `p = fog_max sigmoid((f - (fog_clear - 0.3 vegetation)) / fog_width) min(1, d / 0.8 km)`;
 //! - **wind**: corrections on exposed ridges: `p = wind_max sigmoid((w exposure - wind_threshold) / wind_width)`;
 //! - **timeout**: speed `v = v_0 / (1 + slow_rain r + slow_fog f + roughness / 10)`; the
-//!   traversal times out when `d / v` exceeds `timeout` minutes: `p = sigmoid((t - timeout) / 1 min)`;
+//!   traversal times out when `d / v` exceeds `timeout` minutes: `p = sigmoid((t - timeout) / timeout_width)`;
 //! - **glitch**: a small rate of random faults, `p = 1 - exp(-glitch_rate d)`.
 //!
 //! Every mechanism is non-decreasing in rain, fog and wind, so more of any never makes an edge
-//! easier. The hidden attributes (wetness, vegetation, exposure, roughness) matter, so the five
+//! easier. Most are sharp thresholds, each driven mainly by one weather variable: the failure
+//! region is an OR of thresholds, which a linear model of the features cannot follow. The hidden attributes (wetness, vegetation, exposure, roughness) matter, so the five
 //! visible features cannot explain the outcome fully.
 
 use super::Weather;
@@ -65,19 +68,25 @@ pub trait Teacher {
 /// The default failure model; parameters and their defaults are documented on each field.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FailureModel {
-    /// Critical slope in dry weather, degrees (default 27).
+    /// Critical slope in dry weather, degrees (default 29).
     pub theta_0: f64,
     /// Fraction of the critical slope lost at full rain on soil of wetness 0.6 (default 0.45).
     pub traction_rain: f64,
     /// Width of the traction transition, degrees (default 1.5).
     pub traction_width: f64,
-    /// Mud rate per km at full rain and full wetness (default 1.2).
-    pub mud_rate: f64,
-    /// Perception failure rate per km at full fog and vegetation 0.8 (default 0.7).
-    pub fog_rate: f64,
+    /// Largest mud failure probability of an edge of 0.5 km or more (default 0.7).
+    pub mud_max: f64,
+    /// Rain times (0.5 + wetness) above which the ground is mud (default 0.85).
+    pub mud_threshold: f64,
+    /// Largest perception failure probability of an edge of 0.8 km or more (default 0.8).
+    pub fog_max: f64,
+    /// Fog (0..1) that blinds the LIDAR in open terrain (default 0.85).
+    pub fog_clear: f64,
+    /// Width of the perception transition (default 0.04).
+    pub fog_width: f64,
     /// Largest wind failure probability (default 0.5).
     pub wind_max: f64,
-    /// Wind times exposure above which corrections fail (default 0.45).
+    /// Wind times exposure above which corrections fail (default 0.7).
     pub wind_threshold: f64,
     /// Width of the wind transition (default 0.06).
     pub wind_width: f64,
@@ -86,28 +95,34 @@ pub struct FailureModel {
     /// Slow-down per unit rain (default 1.0) and fog (default 1.5).
     pub slow_rain: f64,
     pub slow_fog: f64,
-    /// Time limit of one traversal, minutes (default 15).
+    /// Time limit of one traversal, minutes (default 11).
     pub timeout: f64,
-    /// Random faults per km (default 0.1).
+    /// Width of the timeout transition, minutes (default 0.5).
+    pub timeout_width: f64,
+    /// Random faults per km (default 0.2).
     pub glitch_rate: f64,
 }
 
 impl Default for FailureModel {
     fn default() -> Self {
         Self {
-            theta_0: 27.0,
+            theta_0: 29.0,
             traction_rain: 0.45,
             traction_width: 1.5,
-            mud_rate: 1.2,
-            fog_rate: 0.7,
+            mud_max: 0.7,
+            mud_threshold: 0.85,
+            fog_max: 0.8,
+            fog_clear: 0.85,
+            fog_width: 0.04,
             wind_max: 0.5,
-            wind_threshold: 0.6,
+            wind_threshold: 0.7,
             wind_width: 0.06,
             speed: 0.2,
             slow_rain: 1.0,
             slow_fog: 1.5,
-            timeout: 15.0,
-            glitch_rate: 0.1,
+            timeout: 11.0,
+            timeout_width: 0.5,
+            glitch_rate: 0.2,
         }
     }
 }
@@ -127,13 +142,17 @@ impl FailureModel {
         let km = e.distance / 1000.0;
         let theta_c = self.theta_0 * (1.0 - self.traction_rain * r * r * (0.4 + e.wetness));
         let traction = sigmoid((e.max_slope - theta_c) / self.traction_width);
-        let mud = 1.0 - (-self.mud_rate * r * r * e.wetness * e.wetness * km).exp();
-        let perception = 1.0 - (-self.fog_rate * f * f * (0.2 + e.vegetation) * km).exp();
+        let mud = self.mud_max
+            * sigmoid((r * (0.5 + e.wetness) - self.mud_threshold) / 0.05)
+            * (km / 0.5).min(1.0);
+        let perception = self.fog_max
+            * sigmoid((f - (self.fog_clear - 0.3 * e.vegetation)) / self.fog_width)
+            * (km / 0.8).min(1.0);
         let wind =
             self.wind_max * sigmoid((w * e.exposure - self.wind_threshold) / self.wind_width);
         let speed =
             self.speed / (1.0 + self.slow_rain * r + self.slow_fog * f + e.roughness / 10.0);
-        let timeout = sigmoid(km / speed - self.timeout);
+        let timeout = sigmoid((km / speed - self.timeout) / self.timeout_width);
         let glitch = 1.0 - (-self.glitch_rate * km).exp();
         [traction, mud, perception, wind, timeout, glitch]
     }

@@ -14,6 +14,15 @@ pub struct Weather {
 }
 
 impl Weather {
+    /// Each component uniform in `0..=10`, independently.
+    pub fn random(rng: &mut impl Rng) -> Self {
+        Self {
+            rain: rng.random_range(0..=10),
+            fog: rng.random_range(0..=10),
+            wind: rng.random_range(0..=10),
+        }
+    }
+
     /// Checks the range of each component.
     pub fn new(rain: i64, fog: i64, wind: i64) -> Result<Self> {
         let check = |name: &str, v: i64| {
@@ -49,7 +58,8 @@ impl Weather {
 }
 
 /// The experiments' weather classes. Each component is drawn uniformly from the class's range:
-/// `fine` 0..=3, `moderate` 3..=6, `difficult` 6..=10.
+/// `fine` 0..=3, `moderate` 4..=6, `difficult` 7..=10. Any weather belongs to the class of its
+/// worst component ([`WeatherClass::of`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WeatherClass {
@@ -69,8 +79,8 @@ impl WeatherClass {
     pub fn range(self) -> (u8, u8) {
         match self {
             WeatherClass::Fine => (0, 3),
-            WeatherClass::Moderate => (3, 6),
-            WeatherClass::Difficult => (6, 10),
+            WeatherClass::Moderate => (4, 6),
+            WeatherClass::Difficult => (7, 10),
         }
     }
 
@@ -84,6 +94,15 @@ impl WeatherClass {
 
     pub fn parse(text: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|c| c.name() == text)
+    }
+
+    /// The class of a weather: that of its worst component.
+    pub fn of(w: Weather) -> Self {
+        let worst = w.rain.max(w.fog).max(w.wind);
+        Self::ALL
+            .into_iter()
+            .find(|c| worst <= c.range().1)
+            .expect("components are at most 10")
     }
 
     /// A weather drawn uniformly within the class.

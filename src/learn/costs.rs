@@ -1,0 +1,91 @@
+//! From predictions to per-edge preference costs for the planner.
+
+use super::Predict;
+use crate::error::{Error, Result};
+use crate::graph::Graph;
+use crate::sim::{EdgeConditions, Teacher, Weather};
+use ndarray::Array2;
+
+/// How a feasibility probability `p` becomes a cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CostKind {
+    /// `1 - p`: the expected number of interventions; walks minimise its sum.
+    Expected,
+    /// `1` if `p < 0.5`, else `0`: the rounded prediction, as the paper classifies.
+    Binary,
+    /// `-ln p`: walks minimise it to maximise the probability of no intervention at all.
+    Neglog,
+}
+
+/// Smallest probability fed to `-ln p`, so a certain failure costs about 20.7, not infinity.
+pub const MIN_PROBABILITY: f64 = 1e-9;
+
+impl CostKind {
+    pub fn cost(self, p_feasible: f64) -> f64 {
+        match self {
+            CostKind::Expected => (1.0 - p_feasible).clamp(0.0, 1.0),
+            CostKind::Binary => f64::from(u8::from(p_feasible < 0.5)),
+            CostKind::Neglog => -p_feasible.clamp(MIN_PROBABILITY, 1.0).ln(),
+        }
+    }
+}
+
+/// The learner's features of every edge under a weather, one row per edge (edge order).
+pub fn edge_features(graph: &Graph, weather: Weather) -> Result<Array2<f64>> {
+    let mut x = Array2::zeros((graph.edge_count(), 5));
+    for e in graph.edge_ids() {
+        let edge = graph.edge(e);
+        let slope = edge.max_slope.ok_or_else(|| {
+            let (u, v) = graph.endpoints(e);
+            Error::InvalidGraph(format!(
+                "edge {}-{} has no max_slope: learned preferences need a terrain graph",
+                graph.label(u),
+                graph.label(v)
+            ))
+        })?;
+        let row = [
+            f64::from(weather.rain),
+            f64::from(weather.fog),
+            f64::from(weather.wind),
+            slope,
+            edge.distance,
+        ];
+        for (j, v) in row.iter().enumerate() {
+            x[[e.index(), j]] = *v;
+        }
+    }
+    Ok(x)
+}
+
+/// Sets every edge's preference from a model's predictions under `weather`.
+pub fn apply_model(
+    graph: &mut Graph,
+    model: &dyn Predict,
+    weather: Weather,
+    kind: CostKind,
+) -> Result<()> {
+    let p = model.predict_feasible(&edge_features(graph, weather)?);
+    let ids: Vec<_> = graph.edge_ids().collect();
+    for (e, p) in ids.into_iter().zip(p) {
+        graph.edge_mut(e).preference = Some(kind.cost(p));
+    }
+    Ok(())
+}
+
+/// Sets every edge's preference from the teacher's true failure probability (the oracle: what
+/// no learner can beat).
+pub fn apply_oracle(
+    graph: &mut Graph,
+    teacher: &dyn Teacher,
+    weather: Weather,
+    kind: CostKind,
+) -> Result<()> {
+    let ids: Vec<_> = graph.edge_ids().collect();
+    for e in ids {
+        let c = EdgeConditions::of(graph.edge(e))?;
+        let p = 1.0 - teacher.failure_probability(&c, weather);
+        graph.edge_mut(e).preference = Some(kind.cost(p));
+    }
+    Ok(())
+}

@@ -1,0 +1,63 @@
+//! Feature matrices and their standardisation.
+
+use crate::sim::dataset::Row;
+use ndarray::{Array1, Array2, Axis};
+use serde::{Deserialize, Serialize};
+
+/// Names of the features, in column order (the paper's `[rain, fog, wind, max slope, distance]`).
+pub const FEATURES: [&str; 5] = ["rain", "fog", "wind", "max_slope", "distance"];
+
+/// Features `x` (one row per traversal) and labels `y` (1 = feasible).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Samples {
+    pub x: Array2<f64>,
+    pub y: Vec<u8>,
+}
+
+impl Samples {
+    /// The rows at `indices` of a dataset.
+    pub fn from_rows(rows: &[Row], indices: &[usize]) -> Self {
+        let mut x = Array2::zeros((indices.len(), FEATURES.len()));
+        let mut y = Vec::with_capacity(indices.len());
+        for (k, &i) in indices.iter().enumerate() {
+            for (j, v) in rows[i].features().iter().enumerate() {
+                x[[k, j]] = *v;
+            }
+            y.push(rows[i].label);
+        }
+        Self { x, y }
+    }
+    pub fn len(&self) -> usize {
+        self.y.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.y.is_empty()
+    }
+}
+
+/// Per-feature mean and standard deviation of a training set, applied to every input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Standardizer {
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
+}
+
+impl Standardizer {
+    /// Fits on `x`; a constant feature gets standard deviation 1.
+    pub fn fit(x: &Array2<f64>) -> Self {
+        let mean = x.mean_axis(Axis(0)).expect("non-empty training set");
+        let std = x.std_axis(Axis(0), 0.0);
+        Self {
+            mean: mean.to_vec(),
+            std: std
+                .iter()
+                .map(|&s| if s > 1e-12 { s } else { 1.0 })
+                .collect(),
+        }
+    }
+    pub fn transform(&self, x: &Array2<f64>) -> Array2<f64> {
+        let mean = Array1::from(self.mean.clone());
+        let std = Array1::from(self.std.clone());
+        (x - &mean) / &std
+    }
+}

@@ -1,0 +1,35 @@
+//! Learners of autonomous feasibility: the paper's neural network and the logistic-regression
+//! baseline, their scores, model files, and the edge preference costs they give.
+
+pub mod costs;
+pub mod data;
+pub mod logistic;
+pub mod metrics;
+pub mod mlp;
+pub mod model_file;
+pub mod train;
+
+pub use data::Samples;
+
+use crate::error::Result;
+use ndarray::Array2;
+
+/// A model that predicts the probability that a traversal is feasible.
+pub trait Predict {
+    /// `p(feasible)` for each row of raw (unstandardised) features.
+    fn predict_feasible(&self, x: &Array2<f64>) -> Vec<f64>;
+}
+
+/// Checked hyper-parameters that train a model.
+pub trait Fit {
+    type Model: Predict;
+    type History;
+    /// Trains on `train`, using `valid` for early stopping where the learner has it;
+    /// `progress(epoch, train_loss, valid_loss)` is called after each epoch.
+    fn fit(
+        &self,
+        train: &Samples,
+        valid: &Samples,
+        progress: &mut dyn FnMut(usize, f64, f64),
+    ) -> Result<(Self::Model, Self::History)>;
+}

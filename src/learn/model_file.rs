@@ -1,0 +1,141 @@
+//! Versioned JSON model files. Loading checks the format, the version, the features and every
+//! shape, so a wrong or corrupt file is a clear error, never a wrong prediction.
+
+use super::data::{Standardizer, FEATURES};
+use super::logistic::Logistic;
+use super::mlp::Mlp;
+use super::Predict;
+use crate::error::{Error, Location, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub const FORMAT_NAME: &str = "agvplan-model";
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A trained learner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Model {
+    Mlp(Mlp),
+    Logistic(Logistic),
+}
+
+impl Model {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Model::Mlp(_) => "mlp",
+            Model::Logistic(_) => "logistic",
+        }
+    }
+}
+
+impl Predict for Model {
+    fn predict_feasible(&self, x: &ndarray::Array2<f64>) -> Vec<f64> {
+        match self {
+            Model::Mlp(m) => m.predict_feasible(x),
+            Model::Logistic(m) => m.predict_feasible(x),
+        }
+    }
+}
+
+/// What a model file holds: the model, the features it reads, and how it was trained.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    pub format: String,
+    pub version: u32,
+    pub features: Vec<String>,
+    pub model: Model,
+    /// Free-form training record (parameters, history, data file).
+    #[serde(default)]
+    pub training: serde_json::Value,
+}
+
+impl ModelFile {
+    pub fn new(model: Model, training: serde_json::Value) -> Self {
+        Self {
+            format: FORMAT_NAME.into(),
+            version: FORMAT_VERSION,
+            features: FEATURES.iter().map(|s| s.to_string()).collect(),
+            model,
+            training,
+        }
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("models serialise") + "\n"
+    }
+
+    /// Parses and checks a model file's text.
+    pub fn parse(text: &str, file: Option<&Path>) -> Result<Self> {
+        let at = |line: Option<usize>| Location::new(file.map(Path::to_path_buf), line);
+        let mf: ModelFile = serde_json::from_str(text).map_err(|e| {
+            Error::parse(at(Some(e.line())), format!("not a valid model file: {e}"))
+        })?;
+        let bad = |m: String| Err(Error::parse(at(None), m));
+        if mf.format != FORMAT_NAME {
+            return bad(format!(
+                "'format' is '{}', expected '{FORMAT_NAME}'",
+                mf.format
+            ));
+        }
+        if mf.version != FORMAT_VERSION {
+            return bad(format!(
+                "model format version {} is not supported (this build reads {FORMAT_VERSION})",
+                mf.version
+            ));
+        }
+        if mf.features != FEATURES {
+            return bad(format!(
+                "the model reads features {:?}, expected {FEATURES:?}",
+                mf.features
+            ));
+        }
+        let check_std = |s: &Standardizer| {
+            s.mean.len() == FEATURES.len()
+                && s.std.len() == FEATURES.len()
+                && s.mean.iter().chain(&s.std).all(|v| v.is_finite())
+                && s.std.iter().all(|&v| v > 0.0)
+        };
+        match &mf.model {
+            Model::Mlp(m) => {
+                if !check_std(&m.standardizer) {
+                    return bad("the standardisation has the wrong length or a bad value".into());
+                }
+                let mut width = FEATURES.len();
+                for (i, l) in m.layers.iter().enumerate() {
+                    if l.w.nrows() != width || l.b.len() != l.w.ncols() {
+                        return bad(format!(
+                            "layer {i} has shape {:?} after a layer of width {width}",
+                            l.w.dim()
+                        ));
+                    }
+                    if l.w.iter().chain(l.b.iter()).any(|v| !v.is_finite()) {
+                        return bad(format!("layer {i} has a non-finite weight"));
+                    }
+                    width = l.w.ncols();
+                }
+                if m.layers.is_empty() || width != 1 {
+                    return bad("the network must end in one output".into());
+                }
+            }
+            Model::Logistic(m) => {
+                if !check_std(&m.standardizer) || m.weights.len() != FEATURES.len() {
+                    return bad("the logistic model has the wrong number of weights".into());
+                }
+                if m.weights.iter().any(|v| !v.is_finite()) || !m.intercept.is_finite() {
+                    return bad("the logistic model has a non-finite weight".into());
+                }
+            }
+        }
+        Ok(mf)
+    }
+
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, Some(path))
+    }
+}

@@ -1,0 +1,101 @@
+//! The training pipeline: split a dataset by mission, fit a learner, score it.
+
+use super::data::Samples;
+use super::logistic::LogisticParams;
+use super::metrics::{score, Scores};
+use super::mlp::MlpParams;
+use super::model_file::{Model, ModelFile};
+use super::{Fit, Predict};
+use crate::error::Result;
+use crate::sim::dataset::{split_by_mission, Row};
+use serde::Serialize;
+
+/// Which learner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LearnerKind {
+    Mlp,
+    Logistic,
+}
+
+/// Share of missions for training and validation; the rest is the test split.
+pub const SPLIT: [f64; 2] = [0.7, 0.15];
+
+/// Scores on the splits and the cost of training.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    pub learner: LearnerKind,
+    pub train: Scores,
+    pub validation: Scores,
+    pub test: Scores,
+    pub train_seconds: f64,
+    pub rows_per_second: Option<f64>,
+    pub epochs: Option<usize>,
+    pub best_epoch: Option<usize>,
+}
+
+/// Reliability bins in the metrics.
+const BINS: usize = 10;
+
+/// Trains a learner on `rows`, split by mission with `seed`. `mlp.seed` is replaced by `seed`.
+pub fn train(
+    rows: &[Row],
+    kind: LearnerKind,
+    seed: u64,
+    mlp: &MlpParams,
+    logistic: &LogisticParams,
+    progress: &mut dyn FnMut(usize, f64, f64),
+) -> Result<(ModelFile, Metrics)> {
+    let [tr, va, te] = split_by_mission(rows, SPLIT, seed);
+    let (train, valid, test) = (
+        Samples::from_rows(rows, &tr),
+        Samples::from_rows(rows, &va),
+        Samples::from_rows(rows, &te),
+    );
+    let (model, seconds, rows_per_second, epochs, best_epoch, record) = match kind {
+        LearnerKind::Mlp => {
+            let params = MlpParams {
+                seed,
+                ..mlp.clone()
+            };
+            let (m, h) = params.check()?.fit(&train, &valid, progress)?;
+            // No timings here: the same seed must give the same file, byte for byte.
+            let record = serde_json::json!({
+                "params": params,
+                "epochs": h.epochs,
+                "best_epoch": h.best_epoch,
+                "train_loss": h.train_loss,
+                "valid_loss": h.valid_loss,
+            });
+            (
+                Model::Mlp(m),
+                h.seconds,
+                Some(h.rows_per_second),
+                Some(h.epochs),
+                Some(h.best_epoch),
+                record,
+            )
+        }
+        LearnerKind::Logistic => {
+            let (m, h) = logistic.check()?.fit(&train, &valid, progress)?;
+            let record = serde_json::json!({ "params": logistic });
+            (Model::Logistic(m), h.seconds, None, None, None, record)
+        }
+    };
+    let scores = |s: &Samples| score(&model.predict_feasible(&s.x), &s.y, BINS);
+    let metrics = Metrics {
+        learner: kind,
+        train: scores(&train),
+        validation: scores(&valid),
+        test: scores(&test),
+        train_seconds: seconds,
+        rows_per_second,
+        epochs,
+        best_epoch,
+    };
+    let mut record = record;
+    record["split_seed"] = serde_json::json!(seed);
+    record["rows"] =
+        serde_json::json!({ "train": train.len(), "validation": valid.len(), "test": test.len() });
+    Ok((ModelFile::new(model, record), metrics))
+}
