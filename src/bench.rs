@@ -26,7 +26,8 @@ struct Sample {
     lp_seconds: f64,
     lp_gap: Option<f64>,
     status: SolveStatus,
-    distance: Option<f64>,
+    /// `(distance, preference)` of the plan.
+    costs: Option<(f64, f64)>,
 }
 
 fn sample(report: &SolveReport) -> Sample {
@@ -40,7 +41,7 @@ fn sample(report: &SolveReport) -> Sample {
         lp_seconds,
         lp_gap: report.gap(),
         status: report.status,
-        distance: report.plan.as_ref().map(|p| p.distance),
+        costs: report.plan.as_ref().map(|p| (p.distance, p.preference)),
     }
 }
 
@@ -70,11 +71,15 @@ pub fn instance(n: usize, k: usize, repeat: usize, seed: u64) -> (Graph, Mission
 
 /// Runs the benchmark; `progress` receives one line per solve. Returns the Markdown report.
 pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<String> {
-    let methods: [(&str, Objective, Engine); 3] = [
+    let methods: [(&str, Objective, Engine); 5] = [
         ("distance", Objective::Distance, Engine::Milp),
         ("distance", Objective::Distance, Engine::Dp),
+        ("distance", Objective::Distance, Engine::Pareto),
         ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Milp),
+        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Pareto),
     ];
+    // Index of the MILP row each method is compared with.
+    let baseline = [0usize, 0, 0, 3, 3];
     let mut rows = String::new();
     let mut mismatches = Vec::new();
     for &n in &config.sizes {
@@ -96,11 +101,24 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                     ));
                     samples[mi].push(s);
                 }
-                // The two exact engines must agree on the shortest distance.
-                if let (Some(a), Some(b)) = (samples[0][r].distance, samples[1][r].distance) {
-                    let both_optimal = samples[0][r].status == SolveStatus::Optimal;
-                    if both_optimal && (a - b).abs() > 1e-6 * a.max(1.0) {
-                        mismatches.push(format!("n={n} |M|={k} #{r}: MILP {a} vs DP {b}"));
+                // The exact engines must agree wherever the MILP proved its answer.
+                for (mi, &bi) in baseline.iter().enumerate() {
+                    let (a, b) = (&samples[bi][r], &samples[mi][r]);
+                    if a.status != SolveStatus::Optimal || mi == bi {
+                        continue;
+                    }
+                    let same = |x: Option<(f64, f64)>, y: Option<(f64, f64)>| match (x, y) {
+                        (Some(x), Some(y)) => {
+                            (x.0 - y.0).abs() <= 1e-6 * x.0.max(1.0)
+                                && (mi < 3 || (x.1 - y.1).abs() <= 1e-6 * x.1.max(1.0))
+                        }
+                        _ => false,
+                    };
+                    if !same(a.costs, b.costs) {
+                        mismatches.push(format!(
+                            "n={n} |M|={k} #{r} {}: {:?} vs {:?} ({:?})",
+                            methods[mi].0, a.costs, b.costs, methods[mi].2
+                        ));
                     }
                 }
             }
@@ -118,14 +136,23 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                 let lp = median(s.iter().map(|x| x.lp_seconds).collect());
                 let gap = median(s.iter().filter_map(|x| x.lp_gap).collect());
                 let engine_name = match engine {
-                    Engine::Milp => "MILP (HiGHS)",
-                    Engine::Dp => "DP (Held-Karp)",
+                    Engine::Milp | Engine::Auto => "MILP, full graph (HiGHS)",
+                    Engine::Dp => "DP, lexicographic (Held-Karp)",
+                    Engine::Pareto => "Pareto DP (terminal reduction)",
                 };
+                // Median over instances of this engine's time over the MILP's.
+                let ratio = median(
+                    s.iter()
+                        .zip(&samples[baseline[mi]])
+                        .map(|(x, b)| x.seconds / b.seconds.max(1e-9))
+                        .collect(),
+                );
                 let _ = writeln!(
                     rows,
-                    "| {n} | {k} | {name} | {engine_name} | {} | {} | {optimal}/{} | {} | {} |",
+                    "| {n} | {k} | {name} | {engine_name} | {} | {} | {} | {optimal}/{} | {} | {} |",
                     fmt(t, " s", 1.0),
                     fmt(Some(tmax), " s", 1.0),
+                    if mi == baseline[mi] { "1".to_string() } else { ratio.map_or("-".into(), |r| format!("{r:.4}")) },
                     s.len(),
                     if *engine == Engine::Milp {
                         fmt(lp, " s", 1.0)
@@ -159,18 +186,18 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
     );
     let _ = writeln!(
         out,
-        "| nodes | \\|M\\| | objective | engine | median time | max time | optimal | median LP time | median LP gap |"
+        "| nodes | \\|M\\| | objective | engine | median time | max time | time / MILP (median) | optimal | median LP time | median LP gap |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
     out.push_str(&rows);
     let _ = writeln!(out);
     if mismatches.is_empty() {
         let _ = writeln!(
             out,
-            "The MILP and DP distances agree on every instance solved to optimality by both."
+            "Every engine agrees with the MILP on every instance the MILP proved optimal (distance; and preference for lex)."
         );
     } else {
-        let _ = writeln!(out, "MISMATCHES between MILP and DP (a bug):");
+        let _ = writeln!(out, "MISMATCHES with the proven MILP optimum (a bug):");
         for m in mismatches {
             let _ = writeln!(out, "- {m}");
         }

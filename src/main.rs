@@ -201,7 +201,16 @@ enum ObjectiveArg {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum EngineArg {
+    /// The fastest exact engine for the case (pareto without a pass limit and with at most 12
+    /// mandatory nodes, milp otherwise).
+    Auto,
+    /// The flow MILP on the whole graph (HiGHS).
+    #[value(alias = "full")]
     Milp,
+    /// Terminal reduction to Pareto pieces and a bi-objective Held-Karp DP.
+    Pareto,
+    /// The cross-check: lexicographic shortest paths and Held-Karp (distance, lex with eps 0,
+    /// weighted).
     Dp,
 }
 
@@ -217,7 +226,7 @@ struct SolveArgs {
     /// weighted: weight of preference against distance.
     #[arg(long, default_value_t = 1.0)]
     lambda: f64,
-    #[arg(long, value_enum, default_value_t = EngineArg::Milp)]
+    #[arg(long, value_enum, default_value_t = EngineArg::Auto)]
     engine: EngineArg,
     /// Wall-clock budget in seconds for all stages.
     #[arg(long)]
@@ -356,7 +365,9 @@ fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let settings = SolveSettings::default()
         .objective(objective)
         .engine(match args.engine {
+            EngineArg::Auto => Engine::Auto,
             EngineArg::Milp => Engine::Milp,
+            EngineArg::Pareto => Engine::Pareto,
             EngineArg::Dp => Engine::Dp,
         })
         .max_passes(args.mission.max_passes)

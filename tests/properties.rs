@@ -3,6 +3,7 @@
 mod common;
 
 use agvplan::planning::formulation::Connectivity;
+use agvplan::planning::front::Front;
 use agvplan::planning::validation::{validate, Requirements};
 use agvplan::planning::{solve, ConnectivityChoice, Engine, Objective, SolveSettings, SolveStatus};
 use common::{least_preference_by_distance, small_case, Case};
@@ -104,6 +105,53 @@ proptest! {
         prop_assert_eq!((d, p), (best_d, best_p));
         prop_assert!(d <= (1.0 + eps) * shortest + 1e-9);
         prop_assert!(lp_bound_holds(&milp));
+    }
+
+    #[test]
+    fn pareto_front_equals_exhaustive_search(case in small_case(6, 3)) {
+        let front = Front::compute(&case.graph, &case.mission, f64::INFINITY).unwrap();
+        for p in &front.points {
+            validate(&case.graph, &case.mission, &p.walk, Some((p.distance, p.preference)), &Requirements::default())
+                .expect("front walks are valid");
+        }
+        // Every walk worth having uses each edge at most once per direction.
+        let bound: f64 = case.graph.edge_ids().map(|e| 2.0 * case.graph.distance(e)).sum();
+        let table = least_preference_by_distance(&case, bound as u32);
+        let mut expected = Vec::new();
+        for (t, p) in table.iter().enumerate() {
+            if let Some(p) = *p {
+                if expected.last().is_none_or(|&(_, q): &(f64, f64)| p < q) {
+                    expected.push((t as f64, p));
+                }
+            }
+        }
+        let got: Vec<(f64, f64)> = front.points.iter().map(|p| (p.distance, p.preference)).collect();
+        prop_assert_eq!(got, expected);
+    }
+
+    #[test]
+    fn pareto_engine_equals_milp_for_every_objective(case in small_case(7, 4), lambda in 0u32..=4) {
+        for objective in [
+            Objective::Distance,
+            Objective::Lex { eps: 0.0 },
+            Objective::Lex { eps: 0.1 },
+            Objective::Lex { eps: 0.3 },
+            Objective::Probe,
+            Objective::Weighted { lambda: f64::from(lambda) },
+        ] {
+            let pareto = run(&case, objective, Engine::Pareto, Connectivity::MultiCommodity);
+            let milp = run(&case, objective, Engine::Milp, Connectivity::MultiCommodity);
+            prop_assert_eq!(pareto.status, SolveStatus::Optimal);
+            prop_assert_eq!(milp.status, SolveStatus::Optimal);
+            if objective == Objective::Distance {
+                prop_assert_eq!(costs(&pareto).0, costs(&milp).0);
+            } else if let Objective::Weighted { lambda } = objective {
+                let value = |r: &agvplan::planning::SolveReport| { let (d, p) = costs(r); d + lambda * p };
+                prop_assert_eq!(value(&pareto), value(&milp));
+            } else {
+                prop_assert_eq!(costs(&pareto), costs(&milp), "{:?}", objective);
+            }
+        }
     }
 
     #[test]

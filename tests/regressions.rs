@@ -107,3 +107,64 @@ fn false_infeasibility_from_highs_presolve_is_rechecked() {
         agvplan::planning::SolveStatus::Optimal
     );
 }
+
+/// Every engine's answer for each objective on a mission (checks they agree, returns MILP's).
+fn all_engines(g: &Graph, m: &Mission, objective: Objective) -> (f64, f64) {
+    let answers: Vec<(f64, f64)> = [Engine::Milp, Engine::Pareto]
+        .iter()
+        .map(|&e| {
+            let s = SolveSettings::default().objective(objective).engine(e);
+            let p = solve(g, m, &s).unwrap().plan.unwrap();
+            (p.distance, p.preference)
+        })
+        .collect();
+    assert_eq!(answers[0], answers[1], "{objective:?}");
+    answers[0]
+}
+
+/// The best piece from the start to the far target passes through the near one, and the best
+/// walk does not pass through the near one first: pieces through terminals are kept.
+#[test]
+fn pareto_piece_through_another_terminal() {
+    // s - a - b - d in a line (cheap in distance, costly in preference on a-b), and a detour
+    // s - c - b of no preference.
+    let (g, ids) = graph(
+        5,
+        &[
+            (0, 1, 1.0, 0.0),
+            (1, 2, 1.0, 5.0),
+            (2, 3, 1.0, 0.0),
+            (0, 4, 2.0, 0.0),
+            (4, 2, 2.0, 0.0),
+        ],
+    );
+    let m = Mission::new(ids[0], ids[3], vec![ids[1], ids[2]]);
+    // Shortest: s a b d (3, 5). Least preference: s a s c b d (1+1+2+2+1 = 7, 0).
+    assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 0.0 }), (3.0, 5.0));
+    assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 2.0 }), (7.0, 0.0));
+    let front = agvplan::planning::front::Front::compute(&g, &m, f64::INFINITY).unwrap();
+    let points: Vec<_> = front
+        .points
+        .iter()
+        .map(|p| (p.distance, p.preference))
+        .collect();
+    assert_eq!(points, vec![(3.0, 5.0), (7.0, 0.0)]);
+}
+
+/// The distance-optimal closed walk through the leaves of a star must revisit the centre.
+#[test]
+fn distance_optimal_walk_revisits_a_node() {
+    let (g, ids) = graph(4, &[(0, 1, 1.0, 1.0), (0, 2, 2.0, 0.0), (0, 3, 3.0, 2.0)]);
+    let m = Mission::new(ids[1], ids[1], vec![ids[2], ids[3]]);
+    assert_eq!(all_engines(&g, &m, Objective::Distance).0, 12.0);
+    let walk = solve(&g, &m, &SolveSettings::default().engine(Engine::Pareto))
+        .unwrap()
+        .plan
+        .unwrap()
+        .walk;
+    assert_eq!(
+        walk.iter().filter(|&&v| v == ids[0]).count(),
+        3,
+        "the centre is passed 3 times"
+    );
+}

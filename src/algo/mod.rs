@@ -3,5 +3,6 @@
 pub mod cost;
 pub mod dijkstra;
 pub mod held_karp;
+pub mod pareto_dijkstra;
 
 pub use cost::{Lex, PathCost};

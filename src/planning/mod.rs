@@ -3,6 +3,7 @@
 pub mod dp;
 pub mod export;
 pub mod formulation;
+pub mod front;
 pub mod linear;
 pub mod milp;
 pub mod probe;

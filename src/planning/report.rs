@@ -103,6 +103,8 @@ pub struct SolveReport {
     pub stages: Vec<StageReport>,
     pub infeasible_reason: Option<String>,
     pub notes: Vec<String>,
+    /// Time spent on the terminal reduction (Pareto engine), included in `solve_seconds`.
+    pub reduction_seconds: Option<f64>,
     pub solve_seconds: f64,
 }
 
@@ -130,6 +132,7 @@ impl SolveReport {
             "lower_bound": self.lower_bound,
             "gap": self.gap(),
             "solve_seconds": self.solve_seconds,
+            "reduction_seconds": self.reduction_seconds,
             "stages": self.stages,
             "infeasible_reason": self.infeasible_reason,
             "notes": self.notes,

@@ -40,8 +40,15 @@ impl Objective {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Engine {
+    /// The fastest exact engine for the case: [`Engine::Pareto`] without a pass limit and with
+    /// at most [`SolveSettings::AUTO_PARETO_MAX_TARGETS`] targets, [`Engine::Milp`] otherwise.
+    Auto,
     /// The flow MILP on the whole graph, solved with HiGHS.
     Milp,
+    /// Terminal reduction to Pareto pieces and a bi-objective Held-Karp DP
+    /// ([`crate::planning::front`]): exact for every objective without a pass limit, at most
+    /// [`crate::planning::front::MAX_TARGETS`] targets.
+    Pareto,
     /// Terminal shortest paths and Held-Karp over the mandatory set (exact for `distance`,
     /// `lex` with `eps = 0` and `weighted`; no pass limit; at most
     /// [`crate::algo::held_karp::MAX_TARGETS`] mandatory nodes).
@@ -58,7 +65,7 @@ pub enum ConnectivityChoice {
     Fixed(Connectivity),
 }
 
-/// Settings of a solve. Defaults: `objective` Distance, `engine` Milp, no pass limit, no time
+/// Settings of a solve. Defaults: `objective` Distance, `engine` Auto, no pass limit, no time
 /// limit, HiGHS's default threads, LP bound on, connectivity Auto.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolveSettings {
@@ -79,7 +86,7 @@ impl Default for SolveSettings {
     fn default() -> Self {
         Self {
             objective: Objective::Distance,
-            engine: Engine::Milp,
+            engine: Engine::Auto,
             max_passes: None,
             time_limit: None,
             threads: None,
@@ -102,6 +109,22 @@ impl CheckedSettings {
 impl SolveSettings {
     /// Above this many mandatory nodes (besides the start), `Auto` connectivity uses cut rounds.
     pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
+    /// Up to this many targets (and without a pass limit), `Auto` runs the Pareto DP.
+    pub const AUTO_PARETO_MAX_TARGETS: usize = 12;
+
+    /// The engine `Auto` stands for on a mission with `targets` mandatory nodes besides the
+    /// start; other choices stand for themselves.
+    pub fn resolved_engine(&self, targets: usize) -> Engine {
+        match self.engine {
+            Engine::Auto
+                if self.max_passes.is_none() && targets <= Self::AUTO_PARETO_MAX_TARGETS =>
+            {
+                Engine::Pareto
+            }
+            Engine::Auto => Engine::Milp,
+            e => e,
+        }
+    }
 
     pub fn objective(mut self, o: Objective) -> Self {
         self.objective = o;
@@ -156,6 +179,11 @@ impl SolveSettings {
         }
         if self.threads == Some(0) {
             return bad("threads must be at least 1".into());
+        }
+        if self.engine == Engine::Pareto && self.max_passes.is_some() {
+            return bad(
+                "the pareto engine is exact only without a pass limit; use --engine milp".into(),
+            );
         }
         if self.engine == Engine::Dp {
             if self.max_passes.is_some() {

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 /// summation order cannot cut off that optimum.
 const CAP_SLACK: f64 = 1e-9;
 
-fn with_slack(v: f64) -> f64 {
+pub(crate) fn with_slack(v: f64) -> f64 {
     v + CAP_SLACK * v.abs().max(1.0)
 }
 
@@ -75,6 +75,7 @@ pub fn solve_checked(
         stages: Vec::new(),
         infeasible_reason: None,
         notes: Vec::new(),
+        reduction_seconds: None,
         solve_seconds: 0.0,
     };
     if let Some(v) = mission.unreachable_node(graph) {
@@ -91,9 +92,13 @@ pub fn solve_checked(
         report.solve_seconds = started.elapsed().as_secs_f64();
         return Ok(report);
     }
-    match settings.engine {
+    report.engine = settings.resolved_engine(mission.targets().count());
+    match report.engine {
         Engine::Dp => solve_dp(graph, mission, settings, &mut report)?,
-        Engine::Milp => MilpRun::new(graph, mission, settings, started).run(&mut report)?,
+        Engine::Pareto => solve_pareto(graph, mission, settings, &mut report)?,
+        Engine::Milp | Engine::Auto => {
+            MilpRun::new(graph, mission, settings, started).run(&mut report)?
+        }
     }
     report.solve_seconds = started.elapsed().as_secs_f64();
     Ok(report)
@@ -155,6 +160,122 @@ fn solve_dp(
     report.stages = answer.stages;
     report.status = SolveStatus::Optimal;
     report.plan = Some(plan);
+    Ok(())
+}
+
+/// A stage of an exact DP: optimal, with its value as the bound.
+fn exact_stage(name: &str, value: f64, seconds: f64) -> StageReport {
+    let mut r = StageReport::new(name);
+    r.status = StageStatus::Optimal;
+    r.objective = Some(value);
+    r.dual_bound = Some(value);
+    r.mip_gap = Some(0.0);
+    r.seconds = seconds;
+    r
+}
+
+/// The Pareto engine: a front restricted by a distance cap that cannot exclude the answer,
+/// then the objective's point on it.
+fn solve_pareto(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    report: &mut SolveReport,
+) -> Result<()> {
+    use crate::planning::front::Front;
+    let started = Instant::now();
+    // The scalar DP's answers bound the distance of the point sought.
+    let shortest = || -> Result<f64> {
+        dp::solve(graph, mission, Objective::Distance)?
+            .map(|a| a.distance)
+            .ok_or_else(|| Error::Solver("a terminal is unreachable".into()))
+    };
+    let mut stages = Vec::new();
+    let (point, caps) = match settings.objective {
+        Objective::Distance => {
+            let d = shortest()?;
+            let front = Front::compute(graph, mission, with_slack(d))?;
+            report.reduction_seconds = Some(front.reduction_seconds);
+            let p = front.shortest().cloned();
+            stages.push(exact_stage("distance", d, started.elapsed().as_secs_f64()));
+            (p, Requirements::default())
+        }
+        Objective::Lex { eps } => {
+            let d = shortest()?;
+            let cap = with_slack((1.0 + eps) * d);
+            let front = Front::compute(graph, mission, cap)?;
+            report.reduction_seconds = Some(front.reduction_seconds);
+            let p = front.lex(eps).cloned();
+            let secs = started.elapsed().as_secs_f64();
+            stages.push(exact_stage("distance", d, secs));
+            if let Some(pt) = &p {
+                stages.push(exact_stage("preference", pt.preference, secs));
+                if eps > 0.0 {
+                    stages.push(exact_stage("distance-at-preference", pt.distance, secs));
+                }
+            }
+            let req = Requirements {
+                distance_cap: Some(cap),
+                ..Requirements::default()
+            };
+            (p, req)
+        }
+        Objective::Weighted { lambda } => {
+            let w = dp::solve(graph, mission, settings.objective)?
+                .map(|a| a.distance + lambda * a.preference)
+                .ok_or_else(|| Error::Solver("a terminal is unreachable".into()))?;
+            // A point of value w has distance at most w.
+            let front = Front::compute(graph, mission, with_slack(w))?;
+            report.reduction_seconds = Some(front.reduction_seconds);
+            let p = front.weighted(lambda).cloned();
+            if let Some(pt) = &p {
+                let value = pt.distance + lambda * pt.preference;
+                stages.push(exact_stage(
+                    "weighted",
+                    value,
+                    started.elapsed().as_secs_f64(),
+                ));
+            }
+            (p, Requirements::default())
+        }
+        Objective::Probe => {
+            let walk = probe_walk(graph, mission)
+                .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
+            let probe = validate(graph, mission, &walk, None, &Requirements::default())
+                .map_err(Error::Validation)?;
+            let mut r = StageReport::new("probe");
+            r.status = StageStatus::Heuristic;
+            r.objective = Some(probe.preference);
+            stages.push(r);
+            // The probe walk itself has preference P0: the answer is no longer than it.
+            let front = Front::compute(graph, mission, with_slack(probe.distance))?;
+            report.reduction_seconds = Some(front.reduction_seconds);
+            let p = front.within_preference(probe.preference).cloned();
+            let secs = started.elapsed().as_secs_f64();
+            if let Some(pt) = &p {
+                stages.push(exact_stage("distance", pt.distance, secs));
+                stages.push(exact_stage("preference", pt.preference, secs));
+            }
+            let req = Requirements {
+                preference_cap: Some(with_slack(probe.preference)),
+                ..Requirements::default()
+            };
+            (p, req)
+        }
+    };
+    let point = point.ok_or_else(|| {
+        Error::Solver("the Pareto DP found no walk within a cap that a walk meets".into())
+    })?;
+    report.plan = Some(validated_plan(
+        graph,
+        mission,
+        point.walk,
+        (point.distance, point.preference),
+        &caps,
+    )?);
+    report.objective = stages.last().and_then(|s| s.objective);
+    report.stages = stages;
+    report.status = SolveStatus::Optimal;
     Ok(())
 }
 

@@ -1,0 +1,234 @@
+//! The exact Pareto front of a mission, by terminal reduction and a bi-objective Held-Karp DP.
+//!
+//! Cut a walk at the first visit of each target: each piece joins two terminals (start,
+//! targets, end). Replacing a piece by one between the same terminals that is no worse in both
+//! criteria keeps the walk valid and no worse. So every non-dominated `(distance, preference)`
+//! point is reached by concatenating Pareto-optimal pieces ([`pareto_paths`]) in some order of
+//! the targets, and the DP over (visited set, last target) that keeps a Pareto set per state
+//! finds them all, supported and unsupported. Exact without a pass limit (pieces may pass
+//! through any node any number of times). Time `O(2^k k^2 F^2 P)` in the worst case, for `k`
+//! targets, `F` labels per state and `P` pieces per terminal pair; `max_distance` prunes.
+
+use crate::algo::pareto_dijkstra::{pareto_paths, ParetoPaths};
+use crate::error::{Error, Result};
+use crate::graph::{Graph, NodeId};
+use crate::mission::Mission;
+use crate::planning::solve::with_slack;
+
+/// One non-dominated point with a walk that attains it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontPoint {
+    pub distance: f64,
+    pub preference: f64,
+    pub walk: Vec<NodeId>,
+}
+
+/// The Pareto front, by increasing distance (so strictly decreasing preference).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Front {
+    pub points: Vec<FrontPoint>,
+    /// Seconds spent on the terminal pieces and on the DP.
+    pub reduction_seconds: f64,
+    pub dp_seconds: f64,
+    /// Pareto pieces between terminal pairs (the terminal multigraph's arcs).
+    pub pieces: usize,
+}
+
+/// Largest number of targets (mandatory nodes besides the start) the DP accepts.
+pub const MAX_TARGETS: usize = 16;
+
+#[derive(Debug, Clone, Copy)]
+struct DpLabel {
+    distance: f64,
+    preference: f64,
+    /// Previous target (`u8::MAX`: the start) and the label index in its state.
+    prev: u8,
+    prev_label: u32,
+    /// The piece's label index in the previous terminal's tree.
+    piece: u32,
+}
+
+/// Keeps the non-dominated labels, sorted by distance then preference.
+fn pareto_filter(mut v: Vec<DpLabel>) -> Vec<DpLabel> {
+    v.sort_by(|a, b| {
+        a.distance
+            .total_cmp(&b.distance)
+            .then(a.preference.total_cmp(&b.preference))
+    });
+    let mut out: Vec<DpLabel> = Vec::with_capacity(v.len());
+    for l in v {
+        if out.last().is_none_or(|last| l.preference < last.preference) {
+            out.push(l);
+        }
+    }
+    out
+}
+
+impl Front {
+    /// The front of walks with distance at most `max_distance` (`f64::INFINITY`: all).
+    pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> Result<Front> {
+        let targets: Vec<NodeId> = mission.targets().collect();
+        let k = targets.len();
+        if k > MAX_TARGETS {
+            return Err(Error::InvalidSetting(format!(
+                "the Pareto DP handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}"
+            )));
+        }
+        let started = std::time::Instant::now();
+        let adjacency = graph.adjacency();
+        let cost = |e| (graph.distance(e), graph.preference(e));
+        // Trees from the start (index k) and from each target (0..k).
+        let mut trees: Vec<ParetoPaths> = targets
+            .iter()
+            .map(|&t| pareto_paths(&adjacency, t, cost, max_distance))
+            .collect();
+        trees.push(pareto_paths(&adjacency, mission.start, cost, max_distance));
+        let start_tree = k;
+        let pieces = |from: usize, to: NodeId| &trees[from].at[to.index()];
+        let piece_count: usize = (0..=k)
+            .map(|i| {
+                targets
+                    .iter()
+                    .chain([&mission.end])
+                    .map(|&t| pieces(i, t).len())
+                    .sum::<usize>()
+            })
+            .sum();
+        let reduction_seconds = started.elapsed().as_secs_f64();
+
+        let started = std::time::Instant::now();
+        let full = if k == 0 { 0 } else { (1usize << k) - 1 };
+        let mut states: Vec<Vec<DpLabel>> = vec![Vec::new(); (full + 1) * k.max(1)];
+        for mask in 1..=full {
+            for t in (0..k).filter(|t| mask & (1 << t) != 0) {
+                let prev_mask = mask ^ (1 << t);
+                let mut cand = Vec::new();
+                let mut extend = |prev: u8, prev_label: u32, d0: f64, p0: f64, tree: usize| {
+                    for &pi in pieces(tree, targets[t]) {
+                        let l = trees[tree].labels[pi as usize];
+                        let d = d0 + l.distance;
+                        if d <= max_distance {
+                            cand.push(DpLabel {
+                                distance: d,
+                                preference: p0 + l.preference,
+                                prev,
+                                prev_label,
+                                piece: pi,
+                            });
+                        }
+                    }
+                };
+                if prev_mask == 0 {
+                    extend(u8::MAX, 0, 0.0, 0.0, start_tree);
+                } else {
+                    for j in (0..k).filter(|j| prev_mask & (1 << j) != 0) {
+                        for (li, l) in states[prev_mask * k + j].iter().enumerate() {
+                            extend(j as u8, li as u32, l.distance, l.preference, j);
+                        }
+                    }
+                }
+                states[mask * k + t] = pareto_filter(cand);
+            }
+        }
+        // Last leg to the end.
+        let mut finals: Vec<(DpLabel, u8)> = Vec::new();
+        let to_end = |last: u8,
+                      prev_label: u32,
+                      d0: f64,
+                      p0: f64,
+                      tree: usize,
+                      out: &mut Vec<(DpLabel, u8)>| {
+            for &pi in pieces(tree, mission.end) {
+                let l = trees[tree].labels[pi as usize];
+                let d = d0 + l.distance;
+                if d <= max_distance {
+                    out.push((
+                        DpLabel {
+                            distance: d,
+                            preference: p0 + l.preference,
+                            prev: last,
+                            prev_label,
+                            piece: pi,
+                        },
+                        last,
+                    ));
+                }
+            }
+        };
+        if k == 0 {
+            to_end(u8::MAX, 0, 0.0, 0.0, start_tree, &mut finals);
+        } else {
+            for j in 0..k {
+                for (li, l) in states[full * k + j].iter().enumerate() {
+                    to_end(j as u8, li as u32, l.distance, l.preference, j, &mut finals);
+                }
+            }
+        }
+        let kept = pareto_filter(finals.iter().map(|f| f.0).collect());
+        let tree_of = |prev: u8| {
+            if prev == u8::MAX {
+                start_tree
+            } else {
+                prev as usize
+            }
+        };
+        let points = kept
+            .iter()
+            .map(|fl| {
+                // Walk back: the last piece into the end, then each target's piece.
+                let mut legs: Vec<Vec<NodeId>> = vec![trees[tree_of(fl.prev)].path(fl.piece)];
+                let (mut mask, mut at, mut li) = (full, fl.prev, fl.prev_label);
+                while at != u8::MAX {
+                    let l = states[mask * k + at as usize][li as usize];
+                    legs.push(trees[tree_of(l.prev)].path(l.piece));
+                    mask ^= 1 << at;
+                    at = l.prev;
+                    li = l.prev_label;
+                }
+                legs.reverse();
+                let mut walk = vec![mission.start];
+                for leg in legs {
+                    walk.extend_from_slice(&leg[1..]);
+                }
+                FrontPoint {
+                    distance: fl.distance,
+                    preference: fl.preference,
+                    walk,
+                }
+            })
+            .collect();
+        Ok(Front {
+            points,
+            reduction_seconds,
+            dp_seconds: started.elapsed().as_secs_f64(),
+            pieces: piece_count,
+        })
+    }
+
+    /// Least distance, then least preference: the lexicographic optimum with `eps = 0`.
+    pub fn shortest(&self) -> Option<&FrontPoint> {
+        self.points.first()
+    }
+
+    /// Least preference among points within `(1 + eps)` of the shortest distance (then the
+    /// least distance at that preference: the point is on the front).
+    pub fn lex(&self, eps: f64) -> Option<&FrontPoint> {
+        let cap = with_slack((1.0 + eps) * self.shortest()?.distance);
+        self.points.iter().rev().find(|p| p.distance <= cap)
+    }
+
+    /// Least distance among points with preference at most `cap` (then least preference).
+    pub fn within_preference(&self, cap: f64) -> Option<&FrontPoint> {
+        let cap = with_slack(cap);
+        self.points.iter().find(|p| p.preference <= cap)
+    }
+
+    /// Least `distance + lambda * preference` (ties: least distance).
+    pub fn weighted(&self, lambda: f64) -> Option<&FrontPoint> {
+        self.points.iter().min_by(|a, b| {
+            (a.distance + lambda * a.preference)
+                .total_cmp(&(b.distance + lambda * b.preference))
+                .then(a.distance.total_cmp(&b.distance))
+        })
+    }
+}
