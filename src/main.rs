@@ -36,6 +36,14 @@ enum Command {
     Train(TrainArgs),
     /// Time filling the preferences of a 10,000-edge graph from a model; writes Markdown.
     BenchPredict(BenchPredictArgs),
+    /// Time the Pareto engine on terrain graphs; writes Markdown.
+    BenchPareto(BenchParetoArgs),
+    /// The exact Pareto front of a mission (JSON, CSV, plots), with the lex, probe and
+    /// distance-only points marked.
+    Pareto(ParetoArgs),
+    /// Plan again from the current node after edges were blocked or re-costed, or new
+    /// mandatory nodes appeared.
+    Replan(ReplanArgs),
     /// Score a trained model on a dataset (every row).
     Evaluate(EvaluateArgs),
 }
@@ -97,6 +105,23 @@ struct BenchPredictArgs {
     repeats: usize,
     /// Markdown file to write (rewritten).
     #[arg(long, default_value = "results/bench-predict.md")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct BenchParetoArgs {
+    /// The 300-node terrain graph.
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    #[arg(long, default_value_t = 50)]
+    instances: usize,
+    #[arg(long, default_value_t = 10)]
+    large_instances: usize,
+    #[arg(long, default_value_t = 10_000)]
+    large_waypoints: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long, default_value = "results/bench-pareto.md")]
     out: PathBuf,
 }
 
@@ -201,7 +226,7 @@ enum ObjectiveArg {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum EngineArg {
-    /// The fastest exact engine for the case (pareto without a pass limit and with at most 12
+    /// The fastest exact engine for the case (pareto without a pass limit and with at most 16
     /// mandatory nodes, milp otherwise).
     Auto,
     /// The flow MILP on the whole graph (HiGHS).
@@ -218,6 +243,15 @@ enum EngineArg {
 struct SolveArgs {
     #[command(flatten)]
     mission: MissionArgs,
+    #[command(flatten)]
+    plan: PlanArgs,
+    #[command(flatten)]
+    preferences: PreferenceArgs,
+}
+
+/// How to plan, shared by `solve` and `replan`.
+#[derive(Args)]
+struct PlanArgs {
     #[arg(long, value_enum, default_value_t = ObjectiveArg::Distance)]
     objective: ObjectiveArg,
     /// lex: allowed relative excess over the shortest distance.
@@ -240,6 +274,41 @@ struct SolveArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Args)]
+struct ReplanArgs {
+    /// Graph file (.json, .tsp, .tsv/.txt edge list).
+    #[arg(long)]
+    graph: PathBuf,
+    /// Where the vehicle is now.
+    #[arg(long)]
+    current: String,
+    #[arg(long)]
+    end: String,
+    /// The mission's mandatory nodes, comma-separated.
+    #[arg(long, default_value = "")]
+    mandatory: String,
+    /// Mandatory nodes already visited, comma-separated.
+    #[arg(long, default_value = "")]
+    visited: String,
+    /// An edge that became impassable, `U:V`; repeat for more.
+    #[arg(long)]
+    block: Vec<String>,
+    /// A new preference for an edge, `U:V=COST`; repeat for more.
+    #[arg(long)]
+    recost: Vec<String>,
+    /// New mandatory nodes, comma-separated.
+    #[arg(long, default_value = "")]
+    add_mandatory: String,
+    #[command(flatten)]
+    plan: PlanArgs,
+    #[command(flatten)]
+    preferences: PreferenceArgs,
+}
+
+#[derive(Args)]
+struct PreferenceArgs {
     /// Fill edge preferences from this model file's predictions (needs --weather).
     #[arg(long, conflicts_with = "oracle")]
     model: Option<PathBuf>,
@@ -252,6 +321,29 @@ struct SolveArgs {
     /// How predictions become preferences.
     #[arg(long, value_enum, default_value_t = CostArg::Expected)]
     cost: CostArg,
+}
+
+#[derive(Args)]
+struct ParetoArgs {
+    #[command(flatten)]
+    mission: MissionArgs,
+    #[command(flatten)]
+    preferences: PreferenceArgs,
+    /// The lex point to mark: within (1 + eps) of the shortest distance.
+    #[arg(long, default_value_t = 0.0)]
+    eps: f64,
+    /// Front as JSON (points with walks, and the marked points).
+    #[arg(long)]
+    out: PathBuf,
+    /// Front as CSV (distance, preference, steps).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Pictures of the front (.svg or .png); repeat for both.
+    #[arg(long)]
+    plot: Vec<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -326,9 +418,12 @@ fn connectivity(arg: ConnectivityArg) -> ConnectivityChoice {
     }
 }
 
-fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
+/// Fills the graph's preferences from a model or the oracle, if asked.
+fn fill_preferences(
+    graph: &mut agvplan::graph::Graph,
+    args: &PreferenceArgs,
+) -> anyhow::Result<()> {
     use agvplan::learn::costs::{apply_model, apply_oracle, CostKind};
-    let (mut graph, mission) = load(&args.mission)?;
     let kind = match args.cost {
         CostArg::Expected => CostKind::Expected,
         CostArg::Binary => CostKind::Binary,
@@ -342,49 +437,226 @@ fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
         match &args.model {
             Some(path) => {
                 let file = agvplan::learn::model_file::ModelFile::load(path)?;
-                apply_model(&mut graph, &file.model, weather, kind)?;
+                apply_model(graph, &file.model, weather, kind)?;
             }
-            None => apply_oracle(
-                &mut graph,
-                &agvplan::sim::FailureModel::default(),
-                weather,
-                kind,
-            )?,
+            None => apply_oracle(graph, &agvplan::sim::FailureModel::default(), weather, kind)?,
         }
     } else if args.weather.is_some() {
         bail!("--weather is used with --model or --oracle");
     }
-    let objective = match args.objective {
+    Ok(())
+}
+
+fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::planning::front::FrontPoint;
+    use agvplan::planning::probe::probe_walk;
+    use agvplan::plot::chart::{write_chart, Chart, Series};
+    use plotters::style::RGBColor;
+    for p in std::iter::once(&args.out)
+        .chain(&args.csv)
+        .chain(&args.plot)
+    {
+        refuse_overwrite(p, args.force)?;
+    }
+    if args.mission.max_passes.is_some() {
+        bail!("the exact Pareto front is computed without a pass limit");
+    }
+    if !(args.eps.is_finite() && args.eps >= 0.0) {
+        bail!("--eps must be finite and >= 0");
+    }
+    let (mut graph, mission) = load(&args.mission)?;
+    fill_preferences(&mut graph, &args.preferences)?;
+    let front = agvplan::planning::pareto_front(&graph, &mission)?;
+    let labels = |w: &[agvplan::graph::NodeId]| {
+        w.iter()
+            .map(|&v| graph.label(v).to_string())
+            .collect::<Vec<_>>()
+    };
+    let point = |p: &FrontPoint| serde_json::json!({ "distance": p.distance, "preference": p.preference, "walk": labels(&p.walk) });
+    let shortest = front.shortest().expect("a reachable mission has a walk");
+    let lex = front
+        .lex(args.eps)
+        .expect("the shortest point is within the cap");
+    let probe_walk = probe_walk(&graph, &mission).expect("reachable");
+    let probe_p: f64 = probe_walk
+        .windows(2)
+        .map(|s| graph.preference(graph.find_edge(s[0], s[1]).expect("walk edge")))
+        .sum();
+    let probe = front
+        .within_preference(probe_p)
+        .expect("the probe walk is a walk");
+    let doc = serde_json::json!({
+        "points": front.points.iter().map(point).collect::<Vec<_>>(),
+        "distance_only": point(shortest),
+        "lex": { "eps": args.eps, "point": point(lex) },
+        "probe": { "probe_preference": probe_p, "point": point(probe) },
+        "pieces": front.pieces,
+        "reduction_seconds": front.reduction_seconds,
+        "dp_seconds": front.dp_seconds,
+    });
+    std::fs::write(&args.out, serde_json::to_string_pretty(&doc)? + "\n")
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(csv) = &args.csv {
+        let mut text = String::from("distance,preference,steps\n");
+        for p in &front.points {
+            text.push_str(&format!(
+                "{},{},{}\n",
+                p.distance,
+                p.preference,
+                p.walk.len() - 1
+            ));
+        }
+        std::fs::write(csv, text).with_context(|| format!("writing {}", csv.display()))?;
+    }
+    let km = |p: &FrontPoint| (p.distance / 1000.0, p.preference);
+    let lex_name = format!("lex, eps = {}", args.eps);
+    for path in &args.plot {
+        let chart = Chart {
+            title: "Pareto front: distance vs preference",
+            x_label: "distance / 1000 (km on terrain graphs)",
+            y_label: "preference",
+            series: vec![
+                Series {
+                    name: "Pareto front",
+                    points: front.points.iter().map(km).collect(),
+                    color: RGBColor(60, 60, 60),
+                    line: true,
+                },
+                Series {
+                    name: "distance only (PCO)",
+                    points: vec![km(shortest)],
+                    color: RGBColor(200, 40, 40),
+                    line: false,
+                },
+                Series {
+                    name: &lex_name,
+                    points: vec![km(lex)],
+                    color: RGBColor(40, 100, 200),
+                    line: false,
+                },
+                Series {
+                    name: "probe (PCMCO)",
+                    points: vec![km(probe)],
+                    color: RGBColor(30, 150, 60),
+                    line: false,
+                },
+            ],
+            diagonal: false,
+        };
+        write_chart(path, &chart)?;
+    }
+    let last = front.points.last().expect("non-empty");
+    println!(
+        "{} non-dominated points (distance {} .. {}, preference {} .. {}); {} Pareto pieces; reduction {:.3} s, DP {:.3} s",
+        front.points.len(),
+        shortest.distance,
+        last.distance,
+        shortest.preference,
+        last.preference,
+        front.pieces,
+        front.reduction_seconds,
+        front.dp_seconds
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plan_settings(plan: &PlanArgs, max_passes: Option<u32>, conn: ConnectivityArg) -> SolveSettings {
+    let objective = match plan.objective {
         ObjectiveArg::Distance => Objective::Distance,
-        ObjectiveArg::Lex => Objective::Lex { eps: args.eps },
+        ObjectiveArg::Lex => Objective::Lex { eps: plan.eps },
         ObjectiveArg::Probe => Objective::Probe,
         ObjectiveArg::Weighted => Objective::Weighted {
-            lambda: args.lambda,
+            lambda: plan.lambda,
         },
     };
-    let settings = SolveSettings::default()
+    SolveSettings::default()
         .objective(objective)
-        .engine(match args.engine {
+        .engine(match plan.engine {
             EngineArg::Auto => Engine::Auto,
             EngineArg::Milp => Engine::Milp,
             EngineArg::Pareto => Engine::Pareto,
             EngineArg::Dp => Engine::Dp,
         })
-        .max_passes(args.mission.max_passes)
-        .time_limit(args.time_limit)
-        .threads(args.threads)
-        .lp_bound(!args.no_lp_bound)
-        .connectivity(connectivity(args.mission.connectivity));
-    let report = agvplan::planning::solve(&graph, &mission, &settings)?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&report.to_json(&graph))?);
+        .max_passes(max_passes)
+        .time_limit(plan.time_limit)
+        .threads(plan.threads)
+        .lp_bound(!plan.no_lp_bound)
+        .connectivity(connectivity(conn))
+}
+
+/// Prints a report and turns its status into the exit code.
+fn report_out(
+    report: &agvplan::planning::SolveReport,
+    graph: &agvplan::graph::Graph,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report.to_json(graph))?);
     } else {
-        print!("{}", report.summary(&graph));
+        print!("{}", report.summary(graph));
     }
     Ok(match (report.status, &report.plan) {
         (SolveStatus::Infeasible, _) | (_, None) => ExitCode::from(1),
         _ => ExitCode::SUCCESS,
     })
+}
+
+fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
+    let (mut graph, mission) = load(&args.mission)?;
+    fill_preferences(&mut graph, &args.preferences)?;
+    let settings = plan_settings(
+        &args.plan,
+        args.mission.max_passes,
+        args.mission.connectivity,
+    );
+    let report = agvplan::planning::solve(&graph, &mission, &settings)?;
+    report_out(&report, &graph, args.plan.json)
+}
+
+fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::planning::replan::{replan, Changes, ReplanRequest};
+    let mut graph = read_graph(&args.graph, None)?;
+    fill_preferences(&mut graph, &args.preferences)?;
+    let labels = |text: &str| match MandatorySpec::parse(text) {
+        MandatorySpec::Labels(l) => l,
+        MandatorySpec::All => graph
+            .node_ids()
+            .map(|v| graph.label(v).to_string())
+            .collect(),
+    };
+    let pair = |text: &str| -> anyhow::Result<(String, String)> {
+        match text.split_once(':') {
+            Some((u, v)) if !u.is_empty() && !v.is_empty() => Ok((u.to_string(), v.to_string())),
+            _ => bail!("edge '{text}' must be written U:V"),
+        }
+    };
+    let mut changes = Changes {
+        new_mandatory: labels(&args.add_mandatory),
+        ..Changes::default()
+    };
+    for b in &args.block {
+        changes.blocked.push(pair(b)?);
+    }
+    for r in &args.recost {
+        let Some((edge, cost)) = r.split_once('=') else {
+            bail!("--recost '{r}' must be written U:V=COST");
+        };
+        let cost: f64 = cost
+            .trim()
+            .parse()
+            .with_context(|| format!("--recost '{r}': COST is not a number"))?;
+        changes.recost.push((pair(edge)?, cost));
+    }
+    let request = ReplanRequest {
+        current: args.current.clone(),
+        end: args.end.clone(),
+        mandatory: labels(&args.mandatory),
+        visited: labels(&args.visited),
+        changes,
+    };
+    let settings = plan_settings(&args.plan, None, ConnectivityArg::Auto);
+    let out = replan(&graph, &request, &settings)?;
+    report_out(&out.report, &out.graph, args.plan.json)
 }
 
 fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
@@ -616,6 +888,20 @@ fn bench_predict(args: BenchPredictArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn bench_pareto(args: BenchParetoArgs) -> anyhow::Result<ExitCode> {
+    let graph = read_graph(&args.graph, None)?;
+    let config = agvplan::bench::ParetoBenchConfig {
+        instances: args.instances,
+        large_instances: args.large_instances,
+        large_waypoints: args.large_waypoints,
+        seed: args.seed,
+    };
+    let table = agvplan::bench::run_pareto(&config, &graph, &mut |line| eprintln!("{line}"))?;
+    print!("{table}");
+    std::fs::write(&args.out, table).with_context(|| format!("writing {}", args.out.display()))?;
+    Ok(ExitCode::SUCCESS)
+}
+
 fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     use agvplan::learn::Predict;
     let file = agvplan::learn::model_file::ModelFile::load(&args.model)?;
@@ -639,6 +925,9 @@ fn main() -> ExitCode {
         Command::Train(a) => train(a),
         Command::Evaluate(a) => evaluate(a),
         Command::BenchPredict(a) => bench_predict(a),
+        Command::BenchPareto(a) => bench_pareto(a),
+        Command::Pareto(a) => pareto(a),
+        Command::Replan(a) => replan(a),
     };
     match result {
         Ok(code) => code,

@@ -35,7 +35,16 @@ fn solve_json(graph: &str, args: &[&str]) -> serde_json::Value {
 fn solve_json_on_tsplib() {
     let v = solve_json(
         "instances/tsplib/gr17.tsp",
-        &["--start", "1", "--end", "1", "--mandatory", "all"],
+        &[
+            "--start",
+            "1",
+            "--end",
+            "1",
+            "--mandatory",
+            "all",
+            "--engine",
+            "milp",
+        ],
     );
     assert_eq!(v["status"], "optimal");
     assert_eq!(v["distance"], 2085.0);
@@ -368,4 +377,134 @@ fn terrain_simulate_train_solve_pipeline() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("--force"));
+}
+
+#[test]
+fn pareto_and_replan_on_the_default_graph() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, csv, png, svg) = (
+        dir.path().join("f.json"),
+        dir.path().join("f.csv"),
+        dir.path().join("f.png"),
+        dir.path().join("f.svg"),
+    );
+    agvplan()
+        .args(["pareto", "--graph"])
+        .arg(repo("instances/jacksboro.json"))
+        .args([
+            "--start",
+            "w0",
+            "--end",
+            "w12",
+            "--mandatory",
+            "w3,w7,w30,w93",
+        ])
+        .args(["--oracle", "--weather", "7,3,5", "--eps", "0.1", "--out"])
+        .arg(&json)
+        .arg("--csv")
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&png)
+        .arg("--plot")
+        .arg(&svg)
+        .assert()
+        .success();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert!(points.len() >= 2);
+    for w in points.windows(2) {
+        assert!(w[0]["distance"].as_f64() < w[1]["distance"].as_f64());
+        assert!(w[0]["preference"].as_f64() > w[1]["preference"].as_f64());
+    }
+    // The marked points agree with solve.
+    let lex = solve_json(
+        "instances/jacksboro.json",
+        &[
+            "--start",
+            "w0",
+            "--end",
+            "w12",
+            "--mandatory",
+            "w3,w7,w30,w93",
+            "--oracle",
+            "--weather",
+            "7,3,5",
+            "--objective",
+            "lex",
+            "--eps",
+            "0.1",
+            "--engine",
+            "milp",
+            "--no-lp-bound",
+        ],
+    );
+    assert!(
+        (lex["preference"].as_f64().unwrap() - v["lex"]["point"]["preference"].as_f64().unwrap())
+            .abs()
+            < 1e-6
+    );
+    assert!(
+        (lex["distance"].as_f64().unwrap() - v["lex"]["point"]["distance"].as_f64().unwrap()).abs()
+            < 1e-3
+    );
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        points.len() + 1
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+
+    // Replan from w3 after blocking the edge the plan took next, with a new mandatory node.
+    let out = agvplan()
+        .args(["replan", "--graph"])
+        .arg(repo("instances/jacksboro.json"))
+        .args([
+            "--current",
+            "w3",
+            "--end",
+            "w12",
+            "--mandatory",
+            "w3,w7,w30,w93",
+            "--visited",
+            "w3",
+        ])
+        .args([
+            "--block",
+            "w3:w179",
+            "--add-mandatory",
+            "w50",
+            "--oracle",
+            "--weather",
+            "7,3,5",
+        ])
+        .args(["--objective", "lex", "--json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let r = json_of(&out);
+    assert_eq!(r["status"], "optimal");
+    let walk: Vec<&str> = r["walk"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    assert_eq!(walk.first(), Some(&"w3"));
+    assert_eq!(walk.last(), Some(&"w12"));
+    for m in ["w7", "w30", "w93", "w50"] {
+        assert!(walk.contains(&m), "{m}");
+    }
+    assert!(!walk
+        .windows(2)
+        .any(|s| (s[0], s[1]) == ("w3", "w179") || (s[0], s[1]) == ("w179", "w3")));
+    agvplan()
+        .args(["replan", "--graph"])
+        .arg(repo("instances/jacksboro.json"))
+        .args(["--current", "w3", "--end", "w12", "--block", "w3:w4"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no edge w3-w4"));
 }

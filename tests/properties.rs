@@ -109,7 +109,7 @@ proptest! {
 
     #[test]
     fn pareto_front_equals_exhaustive_search(case in small_case(6, 3)) {
-        let front = Front::compute(&case.graph, &case.mission, f64::INFINITY).unwrap();
+        let front = Front::compute(&case.graph, &case.mission, agvplan::planning::front::Bounds::NONE).unwrap();
         for p in &front.points {
             validate(&case.graph, &case.mission, &p.walk, Some((p.distance, p.preference)), &Requirements::default())
                 .expect("front walks are valid");

@@ -142,7 +142,9 @@ fn pareto_piece_through_another_terminal() {
     // Shortest: s a b d (3, 5). Least preference: s a s c b d (1+1+2+2+1 = 7, 0).
     assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 0.0 }), (3.0, 5.0));
     assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 2.0 }), (7.0, 0.0));
-    let front = agvplan::planning::front::Front::compute(&g, &m, f64::INFINITY).unwrap();
+    let front =
+        agvplan::planning::front::Front::compute(&g, &m, agvplan::planning::front::Bounds::NONE)
+            .unwrap();
     let points: Vec<_> = front
         .points
         .iter()

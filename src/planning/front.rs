@@ -7,7 +7,9 @@
 //! the targets, and the DP over (visited set, last target) that keeps a Pareto set per state
 //! finds them all, supported and unsupported. Exact without a pass limit (pieces may pass
 //! through any node any number of times). Time `O(2^k k^2 F^2 P)` in the worst case, for `k`
-//! targets, `F` labels per state and `P` pieces per terminal pair; `max_distance` prunes.
+//! targets, `F` labels per state and `P` pieces per terminal pair. Bounds on either criterion
+//! prune every label that cannot end within them: its cost so far plus a lower bound on the rest
+//! (a scalar Held-Karp over the cheapest pieces, run backwards) must stay within the bound.
 
 use crate::algo::pareto_dijkstra::{pareto_paths, ParetoPaths};
 use crate::error::{Error, Result};
@@ -32,6 +34,20 @@ pub struct Front {
     pub dp_seconds: f64,
     /// Pareto pieces between terminal pairs (the terminal multigraph's arcs).
     pub pieces: usize,
+}
+
+/// Upper bounds on the points sought; `Bounds::NONE` asks for the whole front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub distance: f64,
+    pub preference: f64,
+}
+
+impl Bounds {
+    pub const NONE: Bounds = Bounds {
+        distance: f64::INFINITY,
+        preference: f64::INFINITY,
+    };
 }
 
 /// Largest number of targets (mandatory nodes besides the start) the DP accepts.
@@ -65,8 +81,9 @@ fn pareto_filter(mut v: Vec<DpLabel>) -> Vec<DpLabel> {
 }
 
 impl Front {
-    /// The front of walks with distance at most `max_distance` (`f64::INFINITY`: all).
-    pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> Result<Front> {
+    /// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]).
+    pub fn compute(graph: &Graph, mission: &Mission, bounds: Bounds) -> Result<Front> {
+        let max_distance = bounds.distance;
         let targets: Vec<NodeId> = mission.targets().collect();
         let k = targets.len();
         if k > MAX_TARGETS {
@@ -95,9 +112,44 @@ impl Front {
             })
             .sum();
         let reduction_seconds = started.elapsed().as_secs_f64();
+        // rest[c][mask * k + j]: least criterion-c cost from target j, having visited `mask`,
+        // through the other targets to the end (cheapest pieces, so a lower bound).
+        let cheapest = |tree: usize, to: NodeId, c: usize| -> f64 {
+            pieces(tree, to)
+                .iter()
+                .map(|&i| {
+                    let l = trees[tree].labels[i as usize];
+                    if c == 0 {
+                        l.distance
+                    } else {
+                        l.preference
+                    }
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let full_mask = if k == 0 { 0 } else { (1usize << k) - 1 };
+        let mut rest = vec![vec![f64::INFINITY; (full_mask + 1) * k.max(1)]; 2];
+        for (c, rest_c) in rest.iter_mut().enumerate() {
+            for mask in (1..=full_mask).rev() {
+                for j in (0..k).filter(|j| mask & (1 << j) != 0) {
+                    rest_c[mask * k + j] = if mask == full_mask {
+                        cheapest(j, mission.end, c)
+                    } else {
+                        (0..k)
+                            .filter(|t| mask & (1 << t) == 0)
+                            .map(|t| cheapest(j, targets[t], c) + rest_c[(mask | (1 << t)) * k + t])
+                            .fold(f64::INFINITY, f64::min)
+                    };
+                }
+            }
+        }
+        let within = |mask: usize, t: usize, d: f64, p: f64| {
+            d + rest[0][mask * k + t] <= bounds.distance
+                && p + rest[1][mask * k + t] <= bounds.preference
+        };
 
         let started = std::time::Instant::now();
-        let full = if k == 0 { 0 } else { (1usize << k) - 1 };
+        let full = full_mask;
         let mut states: Vec<Vec<DpLabel>> = vec![Vec::new(); (full + 1) * k.max(1)];
         for mask in 1..=full {
             for t in (0..k).filter(|t| mask & (1 << t) != 0) {
@@ -106,11 +158,11 @@ impl Front {
                 let mut extend = |prev: u8, prev_label: u32, d0: f64, p0: f64, tree: usize| {
                     for &pi in pieces(tree, targets[t]) {
                         let l = trees[tree].labels[pi as usize];
-                        let d = d0 + l.distance;
-                        if d <= max_distance {
+                        let (d, p) = (d0 + l.distance, p0 + l.preference);
+                        if within(mask, t, d, p) {
                             cand.push(DpLabel {
                                 distance: d,
-                                preference: p0 + l.preference,
+                                preference: p,
                                 prev,
                                 prev_label,
                                 piece: pi,
@@ -140,12 +192,12 @@ impl Front {
                       out: &mut Vec<(DpLabel, u8)>| {
             for &pi in pieces(tree, mission.end) {
                 let l = trees[tree].labels[pi as usize];
-                let d = d0 + l.distance;
-                if d <= max_distance {
+                let (d, p) = (d0 + l.distance, p0 + l.preference);
+                if d <= bounds.distance && p <= bounds.preference {
                     out.push((
                         DpLabel {
                             distance: d,
-                            preference: p0 + l.preference,
+                            preference: p,
                             prev: last,
                             prev_label,
                             piece: pi,

@@ -8,6 +8,7 @@ pub mod linear;
 pub mod milp;
 pub mod probe;
 pub mod relaxation;
+pub mod replan;
 pub mod report;
 pub mod settings;
 pub mod solve;
@@ -16,4 +17,4 @@ pub mod walk;
 
 pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
 pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, SolveSettings};
-pub use solve::{solve, solve_checked};
+pub use solve::{pareto_front, solve, solve_checked};

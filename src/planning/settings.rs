@@ -110,7 +110,7 @@ impl SolveSettings {
     /// Above this many mandatory nodes (besides the start), `Auto` connectivity uses cut rounds.
     pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
     /// Up to this many targets (and without a pass limit), `Auto` runs the Pareto DP.
-    pub const AUTO_PARETO_MAX_TARGETS: usize = 12;
+    pub const AUTO_PARETO_MAX_TARGETS: usize = 16;
 
     /// The engine `Auto` stands for on a mission with `targets` mandatory nodes besides the
     /// start; other choices stand for themselves.

@@ -182,28 +182,33 @@ fn solve_pareto(
     settings: &SolveSettings,
     report: &mut SolveReport,
 ) -> Result<()> {
-    use crate::planning::front::Front;
+    use crate::planning::front::{Bounds, Front};
     let started = Instant::now();
-    // The scalar DP's answers bound the distance of the point sought.
-    let shortest = || -> Result<f64> {
+    // The scalar DP's answers bound the point sought in both criteria.
+    let unreachable = || Error::Solver("a terminal is unreachable".into());
+    let lex_optimum = || -> Result<(f64, f64)> {
         dp::solve(graph, mission, Objective::Distance)?
-            .map(|a| a.distance)
-            .ok_or_else(|| Error::Solver("a terminal is unreachable".into()))
+            .map(|a| (a.distance, a.preference))
+            .ok_or_else(unreachable)
+    };
+    let bounds = |d: f64, p: f64| Bounds {
+        distance: with_slack(d),
+        preference: with_slack(p),
     };
     let mut stages = Vec::new();
     let (point, caps) = match settings.objective {
         Objective::Distance => {
-            let d = shortest()?;
-            let front = Front::compute(graph, mission, with_slack(d))?;
+            let (d, p) = lex_optimum()?;
+            let front = Front::compute(graph, mission, bounds(d, p))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.shortest().cloned();
             stages.push(exact_stage("distance", d, started.elapsed().as_secs_f64()));
             (p, Requirements::default())
         }
         Objective::Lex { eps } => {
-            let d = shortest()?;
+            let (d, p) = lex_optimum()?;
             let cap = with_slack((1.0 + eps) * d);
-            let front = Front::compute(graph, mission, cap)?;
+            let front = Front::compute(graph, mission, bounds((1.0 + eps) * d, p))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.lex(eps).cloned();
             let secs = started.elapsed().as_secs_f64();
@@ -223,9 +228,14 @@ fn solve_pareto(
         Objective::Weighted { lambda } => {
             let w = dp::solve(graph, mission, settings.objective)?
                 .map(|a| a.distance + lambda * a.preference)
-                .ok_or_else(|| Error::Solver("a terminal is unreachable".into()))?;
-            // A point of value w has distance at most w.
-            let front = Front::compute(graph, mission, with_slack(w))?;
+                .ok_or_else(unreachable)?;
+            // A point of value w has distance at most w and preference at most w / lambda.
+            let p_max = if lambda > 0.0 {
+                w / lambda
+            } else {
+                f64::INFINITY
+            };
+            let front = Front::compute(graph, mission, bounds(w, p_max))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.weighted(lambda).cloned();
             if let Some(pt) = &p {
@@ -248,7 +258,7 @@ fn solve_pareto(
             r.objective = Some(probe.preference);
             stages.push(r);
             // The probe walk itself has preference P0: the answer is no longer than it.
-            let front = Front::compute(graph, mission, with_slack(probe.distance))?;
+            let front = Front::compute(graph, mission, bounds(probe.distance, probe.preference))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.within_preference(probe.preference).cloned();
             let secs = started.elapsed().as_secs_f64();
@@ -616,4 +626,40 @@ impl<'a> MilpRun<'a> {
 /// Values of the arc columns, in dense arc order.
 fn column_values(compiled: &CompiledModel, x: &[f64]) -> Vec<f64> {
     compiled.arc_cols.iter().map(|c| x[c.0]).collect()
+}
+
+/// The exact Pareto front of a mission (no pass limit), every walk validated.
+pub fn pareto_front(graph: &Graph, mission: &Mission) -> Result<crate::planning::front::Front> {
+    use crate::planning::front::{Bounds, Front};
+    check_mission(graph, mission)?;
+    if let Some(e) = graph
+        .edge_ids()
+        .find(|&e| graph.edge(e).preference.is_none())
+    {
+        let (u, v) = graph.endpoints(e);
+        return Err(Error::InvalidSetting(format!(
+            "a Pareto front needs a preference on every edge; edge {}-{} has none",
+            graph.label(u),
+            graph.label(v)
+        )));
+    }
+    if let Some(v) = mission.unreachable_node(graph) {
+        return Err(Error::InvalidMission(format!(
+            "node '{}' is not reachable from the start '{}'",
+            graph.label(v),
+            graph.label(mission.start)
+        )));
+    }
+    let front = Front::compute(graph, mission, Bounds::NONE)?;
+    for p in &front.points {
+        validate(
+            graph,
+            mission,
+            &p.walk,
+            Some((p.distance, p.preference)),
+            &Requirements::default(),
+        )
+        .map_err(Error::Validation)?;
+    }
+    Ok(front)
 }

@@ -1,6 +1,7 @@
 //! A terrain map: hillshade, the graph's edges and waypoints, and optional walks on top.
 
-use crate::error::{Error, Result};
+use super::{draw_error, ImageFormat};
+use crate::error::Result;
 use crate::graph::{Graph, NodeId};
 use crate::terrain::Terrain;
 use plotters::prelude::*;
@@ -105,34 +106,22 @@ pub fn write_map(path: &Path, t: &Terrain, graph: &Graph, walks: &[WalkLayer]) -
         (t.cols() as f64 * scale) as u32,
         (t.rows() as f64 * scale) as u32,
     );
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let fail = |e: String| Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e),
-    };
-    match ext.as_deref() {
-        Some("png") => draw(
+    match ImageFormat::of(path)? {
+        ImageFormat::Png => draw(
             BitMapBackend::new(path, size).into_drawing_area(),
             t,
             graph,
             walks,
             scale,
         )
-        .map_err(|e| fail(e.to_string())),
-        Some("svg") => draw(
+        .map_err(|e| draw_error(path, e)),
+        ImageFormat::Svg => draw(
             SVGBackend::new(path, size).into_drawing_area(),
             t,
             graph,
             walks,
             scale,
         )
-        .map_err(|e| fail(e.to_string())),
-        _ => Err(Error::InvalidSetting(format!(
-            "map file must end in .png or .svg: {}",
-            path.display()
-        ))),
+        .map_err(|e| draw_error(path, e)),
     }
 }

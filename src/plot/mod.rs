@@ -1,3 +1,56 @@
-//! Pictures: terrain maps (hillshade, graph, walks), as PNG or SVG with plotters.
+//! Pictures: terrain maps (hillshade, graph, walks) and charts, as PNG or SVG with plotters.
+//!
+//! Text uses DejaVu Sans, shipped in `assets/fonts/` and compiled in, so no system font is
+//! needed (plotters' `ab_glyph` backend).
 
+pub mod chart;
 pub mod map;
+
+use crate::error::{Error, Result};
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Registers the shipped font as `sans-serif` (once per process).
+pub fn register_font() {
+    static DONE: Once = Once::new();
+    DONE.call_once(|| {
+        plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, FONT)
+            .map_err(|_| ())
+            .expect("the shipped font is a valid TrueType file");
+    });
+}
+
+/// The picture format implied by a file name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    Png,
+    Svg,
+}
+
+impl ImageFormat {
+    pub fn of(path: &Path) -> Result<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(Self::Png),
+            Some("svg") => Ok(Self::Svg),
+            _ => Err(Error::InvalidSetting(format!(
+                "picture file must end in .png or .svg: {}",
+                path.display()
+            ))),
+        }
+    }
+}
+
+/// An I/O error for a picture file.
+pub(crate) fn draw_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
