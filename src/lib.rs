@@ -7,6 +7,7 @@
 pub mod algo;
 pub mod bench;
 pub mod error;
+pub mod experiments;
 pub mod graph;
 pub mod io;
 pub mod learn;

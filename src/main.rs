@@ -44,6 +44,12 @@ enum Command {
     /// Plan again from the current node after edges were blocked or re-costed, or new
     /// mandatory nodes appeared.
     Replan(ReplanArgs),
+    /// Draw the seeded benchmark instances (missions with a weather each).
+    BenchmarkInstances(BenchmarkInstancesArgs),
+    /// Run every method on the benchmark instances; write runs, tables and pictures.
+    Experiment(ExperimentArgs),
+    /// Join the runs of `experiment --shard` and write the tables.
+    Merge(MergeArgs),
     /// Score a trained model on a dataset (every row).
     Evaluate(EvaluateArgs),
 }
@@ -123,6 +129,65 @@ struct BenchParetoArgs {
     seed: u64,
     #[arg(long, default_value = "results/bench-pareto.md")]
     out: PathBuf,
+}
+
+#[derive(Args)]
+struct BenchmarkInstancesArgs {
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    /// Instances per group (fine, moderate, difficult, mixed).
+    #[arg(long, default_value_t = 50)]
+    per_group: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[arg(long, default_value = "instances/benchmarks/instances.json")]
+    out: PathBuf,
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct ExperimentArgs {
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    #[arg(long, default_value = "instances/benchmarks/instances.json")]
+    instances: PathBuf,
+    /// The network's model file.
+    #[arg(long, default_value = "results/model-mlp.json")]
+    nn: PathBuf,
+    /// Logistic regression's model file.
+    #[arg(long, default_value = "results/model-logistic.json")]
+    lr: PathBuf,
+    /// Learners' metrics (for the calibration plot); skipped when absent.
+    #[arg(long, default_value = "results/metrics-mlp.json")]
+    nn_metrics: PathBuf,
+    #[arg(long, default_value = "results/metrics-logistic.json")]
+    lr_metrics: PathBuf,
+    /// Where the outputs go.
+    #[arg(long, default_value = "results")]
+    out_dir: PathBuf,
+    /// Run only shard I of N (1-based): writes runs-shard-I-of-N.csv for `merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Shard run files (runs-shard-*.csv).
+    shards: Vec<PathBuf>,
+    #[arg(long, default_value = "results")]
+    out_dir: PathBuf,
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -902,6 +967,184 @@ fn bench_pareto(args: BenchParetoArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn benchmark_instances(args: BenchmarkInstancesArgs) -> anyhow::Result<ExitCode> {
+    refuse_overwrite(&args.out, args.force)?;
+    let graph = read_graph(&args.graph, None)?;
+    let b = agvplan::experiments::benchmark::generate(
+        &graph,
+        &args.graph.to_string_lossy(),
+        args.per_group,
+        args.seed,
+    );
+    if let Some(dir) = args.out.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    std::fs::write(&args.out, b.to_json())
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    println!(
+        "wrote {}: {} instances",
+        args.out.display(),
+        b.instances.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the tables of a set of runs into `dir`; returns the paths written.
+fn write_tables(
+    dir: &std::path::Path,
+    rows: &[agvplan::experiments::runs::RunRow],
+    force: bool,
+) -> anyhow::Result<Vec<PathBuf>> {
+    use agvplan::experiments::tables;
+    let (t2md, t2csv) = tables::table2(rows);
+    let files = [
+        ("table1.md", tables::table1_md(rows)),
+        ("table1.csv", tables::table1_csv(rows)),
+        ("table2.md", t2md),
+        ("table2.csv", t2csv),
+    ];
+    let mut out = Vec::new();
+    for (name, text) in files {
+        let p = dir.join(name);
+        refuse_overwrite(&p, force)?;
+        std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::{benchmark::Benchmark, figures, runs};
+    use agvplan::learn::model_file::ModelFile;
+    if let Some(t) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .context("setting up threads")?;
+    }
+    let graph = read_graph(&args.graph, None)?;
+    let bench = Benchmark::load(&args.instances)?;
+    let (nn, lr) = (ModelFile::load(&args.nn)?, ModelFile::load(&args.lr)?);
+    let learners = runs::Learners {
+        network: &nn.model,
+        logistic: &lr.model,
+    };
+    let shard = match &args.shard {
+        Some(s) => runs::Shard::parse(s)?,
+        None => runs::Shard::ALL,
+    };
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("creating {}", args.out_dir.display()))?;
+    let (runs_path, times_path) = if args.shard.is_some() {
+        let tag = format!("{}-of-{}", shard.index + 1, shard.count);
+        (
+            args.out_dir.join(format!("runs-shard-{tag}.csv")),
+            args.out_dir.join(format!("times-shard-{tag}.csv")),
+        )
+    } else {
+        (
+            args.out_dir.join("experiment-runs.csv"),
+            args.out_dir.join("experiment-times.csv"),
+        )
+    };
+    refuse_overwrite(&runs_path, args.force)?;
+    let count = bench
+        .instances
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % shard.count == shard.index)
+        .count();
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(count as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} instances {elapsed}")
+            .expect("valid template"),
+    );
+    let started = std::time::Instant::now();
+    let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    runs::write_rows(&runs_path, &rows)?;
+    runs::write_rows(&times_path, &times)?;
+    println!(
+        "{} runs of {} instances in {:.1} s -> {}",
+        rows.len(),
+        count,
+        started.elapsed().as_secs_f64(),
+        runs_path.display()
+    );
+    if args.shard.is_some() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    for p in write_tables(&args.out_dir, &rows, args.force)? {
+        println!("wrote {}", p.display());
+    }
+    let times_md = args.out_dir.join("solve-times.md");
+    std::fs::write(
+        &times_md,
+        agvplan::experiments::tables::solve_times_md(&rows, &times),
+    )?;
+    // Pictures: the first instance of each weather class, and the learners' calibration.
+    let terrain = agvplan::terrain::Terrain::from_npz(&agvplan::terrain::default_dem_path())?;
+    let [r, c, h, w] = agvplan::terrain::DEFAULT_WINDOW;
+    let terrain = terrain.window(r, c, h, w)?;
+    for group in ["fine", "moderate", "difficult"] {
+        if let Some(inst) = bench.instances.iter().find(|i| i.group == group) {
+            for p in figures::pareto_fronts(&args.out_dir, &graph, inst, &learners)?
+                .into_iter()
+                .chain(figures::walk_map(
+                    &args.out_dir,
+                    &terrain,
+                    &graph,
+                    inst,
+                    &learners,
+                )?)
+            {
+                println!("wrote {}", p.display());
+            }
+        }
+    }
+    if args.nn_metrics.exists() && args.lr_metrics.exists() {
+        let bins =
+            |p: &std::path::Path| -> anyhow::Result<Vec<agvplan::learn::metrics::ReliabilityBin>> {
+                let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p)?)?;
+                serde_json::from_value(v["test"]["reliability"].clone())
+                    .with_context(|| format!("reading the reliability bins of {}", p.display()))
+            };
+        for p in figures::calibration(
+            &args.out_dir,
+            &bins(&args.nn_metrics)?,
+            &bins(&args.lr_metrics)?,
+        )? {
+            println!("wrote {}", p.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::runs;
+    if args.shards.is_empty() {
+        bail!("name the shard run files to merge");
+    }
+    let parts = args
+        .shards
+        .iter()
+        .map(|p| runs::read_rows(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let rows = runs::merge(parts)?;
+    let out = args.out_dir.join("experiment-runs.csv");
+    refuse_overwrite(&out, args.force)?;
+    runs::write_rows(&out, &rows)?;
+    println!("merged {} runs -> {}", rows.len(), out.display());
+    for p in write_tables(&args.out_dir, &rows, args.force)? {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     use agvplan::learn::Predict;
     let file = agvplan::learn::model_file::ModelFile::load(&args.model)?;
@@ -928,6 +1171,9 @@ fn main() -> ExitCode {
         Command::BenchPareto(a) => bench_pareto(a),
         Command::Pareto(a) => pareto(a),
         Command::Replan(a) => replan(a),
+        Command::BenchmarkInstances(a) => benchmark_instances(a),
+        Command::Experiment(a) => experiment(a),
+        Command::Merge(a) => merge(a),
     };
     match result {
         Ok(code) => code,

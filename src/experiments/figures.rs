@@ -1,0 +1,169 @@
+//! The experiment's pictures: Pareto fronts per learner, maps with walks, and the learners'
+//! calibration curves. Each is written as SVG and PNG.
+
+use super::benchmark::Instance;
+use super::runs::Learners;
+use crate::error::{Error, Result};
+use crate::graph::Graph;
+use crate::learn::costs::{apply_model, apply_oracle, CostKind};
+use crate::learn::metrics::ReliabilityBin;
+use crate::planning::{pareto_front, solve, Objective, SolveSettings};
+use crate::plot::chart::{write_chart, Chart, Series};
+use crate::plot::map::{write_map, WalkLayer};
+use crate::sim::FailureModel;
+use crate::terrain::Terrain;
+use plotters::style::RGBColor;
+use std::path::{Path, PathBuf};
+
+const FORMATS: [&str; 2] = ["svg", "png"];
+
+fn both(dir: &Path, stem: &str) -> Vec<PathBuf> {
+    FORMATS
+        .iter()
+        .map(|e| dir.join(format!("{stem}.{e}")))
+        .collect()
+}
+
+/// Pareto fronts of one instance under the network's, logistic regression's and the oracle's
+/// preferences (distance in km against expected interventions as each source predicts them).
+pub fn pareto_fronts(
+    dir: &Path,
+    graph: &Graph,
+    instance: &Instance,
+    learners: &Learners,
+) -> Result<Vec<PathBuf>> {
+    let mission = instance.mission(graph)?;
+    let w = instance.weather;
+    let mut series = Vec::new();
+    let sources: [(&str, RGBColor); 3] = [
+        ("network (MLP)", RGBColor(40, 100, 200)),
+        ("logistic regression", RGBColor(230, 140, 20)),
+        ("oracle (true probabilities)", RGBColor(30, 150, 60)),
+    ];
+    for (k, (name, color)) in sources.into_iter().enumerate() {
+        let mut g = graph.clone();
+        match k {
+            0 => apply_model(&mut g, learners.network, w, CostKind::Expected)?,
+            1 => apply_model(&mut g, learners.logistic, w, CostKind::Expected)?,
+            _ => apply_oracle(&mut g, &FailureModel::default(), w, CostKind::Expected)?,
+        }
+        let front = pareto_front(&g, &mission)?;
+        series.push(Series {
+            name,
+            points: front
+                .points
+                .iter()
+                .map(|p| (p.distance / 1000.0, p.preference))
+                .collect(),
+            color,
+            line: true,
+        });
+    }
+    let title = format!(
+        "Instance {} ({}, weather {},{},{}, {} mandatory)",
+        instance.id,
+        instance.group,
+        w.rain,
+        w.fog,
+        w.wind,
+        instance.mandatory.len()
+    );
+    let chart = Chart {
+        title: &title,
+        x_label: "distance (km)",
+        y_label: "expected interventions (as predicted)",
+        series,
+        diagonal: false,
+    };
+    let paths = both(dir, &format!("pareto-instance-{}", instance.id));
+    for p in &paths {
+        write_chart(p, &chart)?;
+    }
+    Ok(paths)
+}
+
+/// A map of the terrain with the PCO walk (red) and the NN + PCMCO walk (blue) of an instance.
+pub fn walk_map(
+    dir: &Path,
+    terrain: &Terrain,
+    graph: &Graph,
+    instance: &Instance,
+    learners: &Learners,
+) -> Result<Vec<PathBuf>> {
+    let mission = instance.mission(graph)?;
+    let pco = solve(graph, &mission, &SolveSettings::default().lp_bound(false))?;
+    let mut g = graph.clone();
+    apply_model(
+        &mut g,
+        learners.network,
+        instance.weather,
+        CostKind::Expected,
+    )?;
+    let nn = solve(
+        &g,
+        &mission,
+        &SolveSettings::default()
+            .objective(Objective::Probe)
+            .lp_bound(false),
+    )?;
+    let (Some(a), Some(b)) = (pco.plan, nn.plan) else {
+        return Err(Error::Solver(format!(
+            "instance {}: no walk to draw",
+            instance.id
+        )));
+    };
+    let layers = [
+        WalkLayer {
+            walk: &a.walk,
+            color: RGBColor(210, 30, 30),
+        },
+        WalkLayer {
+            walk: &b.walk,
+            color: RGBColor(30, 80, 220),
+        },
+    ];
+    let paths = both(dir, &format!("map-instance-{}", instance.id));
+    for p in &paths {
+        write_map(p, terrain, graph, &layers)?;
+    }
+    Ok(paths)
+}
+
+/// Reliability curves of both learners on their test split.
+pub fn calibration(
+    dir: &Path,
+    network: &[ReliabilityBin],
+    logistic: &[ReliabilityBin],
+) -> Result<Vec<PathBuf>> {
+    let pts = |bins: &[ReliabilityBin]| {
+        bins.iter()
+            .filter(|b| b.count > 0)
+            .map(|b| (b.mean_predicted, b.observed_rate))
+            .collect::<Vec<_>>()
+    };
+    let chart = Chart {
+        title: "Calibration on the test split",
+        x_label: "predicted probability of feasible",
+        y_label: "observed feasible rate",
+        series: vec![
+            Series {
+                name: "network (MLP)",
+                points: pts(network),
+                color: RGBColor(40, 100, 200),
+                line: true,
+            },
+            Series {
+                name: "logistic regression",
+                points: pts(logistic),
+                color: RGBColor(230, 140, 20),
+                line: true,
+            },
+        ],
+        diagonal: true,
+    };
+    let paths = both(dir, "calibration");
+    for p in &paths {
+        write_chart(p, &chart)?;
+    }
+    Ok(paths)
+}

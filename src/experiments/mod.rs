@@ -1,0 +1,7 @@
+//! The paper's experiments: benchmark instances, methods, runs, tables and pictures.
+
+pub mod benchmark;
+pub mod figures;
+pub mod runs;
+pub mod stats;
+pub mod tables;

@@ -1,0 +1,337 @@
+//! Running every method on every benchmark instance.
+
+use super::benchmark::{Benchmark, Instance};
+use crate::error::{Error, Result};
+use crate::graph::Graph;
+use crate::learn::costs::{apply_model, apply_oracle, CostKind};
+use crate::learn::Predict;
+use crate::planning::{solve, Engine, Objective, SolveSettings, SolveStatus};
+use crate::sim::dataset::interventions;
+use crate::sim::{FailureModel, Teacher};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Where a method's preferences come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// No preferences (distance only).
+    None,
+    Network,
+    Logistic,
+    /// The simulator's true failure probabilities.
+    Oracle,
+}
+
+/// A compared method: a preference source and an objective.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Method {
+    pub name: &'static str,
+    pub source: Source,
+    pub objective: Objective,
+}
+
+/// Weight of expected interventions against metres in the weighted method: one intervention is
+/// worth 500 m.
+pub const WEIGHTED_LAMBDA: f64 = 500.0;
+
+/// The methods, in table order (PCO first: the others are tested against it).
+pub const METHODS: [Method; 7] = [
+    Method {
+        name: "PCO",
+        source: Source::None,
+        objective: Objective::Distance,
+    },
+    Method {
+        name: "NN + PCMCO",
+        source: Source::Network,
+        objective: Objective::Probe,
+    },
+    Method {
+        name: "NN + lex eps=0.1",
+        source: Source::Network,
+        objective: Objective::Lex { eps: 0.1 },
+    },
+    Method {
+        name: "NN + lex eps=0.3",
+        source: Source::Network,
+        objective: Objective::Lex { eps: 0.3 },
+    },
+    Method {
+        name: "NN + weighted lambda=500",
+        source: Source::Network,
+        objective: Objective::Weighted {
+            lambda: WEIGHTED_LAMBDA,
+        },
+    },
+    Method {
+        name: "LR + PCMCO",
+        source: Source::Logistic,
+        objective: Objective::Probe,
+    },
+    Method {
+        name: "Oracle + PCMCO",
+        source: Source::Oracle,
+        objective: Objective::Probe,
+    },
+];
+
+/// Simulations per walk for the mean interventions.
+pub const SIMULATIONS: u64 = 100;
+
+/// One method on one instance. Timings are kept apart ([`RunTime`]): they differ between runs,
+/// the rest does not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRow {
+    pub instance: u32,
+    pub group: String,
+    pub rain: u8,
+    pub fog: u8,
+    pub wind: u8,
+    pub mandatory: usize,
+    pub method: String,
+    pub status: String,
+    pub engine: String,
+    pub distance: f64,
+    /// One seeded simulation of the walk (the instance's seed, the same for every method).
+    pub interventions: u32,
+    /// Mean over [`SIMULATIONS`] further simulations.
+    pub interventions_mean100: f64,
+    /// Sum of the true failure probabilities along the walk.
+    pub interventions_expected: f64,
+    pub steps: usize,
+}
+
+/// Solve time of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunTime {
+    pub instance: u32,
+    pub method: String,
+    pub solve_seconds: f64,
+}
+
+/// The learners the methods use.
+pub struct Learners<'a> {
+    pub network: &'a (dyn Predict + Sync),
+    pub logistic: &'a (dyn Predict + Sync),
+}
+
+fn run_instance(
+    graph: &Graph,
+    instance: &Instance,
+    learners: &Learners,
+) -> Result<Vec<(RunRow, RunTime)>> {
+    let teacher = FailureModel::default();
+    let mission = instance.mission(graph)?;
+    let weather = instance.weather;
+    let with_source = |source: Source| -> Result<Graph> {
+        let mut g = graph.clone();
+        match source {
+            Source::None => {}
+            Source::Network => apply_model(&mut g, learners.network, weather, CostKind::Expected)?,
+            Source::Logistic => {
+                apply_model(&mut g, learners.logistic, weather, CostKind::Expected)?
+            }
+            Source::Oracle => apply_oracle(&mut g, &teacher, weather, CostKind::Expected)?,
+        }
+        Ok(g)
+    };
+    let graphs = [
+        Source::None,
+        Source::Network,
+        Source::Logistic,
+        Source::Oracle,
+    ]
+    .map(|s| with_source(s).map(|g| (s, g)));
+    let mut out = Vec::new();
+    for method in METHODS {
+        let (_, g) = graphs
+            .iter()
+            .find(|r| r.as_ref().is_ok_and(|(s, _)| *s == method.source))
+            .expect("every source")
+            .as_ref()
+            .map_err(|e| Error::Solver(format!("preferences: {e}")))?;
+        let settings = SolveSettings::default()
+            .objective(method.objective)
+            .engine(Engine::Auto)
+            .lp_bound(false);
+        let report = solve(g, &mission, &settings)?;
+        let plan = report.plan.as_ref().ok_or_else(|| {
+            Error::Solver(format!(
+                "instance {}: {} found no walk",
+                instance.id, method.name
+            ))
+        })?;
+        let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed);
+        let (sampled, expected) = interventions(graph, &teacher, &plan.walk, weather, &mut rng)?;
+        let mut total = 0u64;
+        for k in 1..=SIMULATIONS {
+            let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed.wrapping_add(k));
+            total += u64::from(
+                interventions(
+                    graph,
+                    &teacher as &dyn Teacher,
+                    &plan.walk,
+                    weather,
+                    &mut rng,
+                )?
+                .0,
+            );
+        }
+        out.push((
+            RunRow {
+                instance: instance.id,
+                group: instance.group.clone(),
+                rain: weather.rain,
+                fog: weather.fog,
+                wind: weather.wind,
+                mandatory: mission.mandatory.len(),
+                method: method.name.to_string(),
+                status: match report.status {
+                    SolveStatus::Optimal => "optimal",
+                    SolveStatus::TimeLimit => "time-limit",
+                    SolveStatus::Infeasible => "infeasible",
+                }
+                .into(),
+                engine: format!("{:?}", report.engine).to_lowercase(),
+                distance: plan.distance,
+                interventions: sampled,
+                interventions_mean100: total as f64 / SIMULATIONS as f64,
+                interventions_expected: expected,
+                steps: plan.walk.len() - 1,
+            },
+            RunTime {
+                instance: instance.id,
+                method: method.name.to_string(),
+                solve_seconds: report.solve_seconds,
+            },
+        ));
+    }
+    Ok(out)
+}
+
+/// Which part of the instances to run: shard `index` of `count` (instances whose position is
+/// `index` modulo `count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `I/N` (1-based `I`, as a batch scheduler's array index usually is).
+    pub fn parse(text: &str) -> Result<Shard> {
+        let bad = || {
+            Error::InvalidSetting(format!(
+                "--shard must be I/N with 1 <= I <= N, got '{text}'"
+            ))
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (i, n): (usize, usize) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if n == 0 || i == 0 || i > n {
+            return Err(bad());
+        }
+        Ok(Shard {
+            index: i - 1,
+            count: n,
+        })
+    }
+}
+
+/// Runs every method on the shard's instances, in parallel; rows are in instance then method
+/// order whatever the scheduling. `progress` is called once per finished instance.
+pub fn run(
+    graph: &Graph,
+    benchmark: &Benchmark,
+    learners: &Learners,
+    shard: Shard,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Vec<RunRow>, Vec<RunTime>)> {
+    let chosen: Vec<&Instance> = benchmark
+        .instances
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % shard.count == shard.index)
+        .map(|(_, i)| i)
+        .collect();
+    let results: Vec<Result<Vec<(RunRow, RunTime)>>> = chosen
+        .par_iter()
+        .map(|i| {
+            let r = run_instance(graph, i, learners);
+            progress();
+            r
+        })
+        .collect();
+    let mut rows = Vec::new();
+    let mut times = Vec::new();
+    for r in results {
+        for (row, time) in r? {
+            rows.push(row);
+            times.push(time);
+        }
+    }
+    Ok((rows, times))
+}
+
+/// Writes rows as CSV.
+pub fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
+    let io = |e: std::io::Error| Error::Io {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let mut w = csv::Writer::from_path(path).map_err(|e| io(std::io::Error::other(e)))?;
+    for r in rows {
+        w.serialize(r).map_err(|e| io(std::io::Error::other(e)))?;
+    }
+    w.flush().map_err(io)
+}
+
+/// Reads run rows back (for `merge` and the tables).
+pub fn read_rows(path: &Path) -> Result<Vec<RunRow>> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    })?;
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                Error::parse(
+                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
+                    format!("bad run row: {e}"),
+                )
+            })
+        })
+        .collect()
+}
+
+/// Joins shard outputs into the single-run order (instance, then method order); a duplicate or
+/// an unknown method is an error.
+pub fn merge(parts: Vec<Vec<RunRow>>) -> Result<Vec<RunRow>> {
+    let order = |name: &str| METHODS.iter().position(|m| m.name == name);
+    let mut rows: Vec<RunRow> = parts.into_iter().flatten().collect();
+    if let Some(r) = rows.iter().find(|r| order(&r.method).is_none()) {
+        return Err(Error::InvalidSetting(format!(
+            "unknown method '{}' in the shards",
+            r.method
+        )));
+    }
+    rows.sort_by_key(|r| (r.instance, order(&r.method)));
+    if let Some(w) = rows
+        .windows(2)
+        .find(|w| w[0].instance == w[1].instance && w[0].method == w[1].method)
+    {
+        return Err(Error::InvalidSetting(format!(
+            "instance {} method '{}' appears in two shards",
+            w[0].instance, w[0].method
+        )));
+    }
+    Ok(rows)
+}

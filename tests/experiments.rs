@@ -1,0 +1,105 @@
+//! The experiment pipeline end to end on a tiny benchmark: runs are deterministic, shards merge
+//! into the single run byte for byte, and the tables come out.
+
+use agvplan::experiments::benchmark::generate;
+use agvplan::experiments::runs::{merge, read_rows, run, write_rows, Learners, Shard, METHODS};
+use agvplan::experiments::tables::{table1_csv, table2};
+use agvplan::learn::logistic::LogisticParams;
+use agvplan::learn::mlp::MlpParams;
+use agvplan::learn::{Fit, Samples};
+use agvplan::sim::dataset::{simulate, split_by_mission, DatasetParams};
+use agvplan::sim::FailureModel;
+use agvplan::terrain::waypoints::WaypointParams;
+use agvplan::terrain::{build, TerrainSource};
+
+#[test]
+fn tiny_benchmark_shards_merge_to_the_single_run() {
+    let params = WaypointParams {
+        waypoints: 120,
+        seed: 4,
+        ..WaypointParams::default()
+    };
+    let graph = build(&TerrainSource::Procedural { size: 80 }, &params)
+        .unwrap()
+        .1
+        .graph;
+    let rows = simulate(
+        &graph,
+        &FailureModel::default(),
+        &DatasetParams {
+            missions: 300,
+            ..DatasetParams::default()
+        },
+    )
+    .unwrap();
+    let [tr, va, _] = split_by_mission(&rows, [0.7, 0.15], 1);
+    let (train, valid) = (
+        Samples::from_rows(&rows, &tr),
+        Samples::from_rows(&rows, &va),
+    );
+    let mlp = MlpParams {
+        max_epochs: 10,
+        ..MlpParams::default()
+    };
+    let (nn, _) = mlp
+        .check()
+        .unwrap()
+        .fit(&train, &valid, &mut |_, _, _| {})
+        .unwrap();
+    let (lr, _) = LogisticParams::default()
+        .check()
+        .unwrap()
+        .fit(&train, &valid, &mut |_, _, _| {})
+        .unwrap();
+    let learners = Learners {
+        network: &nn,
+        logistic: &lr,
+    };
+    let bench = generate(&graph, "procedural", 2, 5);
+    assert_eq!(bench.instances.len(), 8);
+
+    let dir = tempfile::tempdir().unwrap();
+    let (single, _) = run(&graph, &bench, &learners, Shard::ALL, &|| {}).unwrap();
+    assert_eq!(single.len(), 8 * METHODS.len());
+    assert!(single.iter().all(|r| r.status == "optimal"));
+    let single_path = dir.path().join("single.csv");
+    write_rows(&single_path, &single).unwrap();
+    // Same seeds, same runs.
+    let (again, _) = run(&graph, &bench, &learners, Shard::ALL, &|| {}).unwrap();
+    assert_eq!(again, single);
+
+    let mut parts = Vec::new();
+    for i in 1..=3 {
+        let (rows, _) = run(
+            &graph,
+            &bench,
+            &learners,
+            Shard::parse(&format!("{i}/3")).unwrap(),
+            &|| {},
+        )
+        .unwrap();
+        let p = dir.path().join(format!("shard{i}.csv"));
+        write_rows(&p, &rows).unwrap();
+        parts.push(read_rows(&p).unwrap());
+    }
+    let merged = merge(parts.clone()).unwrap();
+    let merged_path = dir.path().join("merged.csv");
+    write_rows(&merged_path, &merged).unwrap();
+    assert_eq!(
+        std::fs::read(&merged_path).unwrap(),
+        std::fs::read(&single_path).unwrap()
+    );
+    // A shard given twice is refused.
+    let mut twice = parts.clone();
+    twice.push(parts[0].clone());
+    assert!(merge(twice).unwrap_err().to_string().contains("two shards"));
+
+    let t1 = table1_csv(&merged);
+    assert!(t1.starts_with("weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std"));
+    assert_eq!(t1.lines().count(), 1 + 5 * METHODS.len());
+    let (t2, _) = table2(&merged);
+    assert!(t2.contains("| all | NN + PCMCO | 8 |"));
+    assert!(
+        Shard::parse("0/3").is_err() && Shard::parse("4/3").is_err() && Shard::parse("x").is_err()
+    );
+}
