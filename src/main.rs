@@ -38,6 +38,8 @@ enum Command {
     BenchPredict(BenchPredictArgs),
     /// Time the Pareto engine on terrain graphs; writes Markdown.
     BenchPareto(BenchParetoArgs),
+    /// Solve every TSPLIB instance as a closed walk through all nodes; writes Markdown.
+    BenchTsplib(BenchTsplibArgs),
     /// The exact Pareto front of a mission (JSON, CSV, plots), with the lex, probe and
     /// distance-only points marked.
     Pareto(ParetoArgs),
@@ -191,6 +193,18 @@ struct MergeArgs {
 }
 
 #[derive(Args)]
+struct BenchTsplibArgs {
+    #[arg(long, default_value = "instances/tsplib")]
+    dir: PathBuf,
+    #[arg(long, default_value_t = 60.0)]
+    time_limit: f64,
+    #[arg(long, value_enum, default_value_t = ConnectivityArg::Auto)]
+    connectivity: ConnectivityArg,
+    #[arg(long, default_value = "results/bench-tsplib.md")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
 struct EvaluateArgs {
     #[arg(long)]
     model: PathBuf,
@@ -279,6 +293,8 @@ enum ConnectivityArg {
     Mcf,
     /// Cut constraints added in rounds.
     Cuts,
+    /// Cut rounds that start from the cuts the LP relaxation violates (max-flow separation).
+    CutsLp,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -480,6 +496,7 @@ fn connectivity(arg: ConnectivityArg) -> ConnectivityChoice {
         ConnectivityArg::Auto => ConnectivityChoice::Auto,
         ConnectivityArg::Mcf => ConnectivityChoice::Fixed(Connectivity::MultiCommodity),
         ConnectivityArg::Cuts => ConnectivityChoice::Fixed(Connectivity::CutRounds),
+        ConnectivityArg::CutsLp => ConnectivityChoice::Fixed(Connectivity::LpCutRounds),
     }
 }
 
@@ -1145,6 +1162,17 @@ fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn bench_tsplib(args: BenchTsplibArgs) -> anyhow::Result<ExitCode> {
+    let settings = SolveSettings::default()
+        .time_limit(Some(args.time_limit))
+        .lp_bound(false)
+        .connectivity(connectivity(args.connectivity));
+    let table = agvplan::bench::run_tsplib(&args.dir, &settings, &mut |l| eprintln!("{l}"))?;
+    print!("{table}");
+    std::fs::write(&args.out, table).with_context(|| format!("writing {}", args.out.display()))?;
+    Ok(ExitCode::SUCCESS)
+}
+
 fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     use agvplan::learn::Predict;
     let file = agvplan::learn::model_file::ModelFile::load(&args.model)?;
@@ -1169,6 +1197,7 @@ fn main() -> ExitCode {
         Command::Evaluate(a) => evaluate(a),
         Command::BenchPredict(a) => bench_predict(a),
         Command::BenchPareto(a) => bench_pareto(a),
+        Command::BenchTsplib(a) => bench_tsplib(a),
         Command::Pareto(a) => pareto(a),
         Command::Replan(a) => replan(a),
         Command::BenchmarkInstances(a) => benchmark_instances(a),

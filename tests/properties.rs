@@ -60,7 +60,7 @@ proptest! {
     #[test]
     fn distance_milp_equals_dp(case in small_case(8, 5)) {
         let dp = run(&case, Objective::Distance, Engine::Dp, Connectivity::MultiCommodity);
-        for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds] {
+        for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds, Connectivity::LpCutRounds] {
             let milp = run(&case, Objective::Distance, Engine::Milp, conn);
             prop_assert_eq!(milp.status, SolveStatus::Optimal);
             prop_assert_eq!(costs(&milp).0, costs(&dp).0);

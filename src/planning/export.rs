@@ -258,7 +258,7 @@ pub fn export_mission(
         graph.label(mission.end),
         mission.mandatory.len()
     );
-    if conn == Connectivity::CutRounds {
+    if conn.uses_cuts() {
         comment.push_str(
             "connectivity by cut rounds: this is the first round's model, without cuts\n",
         );

@@ -14,6 +14,16 @@ pub enum Connectivity {
     MultiCommodity,
     /// Cut constraints (eq. 7) added in rounds on the components of integer solutions.
     CutRounds,
+    /// As `CutRounds`, first adding the cuts the LP relaxation violates (maximum flows over
+    /// fractional arc values) until it satisfies them all.
+    LpCutRounds,
+}
+
+impl Connectivity {
+    /// Whether connectivity comes from cut constraints (added in rounds) rather than flows.
+    pub fn uses_cuts(self) -> bool {
+        matches!(self, Connectivity::CutRounds | Connectivity::LpCutRounds)
+    }
 }
 
 /// Which expression a stage minimises.
@@ -177,7 +187,7 @@ impl<'a> FlowFormulation<'a> {
 
         match self.connectivity {
             Connectivity::MultiCommodity => self.add_commodities(&mut model, &arc_cols),
-            Connectivity::CutRounds => {}
+            Connectivity::CutRounds | Connectivity::LpCutRounds => {}
         }
         for (i, set) in self.cuts.iter().enumerate() {
             let mut inside = vec![false; n];

@@ -93,6 +93,16 @@ pub fn solve_checked(
         return Ok(report);
     }
     report.engine = settings.resolved_engine(mission.targets().count());
+    if settings.engine == Engine::Auto && report.engine == Engine::Milp {
+        report.notes.push(if settings.max_passes.is_some() {
+            "engine auto: a pass limit is set, so the full-graph MILP runs (the Pareto engine is exact only without one)".into()
+        } else {
+            format!(
+                "engine auto: more than {} mandatory nodes, so the full-graph MILP runs",
+                SolveSettings::AUTO_PARETO_MAX_TARGETS
+            )
+        });
+    }
     match report.engine {
         Engine::Dp => solve_dp(graph, mission, settings, &mut report)?,
         Engine::Pareto => solve_pareto(graph, mission, settings, &mut report)?,
@@ -395,6 +405,59 @@ impl<'a> MilpRun<'a> {
             .collect()
     }
 
+    /// Cuts violated by the LP relaxation, found by a maximum flow from the start to each
+    /// target over the fractional arc values (a flow below 1 gives the violated cut: the minimum
+    /// cut's far side), added in rounds until the LP satisfies them all. This gives the integer
+    /// rounds the subtour relaxation's bound from the start.
+    fn fractional_cuts(&mut self, objective: StageObjective, caps: &[Cap]) -> Result<()> {
+        use crate::algo::max_flow::FlowNetwork;
+        const MAX_ROUNDS: usize = 500;
+        let targets: Vec<NodeId> = self.mission.targets().collect();
+        for _ in 0..MAX_ROUNDS {
+            if self.remaining().is_some_and(|t| t <= 0.0) {
+                break;
+            }
+            let compiled = self.compile(objective, caps);
+            let settings = MilpSettings {
+                time_limit: self.remaining(),
+                threads: self.settings.threads,
+            };
+            let lp = milp::solve(&compiled.model.relaxed(), &settings)?;
+            let Some(x) = lp.values else { break };
+            let x = column_values(&compiled, &x);
+            let n = self.graph.node_count();
+            let mut net = FlowNetwork::new(n);
+            for (i, &v) in x.iter().enumerate() {
+                if v > 1e-9 {
+                    let a = self.graph.arc(i);
+                    net.add_arc(a.from.index(), a.to.index(), v);
+                }
+            }
+            let mut found: Vec<Vec<NodeId>> = Vec::new();
+            for &k in &targets {
+                // A cut found this round may already separate k.
+                if found.iter().any(|c| c.contains(&k)) {
+                    continue;
+                }
+                let (flow, source_side) = net.max_flow(self.mission.start.index(), k.index(), 1.0);
+                if flow < 1.0 - 1e-6 {
+                    let far: Vec<NodeId> = (0..n)
+                        .filter(|&v| !source_side[v])
+                        .map(NodeId::new)
+                        .collect();
+                    if !self.cuts.contains(&far) && !found.contains(&far) {
+                        found.push(far);
+                    }
+                }
+            }
+            if found.is_empty() {
+                break;
+            }
+            self.cuts.extend(found);
+        }
+        Ok(())
+    }
+
     fn stage(
         &mut self,
         name: &str,
@@ -406,6 +469,9 @@ impl<'a> MilpRun<'a> {
         report.minimise = Some(objective);
         report.caps = caps.clone();
         let mut rounds = 0usize;
+        if self.connectivity == Connectivity::LpCutRounds {
+            self.fractional_cuts(objective, &caps)?;
+        }
         let (compiled, outcome) = loop {
             let compiled = self.compile(objective, &caps);
             let remaining = self.remaining();
@@ -415,7 +481,7 @@ impl<'a> MilpRun<'a> {
             };
             let outcome = milp::solve(&compiled.model, &settings)?;
             rounds += 1;
-            if self.connectivity == Connectivity::CutRounds {
+            if self.connectivity.uses_cuts() {
                 if let Some(x) = &outcome.values {
                     let counts = arc_counts(&column_values(&compiled, x))?;
                     let new_cuts = self.disconnected_targets(&counts);
@@ -444,7 +510,7 @@ impl<'a> MilpRun<'a> {
         report.mip_gap = outcome.mip_gap;
         report.columns = Some(compiled.model.columns.len());
         report.rows = Some(compiled.model.rows.len());
-        if self.connectivity == Connectivity::CutRounds {
+        if self.connectivity.uses_cuts() {
             report.cut_rounds = Some(rounds);
         }
         if self.settings.lp_bound && outcome.status != MilpStatus::Infeasible {
