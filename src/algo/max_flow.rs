@@ -106,8 +106,7 @@ mod tests {
     #[test]
     fn classic_network() {
         // CLRS figure 26.1: maximum flow 23.
-        let mut g = FlowNetwork::new(6);
-        for (u, v, c) in [
+        let arcs = [
             (0, 1, 16.0),
             (0, 2, 13.0),
             (1, 3, 12.0),
@@ -117,28 +116,20 @@ mod tests {
             (3, 5, 20.0),
             (4, 3, 7.0),
             (4, 5, 4.0),
-        ] {
+        ];
+        let mut g = FlowNetwork::new(6);
+        for (u, v, c) in arcs {
             g.add_arc(u, v, c);
         }
         let (f, side) = g.max_flow(0, 5, f64::INFINITY);
         assert!((f - 23.0).abs() < 1e-9);
         assert!(side[0] && !side[5]);
         // The cut's capacity equals the flow.
-        let cut: f64 = [
-            (0, 1, 16.0),
-            (0, 2, 13.0),
-            (1, 3, 12.0),
-            (2, 1, 4.0),
-            (2, 4, 14.0),
-            (3, 2, 9.0),
-            (3, 5, 20.0),
-            (4, 3, 7.0),
-            (4, 5, 4.0),
-        ]
-        .iter()
-        .filter(|(u, v, _)| side[*u] && !side[*v])
-        .map(|x| x.2)
-        .sum();
+        let cut: f64 = arcs
+            .iter()
+            .filter(|(u, v, _)| side[*u] && !side[*v])
+            .map(|x| x.2)
+            .sum();
         assert!((cut - 23.0).abs() < 1e-9);
     }
 }

@@ -282,15 +282,7 @@ pub fn run(
 
 /// Writes rows as CSV.
 pub fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let mut w = csv::Writer::from_path(path).map_err(|e| io(std::io::Error::other(e)))?;
-    for r in rows {
-        w.serialize(r).map_err(|e| io(std::io::Error::other(e)))?;
-    }
-    w.flush().map_err(io)
+    crate::io::write_csv_records(path, rows)
 }
 
 /// Reads run rows back (for `merge` and the tables).

@@ -65,3 +65,16 @@ pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
         GraphFormat::Tsplib => tsplib::parse(&text, file),
     }
 }
+
+/// Writes serialisable records as CSV (a header from the field names, one line per record).
+pub fn write_csv_records<T: serde::Serialize>(path: &Path, records: &[T]) -> Result<()> {
+    let io = |e: std::io::Error| Error::Io {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let mut w = csv::Writer::from_path(path).map_err(|e| io(std::io::Error::other(e)))?;
+    for r in records {
+        w.serialize(r).map_err(|e| io(std::io::Error::other(e)))?;
+    }
+    w.flush().map_err(io)
+}

@@ -52,18 +52,7 @@ pub fn solve_checked(
     let started = Instant::now();
     check_mission(graph, mission)?;
     if settings.objective.needs_preferences() {
-        if let Some(e) = graph
-            .edge_ids()
-            .find(|&e| graph.edge(e).preference.is_none())
-        {
-            let (u, v) = graph.endpoints(e);
-            return Err(Error::InvalidSetting(format!(
-                "objective {} needs a preference on every edge; edge {}-{} has none",
-                settings.objective.name(),
-                graph.label(u),
-                graph.label(v)
-            )));
-        }
+        require_preferences(graph, &format!("objective {}", settings.objective.name()))?;
     }
     let mut report = SolveReport {
         status: SolveStatus::Infeasible,
@@ -112,6 +101,24 @@ pub fn solve_checked(
     }
     report.solve_seconds = started.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// An error naming the first edge without a preference, for `what` that needs them all.
+fn require_preferences(graph: &Graph, what: &str) -> Result<()> {
+    match graph
+        .edge_ids()
+        .find(|&e| graph.edge(e).preference.is_none())
+    {
+        Some(e) => {
+            let (u, v) = graph.endpoints(e);
+            Err(Error::InvalidSetting(format!(
+                "{what} needs a preference on every edge; edge {}-{} has none",
+                graph.label(u),
+                graph.label(v)
+            )))
+        }
+        None => Ok(()),
+    }
 }
 
 fn check_mission(graph: &Graph, mission: &Mission) -> Result<()> {
@@ -698,17 +705,7 @@ fn column_values(compiled: &CompiledModel, x: &[f64]) -> Vec<f64> {
 pub fn pareto_front(graph: &Graph, mission: &Mission) -> Result<crate::planning::front::Front> {
     use crate::planning::front::{Bounds, Front};
     check_mission(graph, mission)?;
-    if let Some(e) = graph
-        .edge_ids()
-        .find(|&e| graph.edge(e).preference.is_none())
-    {
-        let (u, v) = graph.endpoints(e);
-        return Err(Error::InvalidSetting(format!(
-            "a Pareto front needs a preference on every edge; edge {}-{} has none",
-            graph.label(u),
-            graph.label(v)
-        )));
-    }
+    require_preferences(graph, "a Pareto front")?;
     if let Some(v) = mission.unreachable_node(graph) {
         return Err(Error::InvalidMission(format!(
             "node '{}' is not reachable from the start '{}'",

@@ -187,15 +187,7 @@ pub fn interventions(
 
 /// Writes rows as CSV (header `rain,fog,wind,max_slope,distance,label,mission,edge,weather_class`).
 pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let mut w = csv::Writer::from_path(path).map_err(|e| io(std::io::Error::other(e)))?;
-    for r in rows {
-        w.serialize(r).map_err(|e| io(std::io::Error::other(e)))?;
-    }
-    w.flush().map_err(io)
+    crate::io::write_csv_records(path, rows)
 }
 
 /// Reads a dataset CSV (ours or another simulator's with the same columns); every bad row is
