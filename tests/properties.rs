@@ -6,7 +6,7 @@ use agvplan::planning::formulation::Connectivity;
 use agvplan::planning::front::Front;
 use agvplan::planning::validation::{validate, Requirements};
 use agvplan::planning::{solve, ConnectivityChoice, Engine, Objective, SolveSettings, SolveStatus};
-use common::{least_preference_by_distance, small_case, Case};
+use common::{at_least_500_cases, least_preference_by_distance, small_case, Case};
 use proptest::prelude::*;
 
 fn run(
@@ -45,13 +45,6 @@ fn lp_bound_holds(r: &agvplan::planning::SolveReport) -> bool {
         (Some(lb), Some(obj)) => lb <= obj + 1e-6 * obj.abs().max(1.0),
         _ => true,
     })
-}
-
-/// 500 cases, or more when `PROPTEST_CASES` asks for more (for stress runs).
-fn at_least_500_cases() -> ProptestConfig {
-    let mut config = ProptestConfig::default();
-    config.cases = config.cases.max(500);
-    config
 }
 
 proptest! {

@@ -1,10 +1,13 @@
 //! Terrain, teacher and datasets.
 
+mod common;
+
 use agvplan::sim::dataset::{parse_csv, simulate, split_by_mission, write_csv, DatasetParams};
 use agvplan::sim::{EdgeConditions, FailureModel, Teacher, Weather};
 use agvplan::terrain::dem::Terrain;
 use agvplan::terrain::waypoints::WaypointParams;
 use agvplan::terrain::{build, default_dem_path, TerrainSource};
+use common::at_least_500_cases;
 use proptest::prelude::*;
 
 #[test]
@@ -128,13 +131,6 @@ fn bad_dataset_rows_are_reported_with_line_numbers() {
     }
     let missing = parse_csv("rain,fog\n1,2\n", None).unwrap_err().to_string();
     assert!(missing.contains("missing column 'wind'"), "{missing}");
-}
-
-/// 500 cases, or more when `PROPTEST_CASES` asks for more (for stress runs).
-fn at_least_500_cases() -> ProptestConfig {
-    let mut config = ProptestConfig::default();
-    config.cases = config.cases.max(500);
-    config
 }
 
 proptest! {

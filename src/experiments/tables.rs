@@ -140,42 +140,42 @@ pub fn table2(rows: &[RunRow]) -> (String, String) {
             let ti = pair(&|r| f64::from(r.interventions));
             let te = pair(&|r| r.interventions_expected);
             let chi = chi_square(&[histogram(&base), histogram(&sel)]);
-            let _ = writeln!(
-                md,
-                "| {g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                m.name,
-                sel.len(),
-                f(td.map(|t| t.mean_difference), 0),
-                f(td.map(|t| t.t), 2),
-                p(td.map(|t| t.p)),
-                f(chi.as_ref().map(|c| c.statistic), 2),
-                f(chi.as_ref().map(|c| c.df), 0),
-                p(chi.as_ref().map(|c| c.p)),
-                f(ti.map(|t| t.mean_difference), 2),
-                f(ti.map(|t| t.t), 2),
-                p(ti.map(|t| t.p)),
-                f(te.map(|t| t.mean_difference), 3),
-                f(te.map(|t| t.t), 2),
-                p(te.map(|t| t.p)),
-            );
-            let _ = writeln!(
-                csv,
-                "{g},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                m.name,
-                sel.len(),
-                f(td.map(|t| t.mean_difference), 3),
-                f(td.map(|t| t.t), 4),
-                p(td.map(|t| t.p)),
-                f(chi.as_ref().map(|c| c.statistic), 4),
-                f(chi.as_ref().map(|c| c.df), 0),
-                p(chi.as_ref().map(|c| c.p)),
-                f(ti.map(|t| t.mean_difference), 4),
-                f(ti.map(|t| t.t), 4),
-                p(ti.map(|t| t.p)),
-                f(te.map(|t| t.mean_difference), 4),
-                f(te.map(|t| t.t), 4),
-                p(te.map(|t| t.p)),
-            );
+            // Twelve figures: (difference, t, p) for distance, chi-square (statistic, df, p),
+            // then interventions and expected interventions; p-values in scientific notation.
+            let figures = [
+                td.map(|t| t.mean_difference),
+                td.map(|t| t.t),
+                td.map(|t| t.p),
+                chi.as_ref().map(|c| c.statistic),
+                chi.as_ref().map(|c| c.df),
+                chi.as_ref().map(|c| c.p),
+                ti.map(|t| t.mean_difference),
+                ti.map(|t| t.t),
+                ti.map(|t| t.p),
+                te.map(|t| t.mean_difference),
+                te.map(|t| t.t),
+                te.map(|t| t.p),
+            ];
+            let render = |precision: [usize; 12]| -> Vec<String> {
+                figures
+                    .iter()
+                    .zip(precision)
+                    .enumerate()
+                    .map(|(i, (x, prec))| if i % 3 == 2 { p(*x) } else { f(*x, prec) })
+                    .collect()
+            };
+            let head = [g.to_string(), m.name.to_string(), sel.len().to_string()];
+            let md_cells: Vec<String> = head
+                .iter()
+                .cloned()
+                .chain(render([0, 2, 0, 2, 0, 0, 2, 2, 0, 3, 2, 0]))
+                .collect();
+            let csv_cells: Vec<String> = head
+                .into_iter()
+                .chain(render([3, 4, 0, 4, 0, 0, 4, 4, 0, 4, 4, 0]))
+                .collect();
+            let _ = writeln!(md, "| {} |", md_cells.join(" | "));
+            let _ = writeln!(csv, "{}", csv_cells.join(","));
         }
     }
     (md, csv)

@@ -98,3 +98,10 @@ pub fn least_preference_by_distance(case: &Case, cap: u32) -> Vec<Option<f64>> {
     let end = case.mission.end.index() * (full + 1) + full;
     (0..=cap).map(|t| best[t][end]).collect()
 }
+
+/// 500 cases, or more when `PROPTEST_CASES` asks for more (for stress runs).
+pub fn at_least_500_cases() -> ProptestConfig {
+    let mut config = ProptestConfig::default();
+    config.cases = config.cases.max(500);
+    config
+}
