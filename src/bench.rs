@@ -71,15 +71,17 @@ pub fn instance(n: usize, k: usize, repeat: usize, seed: u64) -> (Graph, Mission
 
 /// Runs the benchmark; `progress` receives one line per solve. Returns the Markdown report.
 pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<String> {
-    let methods: [(&str, Objective, Engine); 5] = [
-        ("distance", Objective::Distance, Engine::Milp),
+    let methods: [(&str, Objective, Engine); 7] = [
+        ("distance", Objective::Distance, Engine::Full),
+        ("distance", Objective::Distance, Engine::ScalarDp),
         ("distance", Objective::Distance, Engine::Dp),
-        ("distance", Objective::Distance, Engine::Pareto),
-        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Milp),
-        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Pareto),
+        ("distance", Objective::Distance, Engine::Reduced),
+        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Full),
+        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Dp),
+        ("lex eps=0.1", Objective::Lex { eps: 0.1 }, Engine::Reduced),
     ];
     // Index of the MILP row each method is compared with.
-    let baseline = [0usize, 0, 0, 3, 3];
+    let baseline = [0usize, 0, 0, 0, 4, 4, 4];
     let mut rows = String::new();
     let mut mismatches = Vec::new();
     for &n in &config.sizes {
@@ -92,7 +94,7 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                         .objective(*objective)
                         .engine(*engine)
                         .time_limit(Some(config.time_limit))
-                        .lp_bound(*engine == Engine::Milp);
+                        .lp_bound(*engine == Engine::Full);
                     let report = solve(&graph, &mission, &settings)?;
                     let s = sample(&report);
                     progress(format!(
@@ -110,7 +112,7 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                     let same = |x: Option<(f64, f64)>, y: Option<(f64, f64)>| match (x, y) {
                         (Some(x), Some(y)) => {
                             (x.0 - y.0).abs() <= 1e-6 * x.0.max(1.0)
-                                && (mi < 3 || (x.1 - y.1).abs() <= 1e-6 * x.1.max(1.0))
+                                && (bi == 0 || (x.1 - y.1).abs() <= 1e-6 * x.1.max(1.0))
                         }
                         _ => false,
                     };
@@ -136,9 +138,10 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                 let lp = median(s.iter().map(|x| x.lp_seconds).collect());
                 let gap = median(s.iter().filter_map(|x| x.lp_gap).collect());
                 let engine_name = match engine {
-                    Engine::Milp | Engine::Auto => "MILP, full graph (HiGHS)",
-                    Engine::Dp => "DP, lexicographic (Held-Karp)",
-                    Engine::Pareto => "Pareto DP (terminal reduction)",
+                    Engine::Full | Engine::Auto => "MILP, full graph (HiGHS)",
+                    Engine::ScalarDp => "DP, lexicographic (Held-Karp)",
+                    Engine::Dp => "Pareto DP (terminal reduction)",
+                    Engine::Reduced => "tour MILP on Pareto pieces (terminal reduction)",
                 };
                 // Median over instances of this engine's time over the MILP's.
                 let ratio = median(
@@ -154,12 +157,12 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                     fmt(Some(tmax), " s", 1.0),
                     if mi == baseline[mi] { "1".to_string() } else { ratio.map_or("-".into(), |r| format!("{r:.4}")) },
                     s.len(),
-                    if *engine == Engine::Milp {
+                    if *engine == Engine::Full {
                         fmt(lp, " s", 1.0)
                     } else {
                         "-".into()
                     },
-                    if *engine == Engine::Milp {
+                    if *engine == Engine::Full {
                         fmt(gap, " %", 100.0)
                     } else {
                         "-".into()
@@ -309,7 +312,7 @@ pub fn run_pareto(
     let g300 = oracle_graph(graph.clone(), weather)?;
     let lex = SolveSettings::default()
         .objective(Objective::Lex { eps: 0.1 })
-        .engine(Engine::Pareto);
+        .engine(Engine::Dp);
     let mut rows = String::new();
     let mut measure = |name: &str,
                        g: &Graph,

@@ -307,17 +307,20 @@ enum ObjectiveArg {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum EngineArg {
-    /// The fastest exact engine for the case (pareto without a pass limit and with at most 16
-    /// mandatory nodes, milp otherwise).
+    /// The fastest exact engine for the case: dp up to 16 mandatory nodes, reduced above, full
+    /// when a pass limit is set.
     Auto,
-    /// The flow MILP on the whole graph (HiGHS).
-    #[value(alias = "full")]
-    Milp,
-    /// Terminal reduction to Pareto pieces and a bi-objective Held-Karp DP.
-    Pareto,
+    /// The flow MILP on the whole graph (HiGHS); the only engine exact with a pass limit.
+    #[value(alias = "milp")]
+    Full,
+    /// Terminal reduction to Pareto pieces, then the tour MILP on the terminal multigraph.
+    Reduced,
+    /// Terminal reduction to Pareto pieces, then a bi-objective Held-Karp DP (<= 16 targets).
+    #[value(alias = "pareto")]
+    Dp,
     /// The cross-check: lexicographic shortest paths and Held-Karp (distance, lex with eps 0,
     /// weighted).
-    Dp,
+    ScalarDp,
 }
 
 #[derive(Args)]
@@ -655,9 +658,10 @@ fn plan_settings(plan: &PlanArgs, max_passes: Option<u32>, conn: ConnectivityArg
         .objective(objective)
         .engine(match plan.engine {
             EngineArg::Auto => Engine::Auto,
-            EngineArg::Milp => Engine::Milp,
-            EngineArg::Pareto => Engine::Pareto,
+            EngineArg::Full => Engine::Full,
+            EngineArg::Reduced => Engine::Reduced,
             EngineArg::Dp => Engine::Dp,
+            EngineArg::ScalarDp => Engine::ScalarDp,
         })
         .max_passes(max_passes)
         .time_limit(plan.time_limit)

@@ -186,7 +186,8 @@ fn bad_settings_are_usage_errors() {
         vec!["--max-passes", "0"],
         vec!["--time-limit", "0"],
         vec!["--engine", "dp", "--max-passes", "2"],
-        vec!["--engine", "dp", "--objective", "probe"],
+        vec!["--engine", "reduced", "--max-passes", "2"],
+        vec!["--engine", "scalar-dp", "--objective", "probe"],
         vec!["--objective", "nonsense"],
     ] {
         agvplan()

@@ -19,7 +19,7 @@ fn run(
         .objective(objective)
         .engine(engine)
         .connectivity(ConnectivityChoice::Fixed(conn))
-        .lp_bound(engine == Engine::Milp);
+        .lp_bound(matches!(engine, Engine::Full | Engine::Reduced));
     let r = solve(&case.graph, &case.mission, &settings).expect("solve succeeds");
     if let Some(p) = &r.plan {
         // The library validated it; check again from outside.
@@ -52,9 +52,9 @@ proptest! {
 
     #[test]
     fn distance_milp_equals_dp(case in small_case(8, 5)) {
-        let dp = run(&case, Objective::Distance, Engine::Dp, Connectivity::MultiCommodity);
+        let dp = run(&case, Objective::Distance, Engine::ScalarDp, Connectivity::MultiCommodity);
         for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds, Connectivity::LpCutRounds] {
-            let milp = run(&case, Objective::Distance, Engine::Milp, conn);
+            let milp = run(&case, Objective::Distance, Engine::Full, conn);
             prop_assert_eq!(milp.status, SolveStatus::Optimal);
             prop_assert_eq!(costs(&milp).0, costs(&dp).0);
             prop_assert!(lp_bound_holds(&milp));
@@ -63,9 +63,9 @@ proptest! {
 
     #[test]
     fn lex_eps0_milp_equals_dp(case in small_case(8, 5)) {
-        let dp = run(&case, Objective::Lex { eps: 0.0 }, Engine::Dp, Connectivity::MultiCommodity);
+        let dp = run(&case, Objective::Lex { eps: 0.0 }, Engine::ScalarDp, Connectivity::MultiCommodity);
         for conn in [Connectivity::MultiCommodity, Connectivity::CutRounds] {
-            let milp = run(&case, Objective::Lex { eps: 0.0 }, Engine::Milp, conn);
+            let milp = run(&case, Objective::Lex { eps: 0.0 }, Engine::Full, conn);
             prop_assert_eq!(milp.status, SolveStatus::Optimal);
             prop_assert_eq!(costs(&milp), costs(&dp));
             prop_assert!(lp_bound_holds(&milp));
@@ -75,8 +75,8 @@ proptest! {
     #[test]
     fn weighted_milp_equals_dp(case in small_case(8, 4), lambda in 0u32..=4) {
         let objective = Objective::Weighted { lambda: f64::from(lambda) };
-        let dp = run(&case, objective, Engine::Dp, Connectivity::MultiCommodity);
-        let milp = run(&case, objective, Engine::Milp, Connectivity::MultiCommodity);
+        let dp = run(&case, objective, Engine::ScalarDp, Connectivity::MultiCommodity);
+        let milp = run(&case, objective, Engine::Full, Connectivity::MultiCommodity);
         let value = |r: &agvplan::planning::SolveReport| { let (d, p) = costs(r); d + f64::from(lambda) * p };
         prop_assert_eq!(value(&milp), value(&dp));
         prop_assert!(lp_bound_holds(&milp));
@@ -85,7 +85,7 @@ proptest! {
     #[test]
     fn lex_eps_positive_matches_exhaustive_search(case in small_case(6, 3), eps_tenths in 1u32..=6) {
         let eps = f64::from(eps_tenths) / 10.0;
-        let milp = run(&case, Objective::Lex { eps }, Engine::Milp, Connectivity::MultiCommodity);
+        let milp = run(&case, Objective::Lex { eps }, Engine::Full, Connectivity::MultiCommodity);
         prop_assert_eq!(milp.status, SolveStatus::Optimal);
         let (d, p) = costs(&milp);
         let shortest = milp.stages[0].objective.unwrap();
@@ -123,7 +123,7 @@ proptest! {
     }
 
     #[test]
-    fn pareto_engine_equals_milp_for_every_objective(case in small_case(7, 4), lambda in 0u32..=4) {
+    fn reduced_milp_equals_full_milp_equals_dp_for_every_objective(case in small_case(7, 4), lambda in 0u32..=4) {
         for objective in [
             Objective::Distance,
             Objective::Lex { eps: 0.0 },
@@ -132,24 +132,46 @@ proptest! {
             Objective::Probe,
             Objective::Weighted { lambda: f64::from(lambda) },
         ] {
-            let pareto = run(&case, objective, Engine::Pareto, Connectivity::MultiCommodity);
-            let milp = run(&case, objective, Engine::Milp, Connectivity::MultiCommodity);
-            prop_assert_eq!(pareto.status, SolveStatus::Optimal);
-            prop_assert_eq!(milp.status, SolveStatus::Optimal);
-            if objective == Objective::Distance {
-                prop_assert_eq!(costs(&pareto).0, costs(&milp).0);
-            } else if let Objective::Weighted { lambda } = objective {
-                let value = |r: &agvplan::planning::SolveReport| { let (d, p) = costs(r); d + lambda * p };
-                prop_assert_eq!(value(&pareto), value(&milp));
-            } else {
-                prop_assert_eq!(costs(&pareto), costs(&milp), "{:?}", objective);
+            let dp = run(&case, objective, Engine::Dp, Connectivity::MultiCommodity);
+            let reduced = run(&case, objective, Engine::Reduced, Connectivity::MultiCommodity);
+            let full = run(&case, objective, Engine::Full, Connectivity::MultiCommodity);
+            for r in [&dp, &reduced, &full] {
+                prop_assert_eq!(r.status, SolveStatus::Optimal);
             }
+            prop_assert!(lp_bound_holds(&reduced));
+            for other in [&reduced, &full] {
+                if objective == Objective::Distance {
+                    prop_assert_eq!(costs(other).0, costs(&dp).0);
+                } else if let Objective::Weighted { lambda } = objective {
+                    let value = |r: &agvplan::planning::SolveReport| { let (d, p) = costs(r); d + lambda * p };
+                    prop_assert_eq!(value(other), value(&dp));
+                } else {
+                    prop_assert_eq!(costs(other), costs(&dp), "{:?} {:?}", objective, other.engine);
+                }
+            }
+        }
+    }
+
+    /// More terminals than the full MILP solves quickly: the reduced MILP's branch and cut
+    /// (subtours, combs, branching) against the Pareto DP.
+    #[test]
+    fn reduced_milp_equals_dp_with_many_terminals(case in small_case(14, 12), eps_tenths in 0u32..=3) {
+        for objective in [Objective::Distance, Objective::Lex { eps: f64::from(eps_tenths) / 10.0 }, Objective::Probe] {
+            let dp = run(&case, objective, Engine::Dp, Connectivity::MultiCommodity);
+            let reduced = run(&case, objective, Engine::Reduced, Connectivity::MultiCommodity);
+            prop_assert_eq!(reduced.status, SolveStatus::Optimal);
+            if objective == Objective::Distance {
+                prop_assert_eq!(costs(&reduced).0, costs(&dp).0);
+            } else {
+                prop_assert_eq!(costs(&reduced), costs(&dp), "{:?}", objective);
+            }
+            prop_assert!(lp_bound_holds(&reduced));
         }
     }
 
     #[test]
     fn probe_is_feasible_and_no_worse_than_its_probe(case in small_case(7, 4)) {
-        let milp = run(&case, Objective::Probe, Engine::Milp, Connectivity::MultiCommodity);
+        let milp = run(&case, Objective::Probe, Engine::Full, Connectivity::MultiCommodity);
         prop_assert_eq!(milp.status, SolveStatus::Optimal);
         let (d, p) = costs(&milp);
         let probe_p = milp.stages[0].objective.unwrap();

@@ -28,7 +28,7 @@ fn lex_everywhere(g: &Graph, m: &Mission) -> Vec<(f64, f64)> {
     [
         lex.connectivity(ConnectivityChoice::Fixed(Connectivity::MultiCommodity)),
         lex.connectivity(ConnectivityChoice::Fixed(Connectivity::CutRounds)),
-        lex.engine(Engine::Dp),
+        lex.engine(Engine::ScalarDp),
     ]
     .iter()
     .map(|s| {
@@ -110,7 +110,7 @@ fn false_infeasibility_from_highs_presolve_is_rechecked() {
 
 /// Every engine's answer for each objective on a mission (checks they agree, returns MILP's).
 fn all_engines(g: &Graph, m: &Mission, objective: Objective) -> (f64, f64) {
-    let answers: Vec<(f64, f64)> = [Engine::Milp, Engine::Pareto]
+    let answers: Vec<(f64, f64)> = [Engine::Full, Engine::Dp, Engine::Reduced]
         .iter()
         .map(|&e| {
             let s = SolveSettings::default().objective(objective).engine(e);
@@ -118,7 +118,8 @@ fn all_engines(g: &Graph, m: &Mission, objective: Objective) -> (f64, f64) {
             (p.distance, p.preference)
         })
         .collect();
-    assert_eq!(answers[0], answers[1], "{objective:?}");
+    assert_eq!(answers[0], answers[1], "{objective:?} dp");
+    assert_eq!(answers[0], answers[2], "{objective:?} reduced");
     answers[0]
 }
 
@@ -159,14 +160,16 @@ fn distance_optimal_walk_revisits_a_node() {
     let (g, ids) = graph(4, &[(0, 1, 1.0, 1.0), (0, 2, 2.0, 0.0), (0, 3, 3.0, 2.0)]);
     let m = Mission::new(ids[1], ids[1], vec![ids[2], ids[3]]);
     assert_eq!(all_engines(&g, &m, Objective::Distance).0, 12.0);
-    let walk = solve(&g, &m, &SolveSettings::default().engine(Engine::Pareto))
-        .unwrap()
-        .plan
-        .unwrap()
-        .walk;
-    assert_eq!(
-        walk.iter().filter(|&&v| v == ids[0]).count(),
-        3,
-        "the centre is passed 3 times"
-    );
+    for engine in [Engine::Dp, Engine::Reduced] {
+        let walk = solve(&g, &m, &SolveSettings::default().engine(engine))
+            .unwrap()
+            .plan
+            .unwrap()
+            .walk;
+        assert_eq!(
+            walk.iter().filter(|&&v| v == ids[0]).count(),
+            3,
+            "the centre is passed 3 times ({engine:?})"
+        );
+    }
 }

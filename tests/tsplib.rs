@@ -102,7 +102,7 @@ fn closed_walk_optima_match_tour_optima() {
         ("berlin52", 7542.0),
     ] {
         assert_eq!(
-            closed_walk_optimum(name, Engine::Milp),
+            closed_walk_optimum(name, Engine::Full),
             (SolveStatus::Optimal, optimum),
             "{name}"
         );
@@ -113,7 +113,7 @@ fn closed_walk_optima_match_tour_optima() {
 fn dp_engine_agrees_on_burma14() {
     // 13 targets: Held-Karp over 2^13 subsets.
     assert_eq!(
-        closed_walk_optimum("burma14", Engine::Dp),
+        closed_walk_optimum("burma14", Engine::ScalarDp),
         (SolveStatus::Optimal, 3323.0)
     );
 }

@@ -3,6 +3,7 @@
 pub mod cost;
 pub mod dijkstra;
 pub mod held_karp;
+pub mod local_search;
 pub mod max_flow;
 pub mod pareto_dijkstra;
 

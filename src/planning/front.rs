@@ -11,10 +11,10 @@
 //! prune every label that cannot end within them: its cost so far plus a lower bound on the rest
 //! (a scalar Held-Karp over the cheapest pieces, run backwards) must stay within the bound.
 
-use crate::algo::pareto_dijkstra::{pareto_paths, ParetoPaths};
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
+use crate::planning::pieces::ParetoTrees;
 use crate::planning::solve::with_slack;
 
 /// One non-dominated point with a walk that attains it.
@@ -53,6 +53,16 @@ impl Bounds {
 /// Largest number of targets (mandatory nodes besides the start) the DP accepts.
 pub const MAX_TARGETS: usize = 16;
 
+fn check_targets(mission: &Mission) -> Result<()> {
+    let k = mission.targets().count();
+    if k > MAX_TARGETS {
+        return Err(Error::InvalidSetting(format!(
+            "the Pareto DP handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}; use --engine reduced"
+        )));
+    }
+    Ok(())
+}
+
 #[derive(Debug, Clone, Copy)]
 struct DpLabel {
     distance: f64,
@@ -83,35 +93,22 @@ fn pareto_filter(mut v: Vec<DpLabel>) -> Vec<DpLabel> {
 impl Front {
     /// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]).
     pub fn compute(graph: &Graph, mission: &Mission, bounds: Bounds) -> Result<Front> {
-        let max_distance = bounds.distance;
-        let targets: Vec<NodeId> = mission.targets().collect();
+        check_targets(mission)?;
+        let trees = ParetoTrees::compute(graph, mission, bounds.distance);
+        Self::from_trees(&trees, mission, bounds)
+    }
+
+    /// As [`Front::compute`], on searches already run (bounded by at least `bounds.distance`).
+    pub fn from_trees(trees: &ParetoTrees, mission: &Mission, bounds: Bounds) -> Result<Front> {
+        check_targets(mission)?;
+        let targets = &trees.targets;
         let k = targets.len();
-        if k > MAX_TARGETS {
-            return Err(Error::InvalidSetting(format!(
-                "the Pareto DP handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}"
-            )));
-        }
         let started = std::time::Instant::now();
-        let adjacency = graph.adjacency();
-        let cost = |e| (graph.distance(e), graph.preference(e));
-        // Trees from the start (index k) and from each target (0..k).
-        let mut trees: Vec<ParetoPaths> = targets
-            .iter()
-            .map(|&t| pareto_paths(&adjacency, t, cost, max_distance))
-            .collect();
-        trees.push(pareto_paths(&adjacency, mission.start, cost, max_distance));
-        let start_tree = k;
-        let pieces = |from: usize, to: NodeId| &trees[from].at[to.index()];
-        let piece_count: usize = (0..=k)
-            .map(|i| {
-                targets
-                    .iter()
-                    .chain([&mission.end])
-                    .map(|&t| pieces(i, t).len())
-                    .sum::<usize>()
-            })
-            .sum();
-        let reduction_seconds = started.elapsed().as_secs_f64();
+        let start_tree = trees.start_tree();
+        let pieces = |from: usize, to: NodeId| trees.pieces(from, to);
+        let piece_count = trees.piece_count(mission.end);
+        let reduction_seconds = trees.seconds;
+        let trees = &trees.trees;
         // rest[c][mask * k + j]: least criterion-c cost from target j, having visited `mask`,
         // through the other targets to the end (cheapest pieces, so a lower bound).
         let cheapest = |tree: usize, to: NodeId, c: usize| -> f64 {
@@ -148,7 +145,6 @@ impl Front {
                 && p + rest[1][mask * k + t] <= bounds.preference
         };
 
-        let started = std::time::Instant::now();
         let full = full_mask;
         let mut states: Vec<Vec<DpLabel>> = vec![Vec::new(); (full + 1) * k.max(1)];
         for mask in 1..=full {

@@ -184,7 +184,7 @@ const POINT_TOLERANCE: f64 = 1e-5;
 
 /// Checks a solver's point against the model: bounds, integrality, every row, and the
 /// reported objective. A failure means the solver's answer cannot be trusted.
-fn check_point(model: &LinearModel, x: &[f64], objective: f64) -> Result<()> {
+pub(crate) fn check_point(model: &LinearModel, x: &[f64], objective: f64) -> Result<()> {
     let bad = |m: String| {
         Err(Error::Solver(format!(
             "HiGHS returned an inconsistent solution: {m}"

@@ -43,6 +43,24 @@ impl LpOutcome {
 /// Solves the LP relaxation of `model`.
 pub fn lp_relaxation(model: &LinearModel, time_limit: Option<f64>) -> Result<LpOutcome> {
     let n = model.columns.len();
+    if n == 0 {
+        // Nothing to solve (clarabel needs a variable): the zero point decides it.
+        let feasible = model.rows.iter().all(|r| match r.sense {
+            Sense::Le => 0.0 <= r.rhs,
+            Sense::Ge => 0.0 >= r.rhs,
+            Sense::Eq => r.rhs == 0.0,
+        });
+        return Ok(if feasible {
+            LpOutcome::Solved(LpBound {
+                value: 0.0,
+                primal: 0.0,
+                iterations: 0,
+                seconds: 0.0,
+            })
+        } else {
+            LpOutcome::Infeasible
+        });
+    }
     let q = model.dense_objective();
     let mut t = Triplets::default();
     // Zero cone first, then the non-negative cone.

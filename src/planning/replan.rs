@@ -1,13 +1,16 @@
 //! Online replanning: during a mission, edges turn out impassable or costlier, and new
 //! mandatory nodes appear; plan again from the current node.
 //!
-//! The new plan is computed from scratch on the changed graph (with the Pareto engine this
-//! takes milliseconds on terrain graphs of a few hundred nodes); precomputed Pareto pieces are
-//! not reused yet.
+//! A [`Replanner`] keeps the Pareto searches of the engines on pieces (`dp`, `reduced`) in a
+//! [`PieceCache`] from plan to plan: after edges are blocked or made costlier, a search is
+//! reused wherever none of its Pareto pieces to the terminals crosses a changed edge (see
+//! [`crate::planning::pieces`] for why that is exact); an edge made cheaper empties the cache.
+//! The full-graph MILP (with a pass limit) reuses nothing.
 
+use super::pieces::PieceCache;
 use super::report::SolveReport;
-use super::settings::SolveSettings;
-use super::solve::solve;
+use super::settings::{CheckedSettings, SolveSettings};
+use super::solve::solve_cached;
 use crate::error::{Error, Result};
 use crate::graph::{Edge, Graph, GraphBuilder, NodeId};
 use crate::mission::Mission;
@@ -52,27 +55,97 @@ fn edge_of(graph: &Graph, (u, v): &(String, String)) -> Result<crate::graph::Edg
         .ok_or_else(|| Error::InvalidMission(format!("there is no edge {u}-{v}")))
 }
 
-/// Applies the changes and plans the rest of the mission.
+/// Plans and replans on one graph, keeping reusable work between plans.
+pub struct Replanner {
+    graph: Graph,
+    settings: CheckedSettings,
+    cache: PieceCache,
+}
+
+impl Replanner {
+    pub fn new(graph: Graph, settings: &SolveSettings) -> Result<Self> {
+        Ok(Self {
+            graph,
+            settings: settings.check()?,
+            cache: PieceCache::new(),
+        })
+    }
+
+    /// The graph with every change applied so far.
+    pub fn graph(&self) -> &Graph {
+        &self.graph
+    }
+
+    /// Plans a mission on the current graph, keeping its searches.
+    pub fn plan(&mut self, mission: &Mission) -> Result<SolveReport> {
+        solve_cached(&self.graph, mission, &self.settings, Some(&mut self.cache))
+    }
+
+    /// Applies the changes and plans the rest of the mission, reusing what is still valid.
+    pub fn replan(&mut self, request: &ReplanRequest) -> Result<(Mission, SolveReport)> {
+        let changed = apply_changes(&self.graph, &request.changes)?;
+        if changed.cheaper {
+            self.cache.cheaper();
+        } else {
+            self.cache.costlier(&changed.costlier);
+        }
+        self.graph = changed.graph;
+        let mission = remaining_mission(&self.graph, request)?;
+        let report = self.plan(&mission)?;
+        Ok((mission, report))
+    }
+}
+
+/// Applies the changes and plans the rest of the mission from scratch.
 pub fn replan(
     graph: &Graph,
     request: &ReplanRequest,
     settings: &SolveSettings,
 ) -> Result<Replanned> {
+    let mut planner = Replanner::new(graph.clone(), settings)?;
+    let (mission, report) = planner.replan(request)?;
+    Ok(Replanned {
+        graph: planner.graph,
+        mission,
+        report,
+    })
+}
+
+/// A graph after changes: the same nodes in the same order, the kept edges in their order.
+struct Changed {
+    graph: Graph,
+    /// Node pairs of the edges removed or made costlier.
+    costlier: Vec<(NodeId, NodeId)>,
+    /// Whether some edge was made cheaper.
+    cheaper: bool,
+}
+
+fn apply_changes(graph: &Graph, changes: &Changes) -> Result<Changed> {
     let mut blocked = vec![false; graph.edge_count()];
-    for pair in &request.changes.blocked {
-        blocked[edge_of(graph, pair)?.index()] = true;
+    let mut costlier = Vec::new();
+    for pair in &changes.blocked {
+        let e = edge_of(graph, pair)?;
+        blocked[e.index()] = true;
+        costlier.push(graph.endpoints(e));
     }
     let mut recost: Vec<Option<f64>> = vec![None; graph.edge_count()];
-    for (pair, p) in &request.changes.recost {
+    let mut cheaper = false;
+    for (pair, p) in &changes.recost {
         if !(p.is_finite() && *p >= 0.0) {
             return Err(Error::InvalidSetting(format!(
                 "new preference of {}-{} must be finite and >= 0, got {p}",
                 pair.0, pair.1
             )));
         }
-        recost[edge_of(graph, pair)?.index()] = Some(*p);
+        let e = edge_of(graph, pair)?;
+        recost[e.index()] = Some(*p);
+        let old = graph.preference(e);
+        if *p > old {
+            costlier.push(graph.endpoints(e));
+        } else if *p < old {
+            cheaper = true;
+        }
     }
-    // The same nodes in the same order; the kept edges in their order.
     let mut b = GraphBuilder::new();
     for v in graph.node_ids() {
         let n = graph.node(v);
@@ -87,7 +160,16 @@ pub fn replan(
         }
         b.add_edge(u, v, edge).map_err(Error::InvalidGraph)?;
     }
-    let changed = b.build();
+    Ok(Changed {
+        graph: b.build(),
+        costlier,
+        cheaper,
+    })
+}
+
+/// The mission from the current node: the mandatory nodes and the new ones, less those
+/// visited.
+fn remaining_mission(changed: &Graph, request: &ReplanRequest) -> Result<Mission> {
     let find = |l: &String| {
         changed
             .find(l)
@@ -103,11 +185,9 @@ pub fn replan(
         .into_iter()
         .filter(|v| !visited.contains(v))
         .collect();
-    let mission = Mission::new(find(&request.current)?, find(&request.end)?, remaining);
-    let report = solve(&changed, &mission, settings)?;
-    Ok(Replanned {
-        graph: changed,
-        mission,
-        report,
-    })
+    Ok(Mission::new(
+        find(&request.current)?,
+        find(&request.end)?,
+        remaining,
+    ))
 }

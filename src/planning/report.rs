@@ -64,6 +64,8 @@ pub struct StageReport {
     pub lp_seconds: Option<f64>,
     /// Cut rounds solved (cut-round connectivity only).
     pub cut_rounds: Option<usize>,
+    /// Branch-and-cut nodes (reduced engine).
+    pub nodes: Option<usize>,
     pub columns: Option<usize>,
     pub rows: Option<usize>,
     pub seconds: f64,
@@ -82,6 +84,7 @@ impl StageReport {
             lp_bound: None,
             lp_seconds: None,
             cut_rounds: None,
+            nodes: None,
             columns: None,
             rows: None,
             seconds: 0.0,
@@ -105,6 +108,8 @@ pub struct SolveReport {
     pub notes: Vec<String>,
     /// Time spent on the terminal reduction (Pareto engine), included in `solve_seconds`.
     pub reduction_seconds: Option<f64>,
+    /// Pareto searches taken from a [`crate::planning::pieces::PieceCache`] (replanning).
+    pub reused_searches: Option<usize>,
     pub solve_seconds: f64,
 }
 

@@ -40,19 +40,24 @@ impl Objective {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Engine {
-    /// The fastest exact engine for the case: [`Engine::Pareto`] without a pass limit and with
-    /// at most [`SolveSettings::AUTO_PARETO_MAX_TARGETS`] targets, [`Engine::Milp`] otherwise.
+    /// The fastest exact engine for the case: [`Engine::Dp`] without a pass limit and with at
+    /// most [`SolveSettings::AUTO_DP_MAX_TARGETS`] targets, [`Engine::Reduced`] without a pass
+    /// limit above that, [`Engine::Full`] with a pass limit.
     Auto,
-    /// The flow MILP on the whole graph, solved with HiGHS.
-    Milp,
-    /// Terminal reduction to Pareto pieces and a bi-objective Held-Karp DP
+    /// The flow MILP on the whole graph, solved with HiGHS (exact with or without a pass limit).
+    Full,
+    /// Terminal reduction to Pareto pieces, then the tour MILP on the terminal multigraph
+    /// ([`crate::planning::reduced`]): exact for every objective without a pass limit, any
+    /// number of targets.
+    Reduced,
+    /// Terminal reduction to Pareto pieces, then a bi-objective Held-Karp DP
     /// ([`crate::planning::front`]): exact for every objective without a pass limit, at most
     /// [`crate::planning::front::MAX_TARGETS`] targets.
-    Pareto,
-    /// Terminal shortest paths and Held-Karp over the mandatory set (exact for `distance`,
-    /// `lex` with `eps = 0` and `weighted`; no pass limit; at most
-    /// [`crate::algo::held_karp::MAX_TARGETS`] mandatory nodes).
     Dp,
+    /// The cross-check: terminal shortest paths and Held-Karp over the mandatory set (exact for
+    /// `distance`, `lex` with `eps = 0` and `weighted`; no pass limit; at most
+    /// [`crate::algo::held_karp::MAX_TARGETS`] mandatory nodes).
+    ScalarDp,
 }
 
 /// How the MILP enforces connectivity.
@@ -110,18 +115,15 @@ impl SolveSettings {
     /// Above this many mandatory nodes (besides the start), `Auto` connectivity uses cut rounds.
     pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
     /// Up to this many targets (and without a pass limit), `Auto` runs the Pareto DP.
-    pub const AUTO_PARETO_MAX_TARGETS: usize = 16;
+    pub const AUTO_DP_MAX_TARGETS: usize = 16;
 
     /// The engine `Auto` stands for on a mission with `targets` mandatory nodes besides the
     /// start; other choices stand for themselves.
     pub fn resolved_engine(&self, targets: usize) -> Engine {
         match self.engine {
-            Engine::Auto
-                if self.max_passes.is_none() && targets <= Self::AUTO_PARETO_MAX_TARGETS =>
-            {
-                Engine::Pareto
-            }
-            Engine::Auto => Engine::Milp,
+            Engine::Auto if self.max_passes.is_some() => Engine::Full,
+            Engine::Auto if targets <= Self::AUTO_DP_MAX_TARGETS => Engine::Dp,
+            Engine::Auto => Engine::Reduced,
             e => e,
         }
     }
@@ -180,15 +182,16 @@ impl SolveSettings {
         if self.threads == Some(0) {
             return bad("threads must be at least 1".into());
         }
-        if self.engine == Engine::Pareto && self.max_passes.is_some() {
-            return bad(
-                "the pareto engine is exact only without a pass limit; use --engine milp".into(),
-            );
+        if matches!(self.engine, Engine::Dp | Engine::Reduced) && self.max_passes.is_some() {
+            return bad(format!(
+                "the {} engine works on Pareto pieces, exact only without a pass limit; use --engine full",
+                if self.engine == Engine::Dp { "dp" } else { "reduced" }
+            ));
         }
-        if self.engine == Engine::Dp {
+        if self.engine == Engine::ScalarDp {
             if self.max_passes.is_some() {
                 return bad(
-                    "the dp engine does not support a pass limit; use --engine milp".into(),
+                    "the scalar-dp engine does not support a pass limit; use --engine full".into(),
                 );
             }
             match self.objective {
@@ -196,7 +199,7 @@ impl SolveSettings {
                 Objective::Lex { eps: 0.0 } => {}
                 o => {
                     return bad(format!(
-                        "the dp engine is exact only for distance, lex with eps 0 and weighted, not {}{}; use --engine milp",
+                        "the scalar-dp engine is exact only for distance, lex with eps 0 and weighted, not {}{}; use --engine full",
                         o.name(),
                         if let Objective::Lex { eps } = o { format!(" with eps {eps}") } else { String::new() }
                     ))

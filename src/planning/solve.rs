@@ -6,7 +6,9 @@ use super::formulation::{
     Cap, CompiledModel, Connectivity, Criterion, FlowFormulation, StageObjective,
 };
 use super::milp::{self, MilpSettings, MilpStatus};
+use super::pieces::{ParetoTrees, PieceCache};
 use super::probe::probe_walk;
+use super::reduced::ReducedRun;
 use super::relaxation::lp_relaxation;
 use super::report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
 use super::settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, SolveSettings};
@@ -48,6 +50,17 @@ pub fn solve_checked(
     mission: &Mission,
     checked: &CheckedSettings,
 ) -> Result<SolveReport> {
+    solve_cached(graph, mission, checked, None)
+}
+
+/// As [`solve_checked`]; the engines on Pareto pieces (`dp`, `reduced`) take their searches
+/// from `cache` where still valid, and store new ones there (see [`PieceCache`]).
+pub fn solve_cached(
+    graph: &Graph,
+    mission: &Mission,
+    checked: &CheckedSettings,
+    cache: Option<&mut PieceCache>,
+) -> Result<SolveReport> {
     let settings = checked.get();
     let started = Instant::now();
     check_mission(graph, mission)?;
@@ -65,6 +78,7 @@ pub fn solve_checked(
         infeasible_reason: None,
         notes: Vec::new(),
         reduction_seconds: None,
+        reused_searches: None,
         solve_seconds: 0.0,
     };
     if let Some(v) = mission.unreachable_node(graph) {
@@ -82,21 +96,34 @@ pub fn solve_checked(
         return Ok(report);
     }
     report.engine = settings.resolved_engine(mission.targets().count());
-    if settings.engine == Engine::Auto && report.engine == Engine::Milp {
-        report.notes.push(if settings.max_passes.is_some() {
-            "engine auto: a pass limit is set, so the full-graph MILP runs (the Pareto engine is exact only without one)".into()
-        } else {
-            format!(
-                "engine auto: more than {} mandatory nodes, so the full-graph MILP runs",
-                SolveSettings::AUTO_PARETO_MAX_TARGETS
-            )
+    if settings.engine == Engine::Auto {
+        report.notes.push(match report.engine {
+            Engine::Full => "engine auto: a pass limit is set, so the full-graph MILP runs (the engines on Pareto pieces are exact only without one)".into(),
+            Engine::Reduced => format!(
+                "engine auto: more than {} mandatory nodes, so the reduced MILP runs",
+                SolveSettings::AUTO_DP_MAX_TARGETS
+            ),
+            _ => format!(
+                "engine auto: at most {} mandatory nodes and no pass limit, so the Pareto DP runs",
+                SolveSettings::AUTO_DP_MAX_TARGETS
+            ),
         });
     }
+    let deadline = settings
+        .time_limit
+        .map(|t| started + Duration::from_secs_f64(t));
     match report.engine {
-        Engine::Dp => solve_dp(graph, mission, settings, &mut report)?,
-        Engine::Pareto => solve_pareto(graph, mission, settings, &mut report)?,
-        Engine::Milp | Engine::Auto => {
-            MilpRun::new(graph, mission, settings, started).run(&mut report)?
+        Engine::ScalarDp => solve_dp(graph, mission, settings, &mut report)?,
+        Engine::Dp => solve_pareto(graph, mission, settings, cache, &mut report)?,
+        Engine::Reduced => {
+            let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
+            run_stages(&mut run, graph, mission, settings, &mut report)?;
+            report.reduction_seconds = Some(run.reduction_seconds);
+            report.reused_searches = Some(run.reused_searches);
+        }
+        Engine::Full | Engine::Auto => {
+            let mut run = MilpRun::new(graph, mission, settings, deadline);
+            run_stages(&mut run, graph, mission, settings, &mut report)?
         }
     }
     report.solve_seconds = started.elapsed().as_secs_f64();
@@ -197,10 +224,23 @@ fn solve_pareto(
     graph: &Graph,
     mission: &Mission,
     settings: &SolveSettings,
+    mut cache: Option<&mut PieceCache>,
     report: &mut SolveReport,
 ) -> Result<()> {
     use crate::planning::front::{Bounds, Front};
     let started = Instant::now();
+    let mut reused = None;
+    // With a cache, unbounded searches (reusable later); without, bounded ones (faster).
+    let mut front_within = |b: Bounds| -> Result<Front> {
+        match cache.as_deref_mut() {
+            Some(c) => {
+                let trees = ParetoTrees::cached(graph, mission, c);
+                reused = Some(trees.reused);
+                Front::from_trees(&trees, mission, b)
+            }
+            None => Front::compute(graph, mission, b),
+        }
+    };
     // The scalar DP's answers bound the point sought in both criteria.
     let unreachable = || Error::Solver("a terminal is unreachable".into());
     let lex_optimum = || -> Result<(f64, f64)> {
@@ -216,7 +256,7 @@ fn solve_pareto(
     let (point, caps) = match settings.objective {
         Objective::Distance => {
             let (d, p) = lex_optimum()?;
-            let front = Front::compute(graph, mission, bounds(d, p))?;
+            let front = front_within(bounds(d, p))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.shortest().cloned();
             stages.push(exact_stage("distance", d, started.elapsed().as_secs_f64()));
@@ -225,7 +265,7 @@ fn solve_pareto(
         Objective::Lex { eps } => {
             let (d, p) = lex_optimum()?;
             let cap = with_slack((1.0 + eps) * d);
-            let front = Front::compute(graph, mission, bounds((1.0 + eps) * d, p))?;
+            let front = front_within(bounds((1.0 + eps) * d, p))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.lex(eps).cloned();
             let secs = started.elapsed().as_secs_f64();
@@ -252,7 +292,7 @@ fn solve_pareto(
             } else {
                 f64::INFINITY
             };
-            let front = Front::compute(graph, mission, bounds(w, p_max))?;
+            let front = front_within(bounds(w, p_max))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.weighted(lambda).cloned();
             if let Some(pt) = &p {
@@ -275,7 +315,7 @@ fn solve_pareto(
             r.objective = Some(probe.preference);
             stages.push(r);
             // The probe walk itself has preference P0: the answer is no longer than it.
-            let front = Front::compute(graph, mission, bounds(probe.distance, probe.preference))?;
+            let front = front_within(bounds(probe.distance, probe.preference))?;
             report.reduction_seconds = Some(front.reduction_seconds);
             let p = front.within_preference(probe.preference).cloned();
             let secs = started.elapsed().as_secs_f64();
@@ -290,6 +330,7 @@ fn solve_pareto(
             (p, req)
         }
     };
+    report.reused_searches = reused;
     let point = point.ok_or_else(|| {
         Error::Solver("the Pareto DP found no walk within a cap that a walk meets".into())
     })?;
@@ -306,16 +347,26 @@ fn solve_pareto(
     Ok(())
 }
 
-/// The best solution of a MILP stage, as a walk with its arc-based costs.
-struct StageSolution {
-    walk: Vec<NodeId>,
-    distance: f64,
-    preference: f64,
+/// The best solution of a MILP stage, as a walk with the model's costs for it.
+pub(crate) struct StageSolution {
+    pub walk: Vec<NodeId>,
+    pub distance: f64,
+    pub preference: f64,
 }
 
-struct StageResult {
-    report: StageReport,
-    solution: Option<StageSolution>,
+pub(crate) struct StageResult {
+    pub report: StageReport,
+    pub solution: Option<StageSolution>,
+}
+
+/// An engine that solves one stage at a time: minimise `objective` subject to `caps`.
+pub(crate) trait StageSolver {
+    fn stage(
+        &mut self,
+        name: &str,
+        objective: StageObjective,
+        caps: Vec<Cap>,
+    ) -> Result<StageResult>;
 }
 
 struct MilpRun<'a> {
@@ -333,7 +384,7 @@ impl<'a> MilpRun<'a> {
         graph: &'a Graph,
         mission: &'a Mission,
         settings: &'a SolveSettings,
-        started: Instant,
+        deadline: Option<Instant>,
     ) -> Self {
         let connectivity = match settings.connectivity {
             ConnectivityChoice::Fixed(c) => c,
@@ -350,9 +401,7 @@ impl<'a> MilpRun<'a> {
             mission,
             settings,
             connectivity,
-            deadline: settings
-                .time_limit
-                .map(|t| started + Duration::from_secs_f64(t)),
+            deadline,
             cuts: Vec::new(),
         }
     }
@@ -464,7 +513,9 @@ impl<'a> MilpRun<'a> {
         }
         Ok(())
     }
+}
 
+impl StageSolver for MilpRun<'_> {
     fn stage(
         &mut self,
         name: &str,
@@ -555,145 +606,152 @@ impl<'a> MilpRun<'a> {
         report.seconds = started.elapsed().as_secs_f64();
         Ok(StageResult { report, solution })
     }
+}
 
-    fn run(mut self, report: &mut SolveReport) -> Result<()> {
-        let cap = |criterion, value| {
-            vec![Cap {
-                criterion,
-                value: with_slack(value),
-            }]
-        };
-        // Costs of a stage's walk, if it found one; the stage is kept either way.
-        let mut stages: Vec<StageResult> = Vec::new();
-        let mut push = |r: StageResult| {
-            let costs = r.solution.as_ref().map(|s| (s.distance, s.preference));
-            stages.push(r);
-            costs
-        };
-        match self.settings.objective {
-            Objective::Distance => {
-                push(self.stage("distance", StageObjective::Distance, vec![])?);
-            }
-            Objective::Weighted { lambda } => {
-                push(self.stage("weighted", StageObjective::Weighted(lambda), vec![])?);
-            }
-            Objective::Lex { eps } => {
-                if let Some((d, _)) =
-                    push(self.stage("distance", StageObjective::Distance, vec![])?)
-                {
-                    let caps = cap(Criterion::Distance, (1.0 + eps) * d);
-                    let s2 = self.stage("preference", StageObjective::Preference, caps)?;
-                    if let (Some((_, p)), true) = (push(s2), eps > 0.0) {
-                        let caps = cap(Criterion::Preference, p);
-                        push(self.stage(
-                            "distance-at-preference",
-                            StageObjective::Distance,
-                            caps,
-                        )?);
-                    }
+/// Runs the stages of the objective on `solver`, then keeps and validates the best plan.
+pub(crate) fn run_stages(
+    solver: &mut dyn StageSolver,
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let cap = |criterion, value| {
+        vec![Cap {
+            criterion,
+            value: with_slack(value),
+        }]
+    };
+    // Costs of a stage's walk, if it found one; the stage is kept either way.
+    let mut stages: Vec<StageResult> = Vec::new();
+    let mut push = |r: StageResult| {
+        let costs = r.solution.as_ref().map(|s| (s.distance, s.preference));
+        stages.push(r);
+        costs
+    };
+    match settings.objective {
+        Objective::Distance => {
+            push(solver.stage("distance", StageObjective::Distance, vec![])?);
+        }
+        Objective::Weighted { lambda } => {
+            push(solver.stage("weighted", StageObjective::Weighted(lambda), vec![])?);
+        }
+        Objective::Lex { eps } => {
+            if let Some((d, _)) =
+                push(solver.stage("distance", StageObjective::Distance, vec![])?)
+            {
+                let caps = cap(Criterion::Distance, (1.0 + eps) * d);
+                let s2 = solver.stage("preference", StageObjective::Preference, caps)?;
+                if let (Some((_, p)), true) = (push(s2), eps > 0.0) {
+                    let caps = cap(Criterion::Preference, p);
+                    push(solver.stage("distance-at-preference", StageObjective::Distance, caps)?);
                 }
             }
-            Objective::Probe => {
-                let started = Instant::now();
-                let walk = probe_walk(self.graph, self.mission)
-                    .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
-                let probe = validate(
-                    self.graph,
-                    self.mission,
-                    &walk,
-                    None,
-                    &Requirements::default(),
-                )
+        }
+        Objective::Probe => {
+            let started = Instant::now();
+            let walk = probe_walk(graph, mission)
+                .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
+            let probe = validate(graph, mission, &walk, None, &Requirements::default())
                 .map_err(Error::Validation)?;
-                let mut r = StageReport::new("probe");
-                r.status = StageStatus::Heuristic;
-                r.objective = Some(probe.preference);
-                r.seconds = started.elapsed().as_secs_f64();
-                push(StageResult {
-                    report: r,
-                    solution: None,
-                });
-                let caps = cap(Criterion::Preference, probe.preference);
-                let mut s1 = self.stage("distance", StageObjective::Distance, caps)?;
-                if s1.report.status == StageStatus::Infeasible && self.settings.max_passes.is_some()
-                {
-                    report.notes.push("no walk within the pass limit is as good by preference as the probe walk (which breaks the limit): distance is minimised without the probe's cap".into());
-                    s1 = self.stage("distance-uncapped", StageObjective::Distance, vec![])?;
-                }
-                if let Some((d, _)) = push(s1) {
-                    let caps = cap(Criterion::Distance, d);
-                    push(self.stage("preference", StageObjective::Preference, caps)?);
-                }
-            }
-        }
-        self.finish(stages, report)
-    }
-
-    fn finish(&self, stages: Vec<StageResult>, report: &mut SolveReport) -> Result<()> {
-        let milp_stages: Vec<&StageResult> = stages
-            .iter()
-            .filter(|s| s.report.status != StageStatus::Heuristic)
-            .collect();
-        let first = milp_stages.first().expect("at least one MILP stage");
-        // A later stage is always feasible: the previous stage's walk satisfies its caps.
-        if let Some(late) = milp_stages[1..]
-            .iter()
-            .find(|s| s.report.status == StageStatus::Infeasible)
-        {
-            return Err(Error::Solver(format!(
-                "stage '{}' was reported infeasible, but the previous stage's walk satisfies it",
-                late.report.name
-            )));
-        }
-        if first.report.status == StageStatus::Infeasible {
-            report.status = SolveStatus::Infeasible;
-            report.infeasible_reason = Some(match self.settings.max_passes {
-                Some(n) => {
-                    format!("no walk visits every mandatory node with at most {n} passes per node")
-                }
-                None => "the MILP is infeasible".into(),
+            let mut r = StageReport::new("probe");
+            r.status = StageStatus::Heuristic;
+            r.objective = Some(probe.preference);
+            r.seconds = started.elapsed().as_secs_f64();
+            push(StageResult {
+                report: r,
+                solution: None,
             });
-        } else {
-            let all_optimal = milp_stages
-                .iter()
-                .all(|s| s.report.status == StageStatus::Optimal);
-            report.status = if all_optimal {
-                SolveStatus::Optimal
-            } else {
-                SolveStatus::TimeLimit
-            };
-            if let Some(best) = stages.iter().rev().find(|s| s.solution.is_some()) {
-                let sol = best.solution.as_ref().expect("found with a solution");
-                let mut req = Requirements {
-                    max_passes: self.settings.max_passes,
-                    ..Requirements::default()
-                };
-                for cap in &best.report.caps {
-                    match cap.criterion {
-                        Criterion::Distance => req.distance_cap = Some(cap.value),
-                        Criterion::Preference => req.preference_cap = Some(cap.value),
-                    }
-                }
-                report.plan = Some(validated_plan(
-                    self.graph,
-                    self.mission,
-                    sol.walk.clone(),
-                    (sol.distance, sol.preference),
-                    &req,
-                )?);
-                report.objective = best.report.objective;
-                report.lower_bound = best.report.lp_bound;
-                if !std::ptr::eq(best, *milp_stages.last().expect("non-empty")) {
-                    report.notes.push(format!(
-                        "the last stage found no solution; the plan is that of stage '{}'",
-                        best.report.name
-                    ));
-                }
+            let mut caps = cap(Criterion::Preference, probe.preference);
+            if settings.max_passes.is_none() {
+                // The probe walk meets the preference cap, so the optimum is no longer than it
+                // (with a pass limit the probe walk may break the limit, and so not bound it).
+                caps.extend(cap(Criterion::Distance, probe.distance));
+            }
+            let mut s1 = solver.stage("distance", StageObjective::Distance, caps)?;
+            if s1.report.status == StageStatus::Infeasible && settings.max_passes.is_some() {
+                report.notes.push("no walk within the pass limit is as good by preference as the probe walk (which breaks the limit): distance is minimised without the probe's cap".into());
+                s1 = solver.stage("distance-uncapped", StageObjective::Distance, vec![])?;
+            }
+            if let Some((d, _)) = push(s1) {
+                let caps = cap(Criterion::Distance, d);
+                push(solver.stage("preference", StageObjective::Preference, caps)?);
             }
         }
-        report.stages = stages.into_iter().map(|s| s.report).collect();
-        Ok(())
     }
+    finish_stages(graph, mission, settings, stages, report)
+}
+
+fn finish_stages(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    stages: Vec<StageResult>,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let milp_stages: Vec<&StageResult> = stages
+        .iter()
+        .filter(|s| s.report.status != StageStatus::Heuristic)
+        .collect();
+    let first = milp_stages.first().expect("at least one MILP stage");
+    // A later stage is always feasible: the previous stage's walk satisfies its caps.
+    if let Some(late) = milp_stages[1..]
+        .iter()
+        .find(|s| s.report.status == StageStatus::Infeasible)
+    {
+        return Err(Error::Solver(format!(
+            "stage '{}' was reported infeasible, but the previous stage's walk satisfies it",
+            late.report.name
+        )));
+    }
+    if first.report.status == StageStatus::Infeasible {
+        report.status = SolveStatus::Infeasible;
+        report.infeasible_reason = Some(match settings.max_passes {
+            Some(n) => {
+                format!("no walk visits every mandatory node with at most {n} passes per node")
+            }
+            None => "the MILP is infeasible".into(),
+        });
+    } else {
+        let all_optimal = milp_stages
+            .iter()
+            .all(|s| s.report.status == StageStatus::Optimal);
+        report.status = if all_optimal {
+            SolveStatus::Optimal
+        } else {
+            SolveStatus::TimeLimit
+        };
+        if let Some(best) = stages.iter().rev().find(|s| s.solution.is_some()) {
+            let sol = best.solution.as_ref().expect("found with a solution");
+            let mut req = Requirements {
+                max_passes: settings.max_passes,
+                ..Requirements::default()
+            };
+            for cap in &best.report.caps {
+                match cap.criterion {
+                    Criterion::Distance => req.distance_cap = Some(cap.value),
+                    Criterion::Preference => req.preference_cap = Some(cap.value),
+                }
+            }
+            report.plan = Some(validated_plan(
+                graph,
+                mission,
+                sol.walk.clone(),
+                (sol.distance, sol.preference),
+                &req,
+            )?);
+            report.objective = best.report.objective;
+            report.lower_bound = best.report.lp_bound;
+            if !std::ptr::eq(best, *milp_stages.last().expect("non-empty")) {
+                report.notes.push(format!(
+                    "the last stage found no solution; the plan is that of stage '{}'",
+                    best.report.name
+                ));
+            }
+        }
+    }
+    report.stages = stages.into_iter().map(|s| s.report).collect();
+    Ok(())
 }
 
 /// Values of the arc columns, in dense arc order.

@@ -1,0 +1,214 @@
+//! A good tour fast, for an upper bound: nearest neighbour, then 2-opt and Or-opt moves to a
+//! local optimum, then iterated local search with double-bridge kicks (Martin, Otto and
+//! Felten, 1991). A heuristic: no optimality claim. Costs are a symmetric closure; the order
+//! starts at node 0 and, for a path, ends at a fixed node.
+//!
+//! Complexity: `O(n^2)` per improving pass; `kicks` restarts. Deterministic for a given `seed`.
+
+use rand::{Rng, SeedableRng};
+
+/// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ends {
+    Cycle,
+    Path { end: usize },
+}
+
+/// Cost of an order (node 0 first), including the closing step of a cycle.
+pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f64) -> f64 {
+    let mut c: f64 = order.windows(2).map(|w| cost(w[0], w[1])).sum();
+    if ends == Ends::Cycle && order.len() > 1 {
+        c += cost(order[order.len() - 1], order[0]);
+    }
+    c
+}
+
+/// A locally optimal order of nodes `0..n` (node 0 first; the path's end last).
+pub fn good_order(
+    n: usize,
+    ends: Ends,
+    cost: impl Fn(usize, usize) -> f64,
+    kicks: usize,
+    seed: u64,
+) -> Vec<usize> {
+    if n <= 3 {
+        return trivial(n, ends);
+    }
+    let mut order = nearest_neighbour(n, ends, &cost);
+    improve(&mut order, ends, &cost);
+    let mut best_cost = order_cost(&order, ends, &cost);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    // Positions that may move: all but node 0, and all but the path's end.
+    let last_free = match ends {
+        Ends::Cycle => n - 1,
+        Ends::Path { .. } => n - 2,
+    };
+    if last_free < 4 {
+        return order;
+    }
+    for _ in 0..kicks {
+        let mut cuts = [0usize; 3];
+        for c in &mut cuts {
+            *c = rng.random_range(2..=last_free);
+        }
+        cuts.sort_unstable();
+        if cuts[0] == cuts[1] || cuts[1] == cuts[2] {
+            continue;
+        }
+        // Double bridge on the free segment [1, last_free]: A B C D -> A C B D.
+        let (i, j, k) = (cuts[0], cuts[1], cuts[2]);
+        let mut kicked = order[..i].to_vec();
+        kicked.extend_from_slice(&order[j..k]);
+        kicked.extend_from_slice(&order[i..j]);
+        kicked.extend_from_slice(&order[k..]);
+        improve(&mut kicked, ends, &cost);
+        let c = order_cost(&kicked, ends, &cost);
+        if c < best_cost - 1e-12 * best_cost.abs().max(1.0) {
+            best_cost = c;
+            order = kicked;
+        }
+    }
+    order
+}
+
+fn trivial(n: usize, ends: Ends) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    if let Ends::Path { end } = ends {
+        order.retain(|&v| v != end);
+        if n > 0 && end != 0 {
+            order.push(end);
+        }
+    }
+    order
+}
+
+fn nearest_neighbour(n: usize, ends: Ends, cost: &impl Fn(usize, usize) -> f64) -> Vec<usize> {
+    let end = match ends {
+        Ends::Path { end } => Some(end),
+        Ends::Cycle => None,
+    };
+    let mut seen = vec![false; n];
+    seen[0] = true;
+    if let Some(e) = end {
+        seen[e] = true;
+    }
+    let mut order = vec![0];
+    while order.len() < n - usize::from(end.is_some()) {
+        let at = *order.last().expect("non-empty");
+        let next = (0..n)
+            .filter(|&v| !seen[v])
+            .min_by(|&a, &b| cost(at, a).total_cmp(&cost(at, b)))
+            .expect("an unvisited node remains");
+        seen[next] = true;
+        order.push(next);
+    }
+    if let Some(e) = end {
+        order.push(e);
+    }
+    order
+}
+
+/// 2-opt and Or-opt moves until neither improves. Node 0 stays first and a path's end last.
+fn improve(order: &mut Vec<usize>, ends: Ends, cost: &impl Fn(usize, usize) -> f64) {
+    let n = order.len();
+    let closed = ends == Ends::Cycle;
+    // Edges are (order[p], order[p + 1]) for p in 0..m, with order[n] = order[0] for a cycle.
+    let m = if closed { n } else { n - 1 };
+    let at = |o: &[usize], p: usize| o[p % n];
+    let tol = |c: f64| 1e-10 * c.abs().max(1.0);
+    loop {
+        let mut improved = false;
+        // 2-opt: replace edges p and q by (p, q) and (p+1, q+1), reversing p+1..=q.
+        for p in 0..m {
+            for q in p + 2..m {
+                if closed && p == 0 && q == m - 1 {
+                    continue;
+                }
+                let (a, b) = (at(order, p), at(order, p + 1));
+                let (c, d) = (at(order, q), at(order, q + 1));
+                let delta = cost(a, c) + cost(b, d) - cost(a, b) - cost(c, d);
+                if delta < -tol(cost(a, b) + cost(c, d)) {
+                    order[p + 1..=q].reverse();
+                    improved = true;
+                }
+            }
+        }
+        // Or-opt: move a segment of 1 to 3 nodes (not node 0, not the path's end) elsewhere.
+        'segments: for len in 1..=3 {
+            let last_free = if closed { n - 1 } else { n - 2 };
+            for s in 1..=last_free {
+                let e = s + len - 1;
+                if e > last_free {
+                    break;
+                }
+                let (prev, next) = (order[s - 1], at(order, e + 1));
+                let (first, last) = (order[s], order[e]);
+                let removed = cost(prev, first) + cost(last, next) - cost(prev, next);
+                for p in 0..m {
+                    if p + 1 >= s && p <= e {
+                        continue; // an edge touching the segment
+                    }
+                    let (u, v) = (at(order, p), at(order, p + 1));
+                    let added = cost(u, first) + cost(last, v) - cost(u, v);
+                    let added_rev = cost(u, last) + cost(first, v) - cost(u, v);
+                    let (gain, reverse) = if added_rev < added {
+                        (removed - added_rev, true)
+                    } else {
+                        (removed - added, false)
+                    };
+                    if gain > tol(removed) {
+                        let mut seg: Vec<usize> = order.drain(s..=e).collect();
+                        if reverse {
+                            seg.reverse();
+                        }
+                        // Insert after the node u, whose position shifted if it came after s.
+                        let pos = if p < s { p + 1 } else { p + 1 - len };
+                        for (i, v) in seg.into_iter().enumerate() {
+                            order.insert(pos + i, v);
+                        }
+                        improved = true;
+                        break 'segments;
+                    }
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points on a circle: the optimal cycle goes round it.
+    fn circle(n: usize) -> impl Fn(usize, usize) -> f64 {
+        move |a, b| {
+            let angle = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            let (xa, ya) = (angle(a).cos(), angle(a).sin());
+            let (xb, yb) = (angle(b).cos(), angle(b).sin());
+            ((xa - xb).powi(2) + (ya - yb).powi(2)).sqrt()
+        }
+    }
+
+    #[test]
+    fn finds_the_round_tour_on_a_circle_and_keeps_the_ends() {
+        // A scrambled labelling of 12 points on a circle.
+        let perm = [0usize, 7, 3, 10, 1, 5, 11, 8, 2, 9, 4, 6];
+        let base = circle(12);
+        let cost = |a: usize, b: usize| base(perm[a], perm[b]);
+        let order = good_order(12, Ends::Cycle, cost, 20, 1);
+        let optimum = 12.0 * base(0, 1);
+        assert!((order_cost(&order, Ends::Cycle, &cost) - optimum).abs() < 1e-9);
+        assert_eq!(order[0], 0);
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..12).collect::<Vec<_>>());
+        let path = good_order(12, Ends::Path { end: 5 }, cost, 20, 1);
+        assert_eq!((path[0], path[11]), (0, 5));
+        let mut sorted = path.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..12).collect::<Vec<_>>());
+    }
+}

@@ -1,0 +1,491 @@
+//! Branch and cut for the tour model ([`super::tour`]), with HiGHS's dual simplex as the LP
+//! solver (the `highs` crate: one LP kept across nodes, so each re-solve starts from the last
+//! basis).
+//!
+//! At every node the LP is solved and the cuts it violates are added (exact subtour
+//! separation by minimum cuts, then combs by the blossom heuristic) until it violates none;
+//! the node is pruned when its bound reaches the incumbent, an integral tour becomes the
+//! incumbent, and otherwise the most fractional column is branched on. Nodes are taken best
+//! bound first. Cuts are globally valid, so each one found stays in the LP for every node.
+//! This is what a MILP solver without lazy constraints cannot do: HiGHS's own search would
+//! accept integer points with subtours and need a new solve per round of cuts.
+//! Reference: Padberg and Rinaldi, "A branch-and-cut algorithm for the resolution of
+//! large-scale symmetric traveling salesman problems", SIAM Review 33 (1991).
+
+use super::linear::Sense;
+use super::milp::MilpStatus;
+use super::terminal_graph::TerminalGraph;
+use super::tour::{component_cuts, cut_row, fractional_cuts, Cut, TourModel};
+use crate::error::{Error, Result};
+use highs::HighsModelStatus;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
+const MAX_NODE_ROUNDS: usize = 30;
+const MAX_ROOT_ROUNDS: usize = 2000;
+/// A value within this of an integer counts as integral.
+const INTEGRALITY: f64 = 1e-6;
+/// Columns tried by strong branching at each node.
+const STRONG_CANDIDATES: usize = 6;
+
+/// How a branch and cut ended.
+#[derive(Debug, Clone)]
+pub struct BranchCutOutcome {
+    pub status: MilpStatus,
+    /// Column values of the best tour found.
+    pub values: Option<Vec<f64>>,
+    pub objective: Option<f64>,
+    /// Least bound of the nodes left open (the objective when optimal).
+    pub dual_bound: Option<f64>,
+    /// The root LP's bound after its cuts.
+    pub root_bound: Option<f64>,
+    pub nodes: usize,
+    pub lp_solves: usize,
+}
+
+#[derive(Debug, Clone)]
+struct Node {
+    bound: f64,
+    depth: usize,
+    id: usize,
+    /// `(column, lower, upper)` bounds set by the branching above this node.
+    fixes: Vec<(usize, f64, f64)>,
+}
+
+impl PartialEq for Node {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Node {
+    // A max-heap: least bound first, then the deepest, then the oldest (deterministic).
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.bound
+            .total_cmp(&self.bound)
+            .then(self.depth.cmp(&o.depth))
+            .then(o.id.cmp(&self.id))
+    }
+}
+
+/// A row of the LP: terms on columns, lower and upper bound.
+type LpRow = (Vec<(usize, f64)>, f64, f64);
+
+/// The LP of the tour model, kept in one HiGHS instance. Columns fixed at zero for the whole
+/// search are left out of it when it is rebuilt ([`Lp::compact`]).
+struct Lp {
+    costs: Vec<f64>,
+    /// Bounds of every column for the whole search.
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    rows: Vec<LpRow>,
+    threads: Option<u32>,
+    model: Option<highs::Model>,
+    /// The LP's column of each column, if it is in the LP.
+    local: Vec<Option<highs::Col>>,
+    /// The column of each LP column.
+    active: Vec<usize>,
+    /// Columns whose bounds the current node changed.
+    changed: Vec<usize>,
+    solves: usize,
+}
+
+enum LpResult {
+    Infeasible,
+    /// The optimum, its point and its reduced costs (zero for columns left out).
+    Optimal {
+        objective: f64,
+        x: Vec<f64>,
+        reduced: Vec<f64>,
+    },
+}
+
+impl Lp {
+    fn new(tour: &TourModel, threads: Option<u32>) -> Result<Lp> {
+        let m = &tour.model;
+        let rows = m
+            .rows
+            .iter()
+            .map(|row| {
+                let terms = row.terms.iter().map(|&(c, a)| (c.0, a)).collect();
+                let (lo, hi) = match row.sense {
+                    Sense::Le => (f64::NEG_INFINITY, row.rhs),
+                    Sense::Ge => (row.rhs, f64::INFINITY),
+                    Sense::Eq => (row.rhs, row.rhs),
+                };
+                (terms, lo, hi)
+            })
+            .collect();
+        let mut lp = Lp {
+            costs: m.dense_objective(),
+            lower: m.columns.iter().map(|c| c.lower).collect(),
+            upper: m.columns.iter().map(|c| c.upper).collect(),
+            rows,
+            threads,
+            model: None,
+            local: Vec::new(),
+            active: Vec::new(),
+            changed: Vec::new(),
+            solves: 0,
+        };
+        lp.rebuild()?;
+        Ok(lp)
+    }
+
+    /// Builds the HiGHS LP from the columns not fixed at zero and every row.
+    fn rebuild(&mut self) -> Result<()> {
+        let mut problem = highs::RowProblem::default();
+        self.local = vec![None; self.costs.len()];
+        self.active.clear();
+        for j in 0..self.costs.len() {
+            if self.lower[j] == 0.0 && self.upper[j] == 0.0 {
+                continue;
+            }
+            self.local[j] = Some(problem.add_column(self.costs[j], self.lower[j]..=self.upper[j]));
+            self.active.push(j);
+        }
+        for (terms, lo, hi) in &self.rows {
+            let local: Vec<(highs::Col, f64)> = terms
+                .iter()
+                .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
+                .collect();
+            problem.add_row(*lo..=*hi, local);
+        }
+        let mut model = problem
+            .try_optimise(highs::Sense::Minimise)
+            .map_err(|e| Error::Solver(format!("building the HiGHS LP: {e:?}")))?;
+        model
+            .try_set_option("output_flag", false)
+            .and_then(|_| model.try_set_option("presolve", "off"))
+            .and_then(|_| model.try_set_option("random_seed", 0))
+            .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
+        if let Some(t) = self.threads {
+            model
+                .try_set_option("threads", t as i32)
+                .map_err(|e| Error::Solver(format!("setting HiGHS threads: {e:?}")))?;
+        }
+        self.model = Some(model);
+        self.changed.clear();
+        Ok(())
+    }
+
+    /// Rebuilds the LP without the columns fixed at zero, when they are a quarter of it.
+    fn compact(&mut self) -> Result<()> {
+        let zero = self
+            .active
+            .iter()
+            .filter(|&&j| self.lower[j] == 0.0 && self.upper[j] == 0.0)
+            .count();
+        if 4 * zero >= self.active.len().max(1) {
+            self.rebuild()?;
+        }
+        Ok(())
+    }
+
+    fn model(&mut self) -> &mut highs::Model {
+        self.model.as_mut().expect("the LP is kept between solves")
+    }
+
+    fn set_col_bounds(&mut self, j: usize, lo: f64, hi: f64) {
+        if let Some(col) = self.local[j] {
+            self.model().change_column_bounds(col, lo..=hi);
+        }
+    }
+
+    /// Sets the bounds of a node: the whole search's, changed by its fixes.
+    fn set_bounds(&mut self, fixes: &[(usize, f64, f64)]) {
+        for j in std::mem::take(&mut self.changed) {
+            self.set_col_bounds(j, self.lower[j], self.upper[j]);
+        }
+        for &(j, lo, hi) in fixes {
+            self.set_col_bounds(j, lo, hi);
+            self.changed.push(j);
+        }
+    }
+
+    /// Fixes column `j` at `v` for the whole search.
+    fn fix(&mut self, j: usize, v: f64) {
+        self.lower[j] = v;
+        self.upper[j] = v;
+        self.set_col_bounds(j, v, v);
+    }
+
+    /// Adds the row `terms >= rhs`.
+    fn add_row(&mut self, terms: Vec<(usize, f64)>, rhs: f64) {
+        let local: Vec<(highs::Col, f64)> = terms
+            .iter()
+            .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
+            .collect();
+        self.model().add_row(rhs.., local);
+        self.rows.push((terms, rhs, f64::INFINITY));
+    }
+
+    fn solve(&mut self) -> Result<LpResult> {
+        self.solves += 1;
+        if self.active.is_empty() {
+            // HiGHS calls a model without columns empty; the zero point decides it.
+            let n = self.costs.len();
+            let feasible = self
+                .rows
+                .iter()
+                .all(|(_, lo, hi)| *lo <= 1e-9 && *hi >= -1e-9);
+            return Ok(if feasible {
+                LpResult::Optimal {
+                    objective: 0.0,
+                    x: vec![0.0; n],
+                    reduced: self.costs.clone(),
+                }
+            } else {
+                LpResult::Infeasible
+            });
+        }
+        let model = self.model.take().expect("the LP is kept between solves");
+        let solved = model
+            .try_solve()
+            .map_err(|e| Error::Solver(format!("HiGHS LP: {e:?}")))?;
+        let result = match solved.status() {
+            HighsModelStatus::Optimal => {
+                let solution = solved.get_solution();
+                let n = self.costs.len();
+                let (mut x, mut reduced) = (vec![0.0; n], vec![0.0; n]);
+                for (i, &j) in self.active.iter().enumerate() {
+                    x[j] = solution.columns()[i];
+                    reduced[j] = solution.dual_columns()[i];
+                }
+                LpResult::Optimal {
+                    objective: solved.objective_value(),
+                    x,
+                    reduced,
+                }
+            }
+            HighsModelStatus::Infeasible => LpResult::Infeasible,
+            other => {
+                return Err(Error::Solver(format!(
+                    "HiGHS ended an LP of the branch and cut with status {other:?}"
+                )))
+            }
+        };
+        self.model = Some(highs::Model::from(solved));
+        Ok(result)
+    }
+}
+
+/// Branch and cut on `tour` (compiled with the cuts in `cuts`); cuts found are appended to
+/// `cuts`. `incumbent` is a feasible tour's column values, if one is known.
+pub fn branch_and_cut(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    cuts: &mut Vec<Cut>,
+    incumbent: Option<Vec<f64>>,
+    deadline: Option<Instant>,
+    threads: Option<u32>,
+) -> Result<BranchCutOutcome> {
+    let objective_coefs = tour.model.dense_objective();
+    // With integral costs every tour costs an integer, so a bound above `best - 1` prunes.
+    let integral_costs = objective_coefs
+        .iter()
+        .all(|c| (c - c.round()).abs() <= 1e-9);
+    let value = |x: &[f64]| -> f64 { objective_coefs.iter().zip(x).map(|(c, v)| c * v).sum() };
+    let mut best: Option<(f64, Vec<f64>)> = incumbent.map(|x| (value(&x), x));
+    let prunes = |bound: f64, best: &Option<(f64, Vec<f64>)>| match best {
+        None => false,
+        Some((ub, _)) if integral_costs => bound > ub - 1.0 + 1e-6,
+        Some((ub, _)) => bound >= ub - 1e-9 * ub.abs().max(1.0),
+    };
+    let mut lp = Lp::new(tour, threads)?;
+    let add_cuts = |lp: &mut Lp, cuts: &mut Vec<Cut>, found: Vec<Cut>| -> usize {
+        let mut added = 0;
+        for cut in found {
+            if cuts.contains(&cut) {
+                continue;
+            }
+            let (expr, rhs) = cut_row(tg, &tour.piece_cols, &cut);
+            let terms: Vec<(usize, f64)> = expr.terms.iter().map(|&(c, a)| (c.0, a)).collect();
+            lp.add_row(terms, rhs);
+            cuts.push(cut);
+            added += 1;
+        }
+        added
+    };
+    let mut heap = BinaryHeap::new();
+    heap.push(Node {
+        bound: f64::NEG_INFINITY,
+        depth: 0,
+        id: 0,
+        fixes: Vec::new(),
+    });
+    let mut next_id = 1;
+    let mut nodes = 0;
+    let mut root_bound = None;
+    let mut root_lp: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    // The incumbent value the last reduced-cost fixing used.
+    let mut fixed_for: Option<f64> = None;
+    let mut timed_out = false;
+    while let Some(node) = heap.pop() {
+        if prunes(node.bound, &best) {
+            continue;
+        }
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            heap.push(node);
+            timed_out = true;
+            break;
+        }
+        nodes += 1;
+        lp.set_bounds(&node.fixes);
+        let max_rounds = if node.depth == 0 {
+            MAX_ROOT_ROUNDS
+        } else {
+            MAX_NODE_ROUNDS
+        };
+        let mut solved = None;
+        for _ in 0..max_rounds {
+            let (objective, x, reduced) = match lp.solve()? {
+                LpResult::Optimal {
+                    objective,
+                    x,
+                    reduced,
+                } => (objective, x, reduced),
+                LpResult::Infeasible => break,
+            };
+            if prunes(objective, &best) {
+                break;
+            }
+            let pieces = tour.piece_values(&x);
+            let integral = x.iter().all(|v| (v - v.round()).abs() <= INTEGRALITY);
+            let found = if integral {
+                component_cuts(tg, &pieces)
+            } else {
+                fractional_cuts(tg, &pieces)
+            };
+            if add_cuts(&mut lp, cuts, found) == 0 {
+                solved = Some((objective, x, integral, reduced));
+                break;
+            }
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                break;
+            }
+        }
+        let Some((objective, x, integral, reduced)) = solved else {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                // Not finished: keep the node open with its parent's bound.
+                heap.push(node);
+                timed_out = true;
+                break;
+            }
+            continue; // infeasible or pruned
+        };
+        if node.depth == 0 {
+            root_bound = Some(objective);
+            root_lp = Some((objective, x.clone(), reduced));
+        }
+        if integral {
+            let x: Vec<f64> = x.iter().map(|v| v.round()).collect();
+            let v = value(&x);
+            if best.as_ref().is_none_or(|(ub, _)| v < *ub) {
+                best = Some((v, x));
+            }
+        }
+        // Reduced-cost fixing: a tour with column j away from its root LP value costs at least
+        // the root bound plus |reduced cost|, valid for the whole search (cuts only tighten).
+        let ub = best.as_ref().map(|b| b.0);
+        if let (Some((root, rx, rc)), true) = (&root_lp, ub.is_some() && ub != fixed_for) {
+            fixed_for = ub;
+            for j in 0..rx.len() {
+                if lp.lower[j] == lp.upper[j] {
+                    continue;
+                }
+                if rx[j] <= lp.lower[j] + INTEGRALITY && prunes(root + rc[j], &best) {
+                    let v = lp.lower[j];
+                    lp.fix(j, v);
+                } else if rx[j] >= lp.upper[j] - INTEGRALITY && prunes(root - rc[j], &best) {
+                    let v = lp.upper[j];
+                    lp.fix(j, v);
+                }
+            }
+            lp.compact()?;
+        }
+        if integral {
+            continue;
+        }
+        // Strong branching: of the columns farthest from an integer, the one whose weaker
+        // child LP bound rises most (each child LP is a valid bound for that child).
+        let mut candidates: Vec<(usize, f64)> = x
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| (j, v))
+            .filter(|(_, v)| (v - v.round()).abs() > INTEGRALITY)
+            .collect();
+        let dist = |v: f64| (v - v.floor() - 0.5).abs();
+        candidates.sort_by(|a, b| dist(a.1).total_cmp(&dist(b.1)).then(a.0.cmp(&b.0)));
+        candidates.truncate(STRONG_CANDIDATES);
+        let mut chosen: Option<(f64, usize, f64, [f64; 2])> = None;
+        for &(j, xj) in &candidates {
+            let (lo, hi) = (lp.lower[j], lp.upper[j]);
+            let mut bounds = [objective; 2];
+            for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
+                let mut fixes = node.fixes.clone();
+                fixes.push((j, clo, chi));
+                lp.set_bounds(&fixes);
+                bounds[side] = match lp.solve()? {
+                    LpResult::Infeasible => f64::INFINITY,
+                    LpResult::Optimal { objective: o, .. } => o.max(objective),
+                };
+            }
+            let gain = |b: f64| (b - objective).max(1e-6 * objective.abs().max(1.0));
+            let score = gain(bounds[0]).min(1e30) * gain(bounds[1]).min(1e30);
+            if chosen.is_none_or(|c| score > c.0) {
+                chosen = Some((score, j, xj, bounds));
+            }
+        }
+        let (_, j, xj, child_bounds) = chosen.expect("a fractional point has a fractional column");
+        let (lo, hi) = (lp.lower[j], lp.upper[j]);
+        for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
+            if child_bounds[side] == f64::INFINITY || prunes(child_bounds[side], &best) {
+                continue;
+            }
+            let mut fixes = node.fixes.clone();
+            fixes.push((j, clo, chi));
+            heap.push(Node {
+                bound: child_bounds[side],
+                depth: node.depth + 1,
+                id: next_id,
+                fixes,
+            });
+            next_id += 1;
+        }
+    }
+    let open_bound = heap
+        .iter()
+        .map(|n| n.bound)
+        .filter(|b| !prunes(*b, &best))
+        .fold(f64::INFINITY, f64::min);
+    let (status, dual_bound) = if timed_out && open_bound.is_finite() {
+        let b = best
+            .as_ref()
+            .map_or(open_bound, |(ub, _)| open_bound.min(*ub));
+        (MilpStatus::TimeLimit, Some(b))
+    } else if timed_out && open_bound == f64::NEG_INFINITY {
+        (MilpStatus::TimeLimit, None)
+    } else {
+        match &best {
+            Some((ub, _)) => (MilpStatus::Optimal, Some(*ub)),
+            None => (MilpStatus::Infeasible, None),
+        }
+    };
+    Ok(BranchCutOutcome {
+        status,
+        objective: best.as_ref().map(|b| b.0),
+        values: best.map(|b| b.1),
+        dual_bound,
+        root_bound,
+        nodes,
+        lp_solves: lp.solves,
+    })
+}

@@ -1,0 +1,179 @@
+//! Terminal reduction: the Pareto pieces between terminals, and a cache of them for replanning.
+//!
+//! Terminals are the start, the mandatory nodes and the end. Cut any walk at the first visit of
+//! each target (mandatory node besides the start): each piece joins two terminals, and replacing
+//! it by a piece between the same terminals that is no worse in both criteria keeps the walk
+//! valid and no worse. So the Pareto-optimal pieces between terminal pairs, one bi-objective
+//! label-setting search per terminal ([`pareto_paths`]), are all an exact engine needs.
+//!
+//! [`PieceCache`] keeps those searches across replans. After a change that only makes edges
+//! costlier or removes them, a search stays exact at every node none of whose Pareto pieces uses
+//! a changed edge: those pieces keep their costs and every other path only gets worse. A change
+//! that makes an edge cheaper can create new Pareto pieces anywhere, so it empties the cache.
+
+use crate::algo::pareto_dijkstra::{pareto_paths, ParetoPaths};
+use crate::graph::{Graph, NodeId};
+use crate::mission::Mission;
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// One search per source terminal: the targets in `mission.targets()` order, then the start.
+#[derive(Debug, Clone)]
+pub struct ParetoTrees {
+    pub targets: Vec<NodeId>,
+    pub trees: Vec<Arc<ParetoPaths>>,
+    /// Searches taken from a [`PieceCache`] rather than run.
+    pub reused: usize,
+    pub seconds: f64,
+}
+
+impl ParetoTrees {
+    /// Runs a search from the start and from each target; labels beyond `max_distance` are
+    /// not created (exact for every walk of distance at most `max_distance`).
+    pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {
+        Self::build(graph, mission, max_distance, None)
+    }
+
+    /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
+    /// and storing the new ones there.
+    pub fn cached(graph: &Graph, mission: &Mission, cache: &mut PieceCache) -> ParetoTrees {
+        Self::build(graph, mission, f64::INFINITY, Some(cache))
+    }
+
+    fn build(
+        graph: &Graph,
+        mission: &Mission,
+        max_distance: f64,
+        mut cache: Option<&mut PieceCache>,
+    ) -> ParetoTrees {
+        let started = Instant::now();
+        let targets: Vec<NodeId> = mission.targets().collect();
+        let needed = mission.terminals();
+        let adjacency = graph.adjacency();
+        let cost = |e| (graph.distance(e), graph.preference(e));
+        let mut reused = 0;
+        let trees = targets
+            .iter()
+            .chain([&mission.start])
+            .map(|&source| {
+                if let Some(c) = cache.as_deref_mut() {
+                    if let Some(tree) = c.get(source, &needed) {
+                        reused += 1;
+                        return tree;
+                    }
+                }
+                let tree = Arc::new(pareto_paths(&adjacency, source, cost, max_distance));
+                if let Some(c) = cache.as_deref_mut() {
+                    c.insert(tree.clone());
+                }
+                tree
+            })
+            .collect();
+        ParetoTrees {
+            targets,
+            trees,
+            reused,
+            seconds: started.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// Index of the start's search.
+    pub fn start_tree(&self) -> usize {
+        self.targets.len()
+    }
+
+    /// Pareto pieces (label indices of search `from`) to node `to`, by increasing distance.
+    pub fn pieces(&self, from: usize, to: NodeId) -> &[u32] {
+        &self.trees[from].at[to.index()]
+    }
+
+    /// Pieces from each search to each target and to the end.
+    pub fn piece_count(&self, end: NodeId) -> usize {
+        (0..self.trees.len())
+            .map(|i| {
+                self.targets
+                    .iter()
+                    .chain([&end])
+                    .map(|&t| self.pieces(i, t).len())
+                    .sum::<usize>()
+            })
+            .sum()
+    }
+}
+
+/// A cached search with the nodes at which it is still exact.
+#[derive(Debug, Clone)]
+struct CachedTree {
+    tree: Arc<ParetoPaths>,
+    exact_at: Vec<bool>,
+}
+
+/// Unbounded Pareto searches kept between replans on graphs with the same nodes.
+#[derive(Debug, Clone, Default)]
+pub struct PieceCache {
+    trees: HashMap<NodeId, CachedTree>,
+}
+
+impl PieceCache {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of cached searches.
+    pub fn len(&self) -> usize {
+        self.trees.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.trees.is_empty()
+    }
+
+    /// The search from `source`, if cached and exact at every node of `needed`.
+    pub fn get(&self, source: NodeId, needed: &[NodeId]) -> Option<Arc<ParetoPaths>> {
+        let c = self.trees.get(&source)?;
+        needed
+            .iter()
+            .all(|v| c.exact_at[v.index()])
+            .then(|| c.tree.clone())
+    }
+
+    fn insert(&mut self, tree: Arc<ParetoPaths>) {
+        let exact_at = vec![true; tree.at.len()];
+        self.trees
+            .insert(tree.source, CachedTree { tree, exact_at });
+    }
+
+    /// Records that the edges between these node pairs were removed or made costlier: each
+    /// search stays exact only at nodes none of whose pieces uses one of them.
+    pub fn costlier(&mut self, edges: &[(NodeId, NodeId)]) {
+        let changed: HashSet<(NodeId, NodeId)> =
+            edges.iter().map(|&(u, v)| (u.min(v), u.max(v))).collect();
+        if changed.is_empty() {
+            return;
+        }
+        for c in self.trees.values_mut() {
+            // Parents come before children in label order, so one pass marks every label whose
+            // path crosses a changed edge.
+            let labels = &c.tree.labels;
+            let mut crosses = vec![false; labels.len()];
+            for (i, l) in labels.iter().enumerate() {
+                if l.parent != u32::MAX {
+                    let p = labels[l.parent as usize];
+                    let edge = (p.node.min(l.node), p.node.max(l.node));
+                    crosses[i] = crosses[l.parent as usize] || changed.contains(&edge);
+                }
+            }
+            for (v, at) in c.tree.at.iter().enumerate() {
+                if at.iter().any(|&i| crosses[i as usize]) {
+                    c.exact_at[v] = false;
+                }
+            }
+        }
+    }
+
+    /// Records that some edge became cheaper: no cached search can be trusted.
+    pub fn cheaper(&mut self) {
+        self.trees.clear();
+    }
+}

@@ -1,0 +1,233 @@
+//! The reduced engine: each stage solved as a tour MILP ([`super::tour`]) on a terminal
+//! multigraph ([`super::terminal_graph`]), with subtour cuts in rounds, and the tour expanded
+//! into a walk on the graph.
+//!
+//! Which pieces a stage needs: without caps, one least-cost piece per terminal pair by the
+//! stage's own objective (plain Dijkstra); with caps, every Pareto piece no longer than the
+//! distance cap (bi-objective label setting bounded by it). Cut sets are sets of terminals, so
+//! they stay valid from stage to stage.
+
+use super::branch_cut::branch_and_cut;
+use super::formulation::{Cap, Criterion, StageObjective};
+use super::milp::{check_point, MilpStatus};
+use super::pieces::{ParetoTrees, PieceCache};
+use super::relaxation::lp_relaxation;
+use super::report::{StageReport, StageStatus};
+use super::settings::SolveSettings;
+use super::solve::{StageResult, StageSolution, StageSolver};
+use super::terminal_graph::TerminalGraph;
+use super::tour::{compile, Cut, TourModel};
+use crate::algo::local_search::{good_order, Ends};
+use crate::algo::Lex;
+use crate::error::Result;
+use crate::graph::Graph;
+use crate::mission::Mission;
+use std::time::Instant;
+
+pub(crate) struct ReducedRun<'a> {
+    graph: &'a Graph,
+    mission: &'a Mission,
+    settings: &'a SolveSettings,
+    deadline: Option<Instant>,
+    cache: Option<&'a mut PieceCache>,
+    cuts: Vec<Cut>,
+    /// Least-cost pieces, by the objective they were built for.
+    cheapest: Vec<(StageObjective, TerminalGraph)>,
+    /// Pareto pieces and the distance bound they were searched within.
+    pareto: Option<(f64, TerminalGraph)>,
+    /// The last stage's order of terminals.
+    last_order: Option<Vec<usize>>,
+    /// Searches reused from the cache.
+    pub reused_searches: usize,
+    /// Time spent building terminal graphs.
+    pub reduction_seconds: f64,
+}
+
+impl<'a> ReducedRun<'a> {
+    pub fn new(
+        graph: &'a Graph,
+        mission: &'a Mission,
+        settings: &'a SolveSettings,
+        deadline: Option<Instant>,
+        cache: Option<&'a mut PieceCache>,
+    ) -> Self {
+        Self {
+            graph,
+            mission,
+            settings,
+            deadline,
+            cache,
+            cuts: Vec::new(),
+            cheapest: Vec::new(),
+            pareto: None,
+            last_order: None,
+            reused_searches: 0,
+            reduction_seconds: 0.0,
+        }
+    }
+
+    fn remaining(&self) -> Option<f64> {
+        self.deadline
+            .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
+    }
+
+    /// The terminal graph a stage needs (built on first use).
+    fn terminal_graph(&mut self, objective: StageObjective, caps: &[Cap]) -> &TerminalGraph {
+        let (g, m) = (self.graph, self.mission);
+        if caps.is_empty() {
+            if let Some(i) = self.cheapest.iter().position(|(o, _)| *o == objective) {
+                return &self.cheapest[i].1;
+            }
+            let tg = match objective {
+                StageObjective::Distance => {
+                    TerminalGraph::cheapest(g, m, |e| Lex(g.distance(e), g.preference(e)))
+                }
+                StageObjective::Preference => {
+                    TerminalGraph::cheapest(g, m, |e| Lex(g.preference(e), g.distance(e)))
+                }
+                StageObjective::Weighted(l) => {
+                    TerminalGraph::cheapest(g, m, |e| g.distance(e) + l * g.preference(e))
+                }
+            };
+            self.reduction_seconds += tg.seconds;
+            self.cheapest.push((objective, tg));
+            return &self.cheapest.last().expect("just pushed").1;
+        }
+        let bound = caps
+            .iter()
+            .filter(|c| c.criterion == Criterion::Distance)
+            .map(|c| c.value)
+            .fold(f64::INFINITY, f64::min);
+        let fits = self.pareto.as_ref().is_some_and(|(b, _)| *b >= bound);
+        if !fits {
+            let trees = match self.cache.as_deref_mut() {
+                Some(cache) => ParetoTrees::cached(g, m, cache),
+                None => ParetoTrees::compute(g, m, bound),
+            };
+            self.reused_searches += trees.reused;
+            let searched = if self.cache.is_some() {
+                f64::INFINITY
+            } else {
+                bound
+            };
+            let tg = TerminalGraph::pareto(&trees, m);
+            self.reduction_seconds += tg.seconds;
+            self.pareto = Some((searched, tg));
+        }
+        &self.pareto.as_ref().expect("just built").1
+    }
+
+    /// A feasible tour to start from: a local-search tour for a stage without caps (one
+    /// piece per pair, so a plain travelling-salesman problem), else the previous stage's
+    /// order of terminals if it meets this stage's caps.
+    fn start_tour(&self, tg: &TerminalGraph, tour: &TourModel, caps: &[Cap]) -> Option<Vec<f64>> {
+        let n = tg.nodes.len();
+        let costs = tour.model.dense_objective();
+        let order = if caps.is_empty() {
+            let mut pair_cost = vec![f64::INFINITY; n * n];
+            for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
+                if let Some(c) = col {
+                    let v = &mut pair_cost[p.a * n + p.b];
+                    *v = v.min(costs[c.0]);
+                    pair_cost[p.b * n + p.a] = *v;
+                }
+            }
+            let ends = if tg.is_closed() {
+                Ends::Cycle
+            } else {
+                Ends::Path { end: tg.end }
+            };
+            let kicks = (20 * n).min(2000);
+            let mut order = good_order(n, ends, |a, b| pair_cost[a * n + b], kicks, 0);
+            if tg.is_closed() {
+                order.push(0);
+            }
+            order
+        } else {
+            self.last_order.clone()?
+        };
+        // The least-distance piece of each step (so distance caps are met where possible).
+        let mut x = vec![0.0; tour.model.columns.len()];
+        for w in order.windows(2) {
+            let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+            let best = tg
+                .pieces
+                .iter()
+                .zip(&tour.piece_cols)
+                .filter(|(p, c)| (p.a, p.b) == (a, b) && c.is_some())
+                .min_by(|(p, _), (q, _)| {
+                    p.distance
+                        .total_cmp(&q.distance)
+                        .then(p.preference.total_cmp(&q.preference))
+                })?;
+            x[best.1.expect("filtered").0] += 1.0;
+        }
+        let value = tour.model.objective.eval(&x);
+        check_point(&tour.model, &x, value).ok().map(|_| x)
+    }
+}
+
+impl StageSolver for ReducedRun<'_> {
+    fn stage(
+        &mut self,
+        name: &str,
+        objective: StageObjective,
+        caps: Vec<Cap>,
+    ) -> Result<StageResult> {
+        let started = Instant::now();
+        let mut report = StageReport::new(name);
+        report.minimise = Some(objective);
+        report.caps = caps.clone();
+        // Owned: the search below borrows `self` mutably.
+        let tg = self.terminal_graph(objective, &caps).clone();
+        let tour = compile(&tg, objective, &caps, &self.cuts);
+        let start = self.start_tour(&tg, &tour, &caps);
+        let outcome = branch_and_cut(
+            &tg,
+            &tour,
+            &mut self.cuts,
+            start,
+            self.deadline,
+            self.settings.threads,
+        )?;
+        // The final model, with every cut found; the tour must satisfy all of it.
+        let tour = compile(&tg, objective, &caps, &self.cuts);
+        if let (Some(x), Some(v)) = (&outcome.values, outcome.objective) {
+            check_point(&tour.model, x, v)?;
+        }
+        report.status = match outcome.status {
+            MilpStatus::Optimal => StageStatus::Optimal,
+            MilpStatus::TimeLimit => StageStatus::TimeLimit,
+            MilpStatus::Infeasible => StageStatus::Infeasible,
+        };
+        report.objective = outcome.objective;
+        report.dual_bound = outcome.dual_bound;
+        report.mip_gap = match (outcome.objective, outcome.dual_bound) {
+            (Some(o), Some(b)) => Some(((o - b) / o.abs().max(1e-12)).max(0.0)),
+            _ => None,
+        };
+        report.columns = Some(tour.model.columns.len());
+        report.rows = Some(tour.model.rows.len());
+        report.nodes = Some(outcome.nodes);
+        if self.settings.lp_bound && outcome.status != MilpStatus::Infeasible {
+            let lp_started = Instant::now();
+            let lp = lp_relaxation(&tour.model, self.remaining())?;
+            report.lp_bound = lp.bound().map(|b| b.value);
+            report.lp_seconds = Some(lp_started.elapsed().as_secs_f64());
+        }
+        let solution = match &outcome.values {
+            None => None,
+            Some(x) => {
+                let used = tour.used(x);
+                self.last_order = Some(tg.order(&used)?);
+                Some(StageSolution {
+                    walk: tg.expand(&used)?,
+                    distance: tour.distance.eval(x),
+                    preference: tour.preference.eval(x),
+                })
+            }
+        };
+        report.seconds = started.elapsed().as_secs_f64();
+        Ok(StageResult { report, solution })
+    }
+}

@@ -1,0 +1,433 @@
+//! The tour MILP on the terminal multigraph (`formulations/README.md`, section "Reduced
+//! model"), and the separation of its subtour-elimination constraints.
+//!
+//! By the first-visit argument of [`crate::planning::pieces`], some optimal walk visits the
+//! terminals in one order, one piece between consecutive ones: a Hamiltonian path from the
+//! start to the end on the terminal multigraph (a Hamiltonian cycle when they coincide). With
+//! the closing end-start step implicit, every terminal has degree 2 (eq. R1), and every set of
+//! terminals without the start is crossed at least twice, once if it holds the end (eq. R2,
+//! the subtour elimination constraints of Dantzig, Fulkerson and Johnson, 1954). There are
+//! exponentially many of eq. R2, so they are added in rounds: those violated by the LP
+//! relaxation (minimum cuts, [`fractional_cuts`]) and by integer solutions (components,
+//! [`component_cuts`]).
+
+use super::formulation::{Cap, Criterion, StageObjective};
+use super::linear::{Col, LinExpr, LinearModel, Sense};
+use super::terminal_graph::TerminalGraph;
+use crate::algo::max_flow::FlowNetwork;
+use petgraph::unionfind::UnionFind;
+
+/// A set of terminal indices, sorted.
+pub type TerminalSet = Vec<usize>;
+
+/// A valid inequality for tours in cut form: the crossings of the sets sum to at least `rhs`
+/// (counting the implicit end-start step of an open walk as a used edge).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cut {
+    pub sets: Vec<TerminalSet>,
+    pub rhs: f64,
+}
+
+impl Cut {
+    /// Subtour elimination (eq. R2): `S` is crossed at least twice.
+    pub fn subtour(set: TerminalSet) -> Cut {
+        Cut {
+            sets: vec![set],
+            rhs: 2.0,
+        }
+    }
+    /// Comb (eq. R4): a handle and an odd number `k >= 3` of disjoint teeth.
+    pub fn comb(handle: TerminalSet, teeth: Vec<TerminalSet>) -> Cut {
+        let rhs = 3.0 * teeth.len() as f64 + 1.0;
+        let mut sets = vec![handle];
+        sets.extend(teeth);
+        Cut { sets, rhs }
+    }
+}
+
+/// A compiled tour model.
+#[derive(Debug, Clone)]
+pub struct TourModel {
+    pub model: LinearModel,
+    /// Column of each piece, `None` for pieces left out (see [`compile`]).
+    pub piece_cols: Vec<Option<Col>>,
+    pub distance: LinExpr,
+    pub preference: LinExpr,
+}
+
+impl TourModel {
+    /// Pieces used by a solution, with their multiplicities.
+    pub fn used(&self, x: &[f64]) -> Vec<(usize, u32)> {
+        self.piece_cols
+            .iter()
+            .enumerate()
+            .filter_map(|(p, c)| {
+                let v = x[c.as_ref()?.0].round();
+                (v >= 1.0).then_some((p, v as u32))
+            })
+            .collect()
+    }
+
+    /// Value of each piece's column (0 for pieces left out).
+    pub fn piece_values(&self, x: &[f64]) -> Vec<f64> {
+        self.piece_cols
+            .iter()
+            .map(|c| c.map_or(0.0, |c| x[c.0]))
+            .collect()
+    }
+}
+
+/// Whether a piece can be left out of a stage: without caps, only the best piece of each pair
+/// by the stage's objective can be in an optimal tour (swap it in otherwise).
+fn best_per_pair(tg: &TerminalGraph, objective: StageObjective) -> Vec<bool> {
+    let key = |i: usize| {
+        let p = &tg.pieces[i];
+        match objective {
+            StageObjective::Distance => (p.distance, p.preference),
+            StageObjective::Preference => (p.preference, p.distance),
+            StageObjective::Weighted(l) => (p.distance + l * p.preference, p.distance),
+        }
+    };
+    let mut keep = vec![false; tg.pieces.len()];
+    let mut best: std::collections::HashMap<(usize, usize), usize> = Default::default();
+    for i in 0..tg.pieces.len() {
+        let pair = (tg.pieces[i].a, tg.pieces[i].b);
+        let better = best.get(&pair).is_none_or(|&j| {
+            let (ki, kj) = (key(i), key(j));
+            ki.0.total_cmp(&kj.0).then(ki.1.total_cmp(&kj.1)).is_lt()
+        });
+        if better {
+            best.insert(pair, i);
+        }
+    }
+    for &i in best.values() {
+        keep[i] = true;
+    }
+    keep
+}
+
+/// Whether the implicit end-start step of an open walk crosses `set`.
+fn closing_step_crosses(tg: &TerminalGraph, set: &[usize]) -> bool {
+    !tg.is_closed() && set.contains(&0) != set.contains(&tg.end)
+}
+
+/// A cut's right-hand side on the pieces: `rhs` less the crossings of the closing step.
+fn pieces_rhs(tg: &TerminalGraph, cut: &Cut) -> f64 {
+    let fixed = cut
+        .sets
+        .iter()
+        .filter(|s| closing_step_crosses(tg, s))
+        .count();
+    cut.rhs - fixed as f64
+}
+
+/// A cut as a row on the piece columns: crossings `>=` the returned right-hand side.
+pub fn cut_row(tg: &TerminalGraph, piece_cols: &[Option<Col>], cut: &Cut) -> (LinExpr, f64) {
+    let n = tg.nodes.len();
+    let mut crossing = LinExpr::new();
+    for set in &cut.sets {
+        let mut inside = vec![false; n];
+        for &v in set {
+            inside[v] = true;
+        }
+        for (p, col) in tg.pieces.iter().zip(piece_cols) {
+            if let Some(col) = *col {
+                if inside[p.a] != inside[p.b] {
+                    crossing.add(col, 1.0);
+                }
+            }
+        }
+    }
+    (crossing.normalized(), pieces_rhs(tg, cut))
+}
+
+/// Compiles the tour model with the given objective, caps and subtour cuts.
+pub fn compile(
+    tg: &TerminalGraph,
+    objective: StageObjective,
+    caps: &[Cap],
+    cuts: &[Cut],
+) -> TourModel {
+    let n = tg.nodes.len();
+    let mut model = LinearModel::new("agvplan-tour");
+    let keep = if caps.is_empty() {
+        best_per_pair(tg, objective)
+    } else {
+        vec![true; tg.pieces.len()]
+    };
+    // A closed walk through one target uses a piece twice, or two pieces of the same pair.
+    let upper = if n == 2 && tg.is_closed() { 2.0 } else { 1.0 };
+    let piece_cols: Vec<Option<Col>> = tg
+        .pieces
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            keep[i].then(|| model.column(format!("y_{}_{}_{i}", p.a, p.b), 0.0, upper, true))
+        })
+        .collect();
+    let mut degree = vec![LinExpr::new(); n];
+    let mut distance = LinExpr::new();
+    let mut preference = LinExpr::new();
+    for (p, col) in tg.pieces.iter().zip(&piece_cols) {
+        let Some(col) = *col else { continue };
+        degree[p.a].add(col, 1.0);
+        degree[p.b].add(col, 1.0);
+        distance.add(col, p.distance);
+        preference.add(col, p.preference);
+    }
+    // A single terminal (a closed walk with no target) needs no piece: no degree rows.
+    for (v, expr) in degree.into_iter().enumerate().filter(|_| n > 1) {
+        // eq. R1: the implicit closing step gives the start and the end of an open walk one.
+        let rhs = if !tg.is_closed() && (v == 0 || v == tg.end) {
+            1.0
+        } else {
+            2.0
+        };
+        model.row(format!("degree_{v}"), expr, Sense::Eq, rhs);
+    }
+    for (i, cut) in cuts.iter().enumerate() {
+        let (crossing, rhs) = cut_row(tg, &piece_cols, cut);
+        let name = if cut.sets.len() == 1 {
+            "subtour"
+        } else {
+            "comb"
+        };
+        model.row(format!("{name}_{i}"), crossing, Sense::Ge, rhs); // eq. R2 and R4
+    }
+    for cap in caps {
+        let (name, expr) = match cap.criterion {
+            Criterion::Distance => ("cap_distance", &distance),
+            Criterion::Preference => ("cap_preference", &preference),
+        };
+        model.row(name.to_string(), expr.clone(), Sense::Le, cap.value); // eq. R3
+    }
+    model.set_objective(match objective {
+        StageObjective::Distance => distance.clone(),
+        StageObjective::Preference => preference.clone(),
+        StageObjective::Weighted(l) => distance.plus_scaled(&preference, l),
+    });
+    TourModel {
+        model,
+        piece_cols,
+        distance: distance.normalized(),
+        preference: preference.normalized(),
+    }
+}
+
+/// Components of an integer solution that do not hold the start (its subtours), as cuts.
+/// Empty when the solution is one tour.
+pub fn component_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
+    let n = tg.nodes.len();
+    let mut sets = UnionFind::<usize>::new(n);
+    for (p, &v) in tg.pieces.iter().zip(values) {
+        if v > 0.5 {
+            sets.union(p.a, p.b);
+        }
+    }
+    if !tg.is_closed() {
+        sets.union(0, tg.end);
+    }
+    let root = sets.find_mut(0);
+    let mut groups: Vec<(usize, TerminalSet)> = Vec::new();
+    for v in 1..n {
+        let r = sets.find_mut(v);
+        if r == root {
+            continue;
+        }
+        match groups.iter_mut().find(|(g, _)| *g == r) {
+            Some((_, set)) => set.push(v),
+            None => groups.push((r, vec![v])),
+        }
+    }
+    groups.into_iter().map(|(_, s)| Cut::subtour(s)).collect()
+}
+
+/// Cuts violated at a fractional point: first eq. R2, exactly (for each terminal not yet in
+/// a found set, a minimum cut between it and the start, by Dinic's algorithm); if none is
+/// violated (up to `1e-6`), combs by the blossom heuristic ([`blossom_cuts`]).
+pub fn fractional_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
+    let subtours = subtour_cuts(tg, values);
+    if subtours.is_empty() {
+        blossom_cuts(tg, values)
+    } else {
+        subtours
+    }
+}
+
+fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
+    let n = tg.nodes.len();
+    let mut net = FlowNetwork::new(n);
+    for (p, &v) in tg.pieces.iter().zip(values) {
+        if v > 1e-9 {
+            net.add_arc(p.a, p.b, v);
+            net.add_arc(p.b, p.a, v);
+        }
+    }
+    if !tg.is_closed() {
+        net.add_arc(0, tg.end, 1.0);
+        net.add_arc(tg.end, 0, 1.0);
+    }
+    let mut found: Vec<TerminalSet> = Vec::new();
+    for t in 1..n {
+        if found.iter().any(|s| s.contains(&t)) {
+            continue;
+        }
+        let (flow, source_side) = net.max_flow(0, t, 2.0);
+        if flow < 2.0 - 1e-6 {
+            let set: TerminalSet = (1..n).filter(|&v| !source_side[v]).collect();
+            if !found.contains(&set) {
+                found.push(set);
+            }
+        }
+    }
+    found.into_iter().map(Cut::subtour).collect()
+}
+
+/// Combs violated at a point that satisfies eq. R1 and R2, by the heuristic of Padberg and
+/// Hong (1980): each handle is a component of the edges with `eps < x < 1 - eps`, its teeth
+/// the edges with `x >= 1 - eps` and one end in it; a node outside shared by two teeth joins
+/// the handle. An odd number `k >= 3` of disjoint teeth gives a comb, kept if the point
+/// violates it (checked on the point, so the thresholds `eps` only steer the search).
+/// Parallel pieces count as one edge.
+pub fn blossom_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
+    let n = tg.nodes.len();
+    let mut pair: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+    for (p, &v) in tg.pieces.iter().zip(values) {
+        if v > 1e-9 {
+            *pair.entry((p.a, p.b)).or_default() += v;
+        }
+    }
+    if !tg.is_closed() {
+        *pair.entry((0, tg.end)).or_default() += 1.0;
+    }
+    let crossing = |inside: &[bool]| -> f64 {
+        pair.iter()
+            .filter(|(&(a, b), _)| inside[a] != inside[b])
+            .map(|(_, &v)| v)
+            .sum()
+    };
+    let mut found: Vec<Cut> = Vec::new();
+    for eps in [1e-6, 0.1, 0.3] {
+        let mut sets = UnionFind::<usize>::new(n);
+        let mut fractional = vec![false; n];
+        for (&(a, b), &v) in &pair {
+            if v > eps && v < 1.0 - eps {
+                sets.union(a, b);
+                fractional[a] = true;
+                fractional[b] = true;
+            }
+        }
+        let mut handles: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+        for v in (0..n).filter(|&v| fractional[v]) {
+            handles.entry(sets.find_mut(v)).or_default().push(v);
+        }
+        for handle in handles.into_values() {
+            let mut inside = vec![false; n];
+            for &v in &handle {
+                inside[v] = true;
+            }
+            // Teeth; an outside node shared by two teeth joins the handle, until none is.
+            let teeth = loop {
+                let teeth: Vec<(usize, usize)> = pair
+                    .iter()
+                    .filter(|&(&(a, b), &v)| v >= 1.0 - eps && inside[a] != inside[b])
+                    .map(|(&(a, b), _)| if inside[a] { (a, b) } else { (b, a) })
+                    .collect();
+                let mut outside: Vec<usize> = teeth.iter().map(|t| t.1).collect();
+                outside.sort_unstable();
+                let shared: Vec<usize> = outside
+                    .windows(2)
+                    .filter(|w| w[0] == w[1])
+                    .map(|w| w[0])
+                    .collect();
+                if shared.is_empty() {
+                    break teeth;
+                }
+                for v in shared {
+                    inside[v] = true;
+                }
+            };
+            let mut inner: Vec<usize> = teeth.iter().map(|t| t.0).collect();
+            inner.sort_unstable();
+            let disjoint = inner.windows(2).all(|w| w[0] != w[1]);
+            let k = teeth.len();
+            if k < 3 || k % 2 == 0 || !disjoint || inside.iter().all(|&i| i) {
+                continue;
+            }
+            let mut lhs = crossing(&inside);
+            for &(a, b) in &teeth {
+                let mut t = vec![false; n];
+                t[a] = true;
+                t[b] = true;
+                lhs += crossing(&t);
+            }
+            if lhs < 3.0 * k as f64 + 1.0 - 1e-6 {
+                let handle: TerminalSet = (0..n).filter(|&v| inside[v]).collect();
+                let teeth: Vec<TerminalSet> = teeth
+                    .iter()
+                    .map(|&(a, b)| vec![a.min(b), a.max(b)])
+                    .collect();
+                let cut = Cut::comb(handle, teeth);
+                if !found.contains(&cut) {
+                    found.push(cut);
+                }
+            }
+        }
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::Lex;
+    use crate::mission::Mission;
+
+    /// Two triangles joined by one long edge: a-b-c and d-e-f, c-d.
+    fn two_triangles() -> TerminalGraph {
+        let g =
+            crate::io::edgelist::parse("a b 1\nb c 1\nc a 1\nd e 1\ne f 1\nf d 1\nc d 10\n", None)
+                .unwrap();
+        let all: Vec<_> = g.node_ids().collect();
+        let m = Mission::new(g.find("a").unwrap(), g.find("a").unwrap(), all);
+        TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), 0.0))
+    }
+
+    #[test]
+    fn two_subtours_are_found_as_a_component_and_as_a_minimum_cut() {
+        let tg = two_triangles();
+        let model = compile(&tg, StageObjective::Distance, &[], &[]);
+        // The two triangles, each a cycle of three unit pieces.
+        let tri = |x: usize, y: usize| {
+            tg.pieces
+                .iter()
+                .position(|p| (p.a, p.b) == (x.min(y), x.max(y)))
+                .unwrap()
+        };
+        let names: Vec<_> = tg.nodes.iter().map(|v| v.index()).collect();
+        assert_eq!(names.len(), 6);
+        let mut x = vec![0.0; tg.pieces.len()];
+        for (u, v) in [(0, 1), (1, 2), (2, 0), (3, 4), (4, 5), (5, 3)] {
+            x[tri(u, v)] = 1.0;
+        }
+        assert_eq!(component_cuts(&tg, &x), vec![Cut::subtour(vec![3, 4, 5])]);
+        assert_eq!(fractional_cuts(&tg, &x), vec![Cut::subtour(vec![3, 4, 5])]);
+        // A tour has neither.
+        let mut tour = vec![0.0; tg.pieces.len()];
+        for (u, v) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 0)] {
+            tour[tri(u, v)] = 1.0;
+        }
+        assert!(component_cuts(&tg, &tour).is_empty());
+        assert!(fractional_cuts(&tg, &tour).is_empty());
+        // Half a tour on each of two 6-cycles passes eq. R2 with equality.
+        let mut half = vec![0.0; tg.pieces.len()];
+        for (u, v) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 0)] {
+            half[tri(u, v)] += 0.5;
+        }
+        for (u, v) in [(0, 2), (2, 1), (1, 3), (3, 5), (5, 4), (4, 0)] {
+            half[tri(u, v)] += 0.5;
+        }
+        assert!(fractional_cuts(&tg, &half).is_empty());
+        assert_eq!(model.model.rows.len(), 6);
+    }
+}
