@@ -310,17 +310,21 @@ pub fn run_pareto(
     use crate::terrain::{build, TerrainSource};
     let weather = crate::sim::Weather::new(6, 4, 3)?;
     let g300 = oracle_graph(graph.clone(), weather)?;
-    let lex = SolveSettings::default()
-        .objective(Objective::Lex { eps: 0.1 })
-        .engine(Engine::Dp);
+    let lex_with = |engine| {
+        SolveSettings::default()
+            .objective(Objective::Lex { eps: 0.1 })
+            .engine(engine)
+    };
     let mut rows = String::new();
     let mut measure = |name: &str,
+                       engine: Engine,
                        g: &Graph,
                        k: usize,
                        count: usize,
                        full_front: bool,
                        progress: &mut dyn FnMut(String)|
      -> Result<()> {
+        let lex = lex_with(engine);
         let (mut times, mut sizes) = (Vec::new(), Vec::new());
         for i in 0..count {
             let picks = random_nodes(
@@ -353,7 +357,12 @@ pub fn run_pareto(
         let max = times.iter().cloned().fold(0.0, f64::max);
         let _ = writeln!(
             rows,
-            "| {name} | {} | {} | {k} | {count} | {:.1} ms | {:.1} ms | {} |",
+            "| {name} | {} | {} | {} | {k} | {count} | {:.1} ms | {:.1} ms | {} |",
+            if full_front {
+                "dp".to_string()
+            } else {
+                format!("{engine:?}").to_lowercase()
+            },
             g.node_count(),
             g.edge_count(),
             median(times).unwrap_or(f64::NAN) * 1e3,
@@ -366,16 +375,29 @@ pub fn run_pareto(
         );
         Ok(())
     };
+    for engine in [Engine::Dp, Engine::Reduced] {
+        measure(
+            "lex eps=0.1 (all stages)",
+            engine,
+            &g300,
+            10,
+            config.instances,
+            false,
+            progress,
+        )?;
+    }
     measure(
         "lex eps=0.1 (all stages)",
+        Engine::Reduced,
         &g300,
-        10,
+        30,
         config.instances,
         false,
         progress,
     )?;
     measure(
         "exact Pareto front",
+        Engine::Dp,
         &g300,
         10,
         config.instances,
@@ -389,14 +411,18 @@ pub fn run_pareto(
     };
     let (_, doc) = build(&TerrainSource::Procedural { size: 600 }, &params)?;
     let large = oracle_graph(doc.graph, weather)?;
-    measure(
-        "lex eps=0.1 (all stages)",
-        &large,
-        15,
-        config.large_instances,
-        false,
-        progress,
-    )?;
+    for engine in [Engine::Dp, Engine::Reduced] {
+        measure(
+            "lex eps=0.1 (all stages)",
+            engine,
+            &large,
+            15,
+            config.large_instances,
+            false,
+            progress,
+        )?;
+    }
+    let replans = replan_rows(&g300, config, progress)?;
     let mut out = String::new();
     let _ = writeln!(out, "# Pareto engine\n");
     let _ = writeln!(
@@ -409,10 +435,94 @@ pub fn run_pareto(
     );
     let _ = writeln!(
         out,
-        "| task | nodes | edges | \\|M\\| | instances | median | max | front |"
+        "| task | engine | nodes | edges | \\|M\\| | instances | median | max | front |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
     out.push_str(&rows);
+    out.push_str(&replans);
+    Ok(out)
+}
+
+/// Replanning on the 300-node graph: plan `lex` (eps 0.1) for a mission with 10 mandatory
+/// nodes, drive a third of the walk, block the next edge the plan takes and add a mandatory
+/// node; replan with the searches kept from the first plan, and from scratch, and check both
+/// give the same costs.
+fn replan_rows(
+    g: &Graph,
+    config: &ParetoBenchConfig,
+    progress: &mut dyn FnMut(String),
+) -> Result<String> {
+    use crate::planning::replan::{Changes, ReplanRequest, Replanner};
+    let settings = SolveSettings::default().objective(Objective::Lex { eps: 0.1 });
+    let label = |v: crate::graph::NodeId| g.label(v).to_string();
+    let (mut kept, mut fresh, mut ratios, mut reused) = (vec![], vec![], vec![], vec![]);
+    for i in 0..config.instances {
+        let picks = random_nodes(
+            g,
+            13,
+            config.seed.wrapping_mul(104_729).wrapping_add(i as u64),
+        );
+        let mission = Mission::new(picks[0], picks[1], picks[2..12].to_vec());
+        let mut planner = Replanner::new(g.clone(), &settings)?;
+        let first = planner.plan(&mission)?;
+        let walk = first.plan.expect("connected terrain graph").walk;
+        let at = walk.len() / 3;
+        let request = ReplanRequest {
+            current: label(walk[at]),
+            end: label(mission.end),
+            mandatory: mission.mandatory.iter().map(|&v| label(v)).collect(),
+            visited: walk[..=at].iter().map(|&v| label(v)).collect(),
+            changes: Changes {
+                blocked: vec![(label(walk[at]), label(walk[at + 1]))],
+                recost: vec![],
+                new_mandatory: vec![label(picks[12])],
+            },
+        };
+        let (changed_mission, with_cache) = planner.replan(&request)?;
+        let (scratch, secs) = timed(|| solve(planner.graph(), &changed_mission, &settings))?;
+        let costs =
+            |r: &crate::planning::SolveReport| r.plan.as_ref().map(|p| (p.distance, p.preference));
+        if with_cache.status != SolveStatus::Optimal || costs(&with_cache) != costs(&scratch) {
+            return Err(crate::Error::Solver(format!(
+                "replan #{i}: with kept searches {:?} {:?}, from scratch {:?} {:?}",
+                with_cache.status,
+                costs(&with_cache),
+                scratch.status,
+                costs(&scratch)
+            )));
+        }
+        progress(format!(
+            "replan #{i}: {:.4} s with kept searches ({:?} reused), {secs:.4} s from scratch",
+            with_cache.solve_seconds, with_cache.reused_searches
+        ));
+        ratios.push(with_cache.solve_seconds / secs.max(1e-9));
+        kept.push(with_cache.solve_seconds);
+        fresh.push(secs);
+        reused.push(with_cache.reused_searches.unwrap_or(0) as f64);
+    }
+    let ms = |v: Vec<f64>| median(v).unwrap_or(f64::NAN) * 1e3;
+    let max = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max) * 1e3;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "| replan, searches kept | dp | {} | {} | 10+1 | {} | {:.1} ms | {:.1} ms | median {} of 11 searches reused |",
+        g.node_count(),
+        g.edge_count(),
+        config.instances,
+        ms(kept.clone()),
+        max(&kept),
+        median(reused).unwrap_or(f64::NAN)
+    );
+    let _ = writeln!(
+        out,
+        "| replan, from scratch | dp | {} | {} | 10+1 | {} | {:.1} ms | {:.1} ms | kept / scratch: median {:.2} |",
+        g.node_count(),
+        g.edge_count(),
+        config.instances,
+        ms(fresh.clone()),
+        max(&fresh),
+        median(ratios).unwrap_or(f64::NAN)
+    );
     Ok(out)
 }
 
@@ -480,24 +590,32 @@ pub fn run_tsplib(
             "{name}: {:?} {d:?} in {:.2} s",
             report.status, report.solve_seconds
         ));
+        let bc_nodes: Option<usize> = report
+            .stages
+            .iter()
+            .filter_map(|s| s.nodes)
+            .reduce(|a, b| a + b);
         let _ = writeln!(
             rows,
-            "| {name} | {} | {:?} | {} | {} | {:.2} s | {verdict} |",
+            "| {name} | {} | {} | {:?} | {} | {} | {:.2} s | {} | {verdict} |",
             graph.node_count(),
+            format!("{:?}", report.engine).to_lowercase(),
             report.status,
             d.map_or("-".into(), |d| format!("{d:.0}")),
             optimum.map_or("-".into(), |o| format!("{o:.0}")),
-            report.solve_seconds
+            report.solve_seconds,
+            bc_nodes.map_or("-".into(), |n| n.to_string())
         );
     }
     let mut out = String::from("# TSPLIB closed walks\n\n");
     let _ = writeln!(
         out,
         "Generated by `agvplan bench-tsplib` (release build): start = end = node 1, every node \
-         mandatory, engine {:?}, connectivity {:?}, time limit {:?} s per instance.\n",
+         mandatory, engine {:?} (auto: dp up to 16 targets, reduced above), connectivity {:?}, \
+         time limit {:?} s per instance.\n",
         settings.engine, settings.connectivity, settings.time_limit
     );
-    out.push_str("| instance | nodes | status | closed walk | tour optimum | time | |\n|---|---|---|---|---|---|---|\n");
+    out.push_str("| instance | nodes | engine | status | closed walk | tour optimum | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|\n");
     out.push_str(&rows);
     Ok(out)
 }

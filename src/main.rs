@@ -365,6 +365,10 @@ struct ReplanArgs {
     /// Graph file (.json, .tsp, .tsv/.txt edge list).
     #[arg(long)]
     graph: PathBuf,
+    /// Where the mission started: its plan is made first, and the replan reuses its Pareto
+    /// searches where the changes leave them valid (without it, the replan starts from scratch).
+    #[arg(long)]
+    start: Option<String>,
     /// Where the vehicle is now.
     #[arg(long)]
     current: String,
@@ -474,6 +478,15 @@ struct BenchArgs {
     time_limit: f64,
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Also measure the targets of the fast-engine issue and append them: `bench-pareto` on
+    /// `--graph` (50 instances, 10 on a 10,000-waypoint graph) and `bench-tsplib` on
+    /// `--tsplib-dir` (time limit 60 s each).
+    #[arg(long)]
+    with_targets: bool,
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    #[arg(long, default_value = "instances/tsplib")]
+    tsplib_dir: PathBuf,
 }
 
 fn load(args: &MissionArgs) -> anyhow::Result<(agvplan::graph::Graph, Mission)> {
@@ -700,7 +713,7 @@ fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
-    use agvplan::planning::replan::{replan, Changes, ReplanRequest};
+    use agvplan::planning::replan::{Changes, ReplanRequest, Replanner};
     let mut graph = read_graph(&args.graph, None)?;
     fill_preferences(&mut graph, &args.preferences)?;
     let labels = |text: &str| match MandatorySpec::parse(text) {
@@ -741,8 +754,18 @@ fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
         changes,
     };
     let settings = plan_settings(&args.plan, None, ConnectivityArg::Auto);
-    let out = replan(&graph, &request, &settings)?;
-    report_out(&out.report, &out.graph, args.plan.json)
+    let mut planner = Replanner::new(graph, &settings)?;
+    if let Some(start) = &args.start {
+        let mandatory = MandatorySpec::Labels(request.mandatory.clone());
+        let mission = Mission::from_labels(planner.graph(), start, &request.end, &mandatory)?;
+        let first = planner.plan(&mission)?;
+        eprintln!(
+            "first plan from '{start}': {:?} in {:.4} s",
+            first.status, first.solve_seconds
+        );
+    }
+    let (_, report) = planner.replan(&request)?;
+    report_out(&report, planner.graph(), args.plan.json)
 }
 
 fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
@@ -777,7 +800,27 @@ fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
         time_limit: args.time_limit,
         seed: args.seed,
     };
-    let table = agvplan::bench::run(&config, &mut |line| eprintln!("{line}"))?;
+    let mut table = agvplan::bench::run(&config, &mut |line| eprintln!("{line}"))?;
+    if args.with_targets {
+        let graph = read_graph(&args.graph, None)?;
+        let pareto = agvplan::bench::ParetoBenchConfig {
+            instances: 50,
+            large_instances: 10,
+            large_waypoints: 10_000,
+            seed: args.seed,
+        };
+        let terrain = agvplan::bench::run_pareto(&pareto, &graph, &mut |l| eprintln!("{l}"))?;
+        let tsplib_settings = SolveSettings::default()
+            .time_limit(Some(60.0))
+            .lp_bound(false);
+        let tsplib = agvplan::bench::run_tsplib(&args.tsplib_dir, &tsplib_settings, &mut |l| {
+            eprintln!("{l}")
+        })?;
+        for section in [terrain, tsplib] {
+            table.push('\n');
+            table.push_str(&section.replacen("# ", "## Targets: ", 1));
+        }
+    }
     if let Some(dir) = args.out.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }

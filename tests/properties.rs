@@ -182,3 +182,48 @@ proptest! {
         prop_assert!(!shorter);
     }
 }
+
+proptest! {
+    #![proptest_config(at_least_500_cases())]
+
+    /// Replanning with the searches kept from the first plan gives the same answer as
+    /// replanning from scratch, after an edge is blocked, another re-costed (up or down) and a
+    /// mandatory node added.
+    #[test]
+    fn replanning_with_kept_searches_equals_replanning_from_scratch(
+        case in small_case(9, 4),
+        blocked in any::<prop::sample::Index>(),
+        recosted in any::<prop::sample::Index>(),
+        new_preference in 0u32..=6,
+        added in any::<prop::sample::Index>(),
+        current in any::<prop::sample::Index>(),
+    ) {
+        use agvplan::planning::replan::{replan, Changes, ReplanRequest, Replanner};
+        let g = &case.graph;
+        let label = |v| g.label(v).to_string();
+        let edges: Vec<_> = g.edge_ids().collect();
+        let pair = |e| { let (u, v) = g.endpoints(e); (label(u), label(v)) };
+        let nodes: Vec<_> = g.node_ids().collect();
+        let request = ReplanRequest {
+            current: label(*current.get(&nodes)),
+            end: label(case.mission.end),
+            mandatory: case.mission.mandatory.iter().map(|&v| label(v)).collect(),
+            visited: vec![],
+            changes: Changes {
+                blocked: vec![pair(*blocked.get(&edges))],
+                recost: vec![(pair(*recosted.get(&edges)), f64::from(new_preference))],
+                new_mandatory: vec![label(*added.get(&nodes))],
+            },
+        };
+        for engine in [Engine::Dp, Engine::Reduced] {
+            let settings = SolveSettings::default().objective(Objective::Lex { eps: 0.2 }).engine(engine);
+            let mut planner = Replanner::new(g.clone(), &settings).unwrap();
+            planner.plan(&case.mission).unwrap();
+            let (_, kept) = planner.replan(&request).unwrap();
+            let fresh = replan(g, &request, &settings).unwrap().report;
+            prop_assert_eq!(kept.status, fresh.status);
+            let costs = |r: &agvplan::planning::SolveReport| r.plan.as_ref().map(|p| (p.distance, p.preference));
+            prop_assert_eq!(costs(&kept), costs(&fresh), "{:?}", engine);
+        }
+    }
+}

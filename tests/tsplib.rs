@@ -117,3 +117,17 @@ fn dp_engine_agrees_on_burma14() {
         (SolveStatus::Optimal, 3323.0)
     );
 }
+
+/// The reduced engine (branch and cut on the terminal multigraph) on every shipped instance
+/// with a published optimum, pr76 included; brazil58's closed walk is 9 below its tour.
+#[test]
+fn reduced_engine_proves_every_tsplib_closed_walk() {
+    for (name, optimum) in agvplan::bench::TSPLIB_OPTIMA {
+        let expected = if name == "brazil58" { 25386.0 } else { optimum };
+        assert_eq!(
+            closed_walk_optimum(name, Engine::Reduced),
+            (SolveStatus::Optimal, expected),
+            "{name}"
+        );
+    }
+}

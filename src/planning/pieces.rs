@@ -177,3 +177,33 @@ impl PieceCache {
         self.trees.clear();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_search_is_kept_only_where_no_piece_crosses_a_changed_edge() {
+        // a - b - c and a - d: blocking b-c spoils the pieces from a to c, not those to d.
+        let g = crate::io::edgelist::parse("a b 1 0\nb c 1 0\na d 1 0\n", None).unwrap();
+        let id = |l: &str| g.find(l).unwrap();
+        let m = Mission::new(id("a"), id("a"), vec![id("c"), id("d")]);
+        let mut cache = PieceCache::new();
+        let first = ParetoTrees::cached(&g, &m, &mut cache);
+        assert_eq!((first.reused, cache.len()), (0, 3));
+        cache.costlier(&[(id("c"), id("b"))]);
+        assert!(cache.get(id("a"), &[id("a"), id("d")]).is_some());
+        assert!(cache.get(id("a"), &[id("c")]).is_none());
+        // From d, every piece to c crosses b-c as well; d's piece to a does not.
+        assert!(cache.get(id("d"), &[id("a")]).is_some());
+        assert!(cache.get(id("d"), &[id("c")]).is_none());
+        let again = ParetoTrees::cached(
+            &g,
+            &Mission::new(id("a"), id("a"), vec![id("d")]),
+            &mut cache,
+        );
+        assert_eq!(again.reused, 2);
+        cache.cheaper();
+        assert!(cache.is_empty());
+    }
+}

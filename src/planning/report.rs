@@ -138,6 +138,7 @@ impl SolveReport {
             "gap": self.gap(),
             "solve_seconds": self.solve_seconds,
             "reduction_seconds": self.reduction_seconds,
+            "reused_searches": self.reused_searches,
             "stages": self.stages,
             "infeasible_reason": self.infeasible_reason,
             "notes": self.notes,
