@@ -501,6 +501,37 @@ fn pareto_and_replan_on_the_default_graph() {
     assert!(!walk
         .windows(2)
         .any(|s| (s[0], s[1]) == ("w3", "w179") || (s[0], s[1]) == ("w179", "w3")));
+    // The same replan after planning the mission from w0 first, reusing its searches.
+    let kept = agvplan()
+        .args(["replan", "--graph"])
+        .arg(repo("instances/jacksboro.json"))
+        .args(["--start", "w0", "--current", "w3", "--end", "w12"])
+        .args(["--mandatory", "w3,w7,w30,w93", "--visited", "w3"])
+        .args(["--block", "w3:w179", "--add-mandatory", "w50"])
+        .args([
+            "--oracle",
+            "--weather",
+            "7,3,5",
+            "--objective",
+            "lex",
+            "--json",
+        ])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let k = json_of(&kept);
+    assert_eq!(k["status"], "optimal");
+    for key in ["distance", "preference"] {
+        let (a, b) = (k[key].as_f64().unwrap(), r[key].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+            "{key}: {a} vs {b}"
+        );
+    }
+    assert!(k["reused_searches"].as_u64().is_some());
+    assert_eq!(r["reused_searches"].as_u64(), Some(0));
     agvplan()
         .args(["replan", "--graph"])
         .arg(repo("instances/jacksboro.json"))

@@ -170,6 +170,19 @@ proptest! {
     }
 
     #[test]
+    fn epsilon_constraint_front_on_the_reduced_model_equals_the_dp_front(case in small_case(8, 5)) {
+        let dp = Front::compute(&case.graph, &case.mission, agvplan::planning::front::Bounds::NONE).unwrap();
+        let settings = SolveSettings::default().lp_bound(false);
+        let eps = agvplan::planning::reduced::front_by_epsilon_constraint(&case.graph, &case.mission, &settings).unwrap();
+        for p in &eps.points {
+            validate(&case.graph, &case.mission, &p.walk, Some((p.distance, p.preference)), &Requirements::default())
+                .expect("front walks are valid");
+        }
+        let costs = |f: &Front| f.points.iter().map(|p| (p.distance, p.preference)).collect::<Vec<_>>();
+        prop_assert_eq!(costs(&eps), costs(&dp));
+    }
+
+    #[test]
     fn probe_is_feasible_and_no_worse_than_its_probe(case in small_case(7, 4)) {
         let milp = run(&case, Objective::Probe, Engine::Full, Connectivity::MultiCommodity);
         prop_assert_eq!(milp.status, SolveStatus::Optimal);

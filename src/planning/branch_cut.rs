@@ -25,8 +25,9 @@ use std::time::Instant;
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
 const MAX_NODE_ROUNDS: usize = 30;
 const MAX_ROOT_ROUNDS: usize = 2000;
-/// A value within this of an integer counts as integral.
-const INTEGRALITY: f64 = 1e-6;
+/// A value within this of an integer counts as integral (tight, so that rounding an
+/// integral LP point cannot move a cap row by more than rounding noise).
+const INTEGRALITY: f64 = 1e-9;
 /// Columns tried by strong branching at each node.
 const STRONG_CANDIDATES: usize = 6;
 
@@ -92,8 +93,9 @@ struct Lp {
     local: Vec<Option<highs::Col>>,
     /// The column of each LP column.
     active: Vec<usize>,
-    /// Columns whose bounds the current node changed.
+    /// Columns whose bounds the current node changed, and how.
     changed: Vec<usize>,
+    node_fixes: Vec<(usize, f64, f64)>,
     solves: usize,
 }
 
@@ -133,6 +135,7 @@ impl Lp {
             local: Vec::new(),
             active: Vec::new(),
             changed: Vec::new(),
+            node_fixes: Vec::new(),
             solves: 0,
         };
         lp.rebuild()?;
@@ -165,6 +168,7 @@ impl Lp {
             .try_set_option("output_flag", false)
             .and_then(|_| model.try_set_option("presolve", "off"))
             .and_then(|_| model.try_set_option("random_seed", 0))
+            .and_then(|_| model.try_set_option("primal_feasibility_tolerance", 1e-9))
             .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
         if let Some(t) = self.threads {
             model
@@ -173,6 +177,7 @@ impl Lp {
         }
         self.model = Some(model);
         self.changed.clear();
+        self.node_fixes.clear();
         Ok(())
     }
 
@@ -208,6 +213,21 @@ impl Lp {
             self.set_col_bounds(j, lo, hi);
             self.changed.push(j);
         }
+        self.node_fixes = fixes.to_vec();
+    }
+
+    /// Bounds of column `j` at the current node.
+    fn node_bounds(&self, j: usize) -> (f64, f64) {
+        self.bounds_under(&self.node_fixes, j)
+    }
+
+    /// Bounds of column `j` under `fixes` (the last fix of `j` wins).
+    fn bounds_under(&self, fixes: &[(usize, f64, f64)], j: usize) -> (f64, f64) {
+        fixes
+            .iter()
+            .rev()
+            .find(|f| f.0 == j)
+            .map_or((self.lower[j], self.upper[j]), |f| (f.1, f.2))
     }
 
     /// Fixes column `j` at `v` for the whole search.
@@ -219,12 +239,25 @@ impl Lp {
 
     /// Adds the row `terms >= rhs`.
     fn add_row(&mut self, terms: Vec<(usize, f64)>, rhs: f64) {
+        self.add_ranged_row(terms, rhs, f64::INFINITY);
+    }
+
+    fn add_ranged_row(&mut self, terms: Vec<(usize, f64)>, lo: f64, hi: f64) {
         let local: Vec<(highs::Col, f64)> = terms
             .iter()
             .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
             .collect();
-        self.model().add_row(rhs.., local);
-        self.rows.push((terms, rhs, f64::INFINITY));
+        self.model().add_row(lo..=hi, local);
+        self.rows.push((terms, lo, hi));
+    }
+
+    /// Whether `x` meets every row within `1e-9` relative, tighter than HiGHS's tolerances.
+    fn meets_rows(&self, x: &[f64]) -> bool {
+        self.rows.iter().all(|(terms, lo, hi)| {
+            let lhs: f64 = terms.iter().map(|&(c, a)| a * x[c]).sum();
+            let tol = |b: f64| 1e-9 * b.abs().max(1.0);
+            lhs >= lo - tol(*lo) && lhs <= hi + tol(*hi)
+        })
     }
 
     fn solve(&mut self) -> Result<LpResult> {
@@ -344,34 +377,66 @@ pub fn branch_and_cut(
         } else {
             MAX_NODE_ROUNDS
         };
-        let mut solved = None;
-        for _ in 0..max_rounds {
+        // Rounds of fractional separation are limited; an integral point is separated until it
+        // is a tour that meets every row (each round adds a cut it violates, so this ends).
+        let mut rounds = 0;
+        let solved = loop {
             let (objective, x, reduced) = match lp.solve()? {
                 LpResult::Optimal {
                     objective,
-                    x,
+                    mut x,
                     reduced,
-                } => (objective, x, reduced),
-                LpResult::Infeasible => break,
+                } => {
+                    // Into the node's bounds: HiGHS may step outside them within its tolerance,
+                    // and a branch from outside would repeat the node.
+                    for (j, v) in x.iter_mut().enumerate() {
+                        let (lo, hi) = lp.node_bounds(j);
+                        *v = v.clamp(lo, hi);
+                    }
+                    (objective, x, reduced)
+                }
+                LpResult::Infeasible => break None,
             };
             if prunes(objective, &best) {
-                break;
+                break None;
             }
             let pieces = tour.piece_values(&x);
             let integral = x.iter().all(|v| (v - v.round()).abs() <= INTEGRALITY);
             let found = if integral {
                 component_cuts(tg, &pieces)
-            } else {
+            } else if rounds < max_rounds {
                 fractional_cuts(tg, &pieces)
+            } else {
+                Vec::new() // enough rounds here: branch on this point
             };
-            if add_cuts(&mut lp, cuts, found) == 0 {
-                solved = Some((objective, x, integral, reduced));
-                break;
+            if add_cuts(&mut lp, cuts, found) > 0 {
+                rounds += 1;
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    break None;
+                }
+                continue;
             }
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                break;
+            let rounded: Vec<f64> = x.iter().map(|v| v.round()).collect();
+            if integral && !lp.meets_rows(&rounded) {
+                // A tour HiGHS accepts within its tolerance but that breaks a row (a cap)
+                // beyond rounding: exclude just that tour and solve the node again.
+                if rounded.iter().any(|&v| v != 0.0 && v != 1.0) {
+                    return Err(Error::Solver(
+                        "an integral LP point with a column at 2 breaks a row beyond HiGHS's tolerance".into(),
+                    ));
+                }
+                let ones: Vec<(usize, f64)> = rounded
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &v)| v == 1.0)
+                    .map(|(j, _)| (j, 1.0))
+                    .collect();
+                let k = ones.len() as f64;
+                lp.add_ranged_row(ones, f64::NEG_INFINITY, k - 1.0);
+                continue;
             }
-        }
+            break Some((objective, x, integral, reduced));
+        };
         let Some((objective, x, integral, reduced)) = solved else {
             if deadline.is_some_and(|d| Instant::now() >= d) {
                 // Not finished: keep the node open with its parent's bound.
@@ -427,7 +492,7 @@ pub fn branch_and_cut(
         candidates.truncate(STRONG_CANDIDATES);
         let mut chosen: Option<(f64, usize, f64, [f64; 2])> = None;
         for &(j, xj) in &candidates {
-            let (lo, hi) = (lp.lower[j], lp.upper[j]);
+            let (lo, hi) = lp.bounds_under(&node.fixes, j);
             let mut bounds = [objective; 2];
             for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
                 let mut fixes = node.fixes.clone();
@@ -445,7 +510,7 @@ pub fn branch_and_cut(
             }
         }
         let (_, j, xj, child_bounds) = chosen.expect("a fractional point has a fractional column");
-        let (lo, hi) = (lp.lower[j], lp.upper[j]);
+        let (lo, hi) = lp.bounds_under(&node.fixes, j);
         for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
             if child_bounds[side] == f64::INFINITY || prunes(child_bounds[side], &best) {
                 continue;

@@ -29,7 +29,7 @@ pub struct FrontPoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Front {
     pub points: Vec<FrontPoint>,
-    /// Seconds spent on the terminal pieces and on the DP.
+    /// Seconds spent on the terminal pieces and on the DP (or the reduced MILPs).
     pub reduction_seconds: f64,
     pub dp_seconds: f64,
     /// Pareto pieces between terminal pairs (the terminal multigraph's arcs).

@@ -162,8 +162,9 @@ impl<'a> ReducedRun<'a> {
                 })?;
             x[best.1.expect("filtered").0] += 1.0;
         }
-        let value = tour.model.objective.eval(&x);
-        check_point(&tour.model, &x, value).ok().map(|_| x)
+        // Strictly within every row: a tour that meets a lowered cap only within a tolerance
+        // would be found again (the epsilon-constraint loop would not move).
+        satisfies_strictly(&tour.model, &x).then_some(x)
     }
 }
 
@@ -230,4 +231,112 @@ impl StageSolver for ReducedRun<'_> {
         report.seconds = started.elapsed().as_secs_f64();
         Ok(StageResult { report, solution })
     }
+}
+
+/// Whether `x` meets every row of `model` within `1e-12` relative (no solver tolerance).
+pub(crate) fn satisfies_strictly(model: &super::linear::LinearModel, x: &[f64]) -> bool {
+    use super::linear::Sense;
+    model.rows.iter().all(|row| {
+        let lhs: f64 = row.terms.iter().map(|&(c, a)| a * x[c.0]).sum();
+        let tol = 1e-12 * row.rhs.abs().max(1.0);
+        match row.sense {
+            Sense::Le => lhs <= row.rhs + tol,
+            Sense::Ge => lhs >= row.rhs - tol,
+            Sense::Eq => (lhs - row.rhs).abs() <= tol,
+        }
+    })
+}
+
+/// Relative step by which the epsilon-constraint loop lowers the distance cap below the last
+/// point: well above HiGHS's feasibility tolerance (`1e-7`), so the last point is cut off.
+const FRONT_STEP: f64 = 1e-6;
+
+/// The exact Pareto front by the epsilon-constraint method on the reduced model, for missions
+/// with more targets than the Pareto DP takes: minimise preference subject to
+/// `distance <= cap`, then distance at that preference; that is a non-dominated point; lower
+/// the cap just below its distance and repeat until no walk is left. Points whose distances
+/// differ by less than `1e-9` relative are taken as one (the cap is lowered by that much).
+/// Each stage is a branch and cut; a stage stopped by the time limit is an error, since the
+/// front would not be exact.
+pub fn front_by_epsilon_constraint(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+) -> Result<crate::planning::front::Front> {
+    use crate::planning::front::{Front, FrontPoint};
+    let started = Instant::now();
+    let deadline = settings
+        .time_limit
+        .map(|t| started + std::time::Duration::from_secs_f64(t));
+    let mut run = ReducedRun::new(graph, mission, settings, deadline, None);
+    let mut points: Vec<FrontPoint> = Vec::new();
+    let mut cap = f64::INFINITY;
+    let optimal = |r: &StageResult| -> Result<bool> {
+        match r.report.status {
+            StageStatus::Optimal => Ok(true),
+            StageStatus::Infeasible => Ok(false),
+            s => Err(crate::Error::Solver(format!(
+                "stage '{}' of the front ended {s:?}: the front would not be exact",
+                r.report.name
+            ))),
+        }
+    };
+    loop {
+        let distance_cap: Vec<Cap> = if cap.is_finite() {
+            vec![Cap {
+                criterion: Criterion::Distance,
+                value: cap,
+            }]
+        } else {
+            vec![]
+        };
+        let least = run.stage(
+            "preference",
+            StageObjective::Preference,
+            distance_cap.clone(),
+        )?;
+        if !optimal(&least)? {
+            break;
+        }
+        let p = least
+            .report
+            .objective
+            .expect("an optimal stage has a value");
+        let mut caps = distance_cap;
+        caps.push(Cap {
+            criterion: Criterion::Preference,
+            value: super::solve::with_slack(p),
+        });
+        let shortest = run.stage("distance-at-preference", StageObjective::Distance, caps)?;
+        if !optimal(&shortest)? {
+            return Err(crate::Error::Solver(
+                "the distance stage of a front point was infeasible after its preference stage found a walk".into(),
+            ));
+        }
+        let s = shortest.solution.expect("an optimal stage has a walk");
+        if points
+            .last()
+            .is_some_and(|last| s.distance >= last.distance)
+        {
+            return Err(crate::Error::Solver(format!(
+                "the epsilon-constraint loop did not move below distance {}",
+                s.distance
+            )));
+        }
+        cap = s.distance - FRONT_STEP * s.distance.abs().max(1.0);
+        points.push(FrontPoint {
+            distance: s.distance,
+            preference: s.preference,
+            walk: s.walk,
+        });
+    }
+    points.reverse();
+    let pieces = run.pareto.as_ref().map_or(0, |(_, tg)| tg.pieces.len());
+    let total = started.elapsed().as_secs_f64();
+    Ok(Front {
+        points,
+        reduction_seconds: run.reduction_seconds,
+        dp_seconds: total - run.reduction_seconds,
+        pieces,
+    })
 }

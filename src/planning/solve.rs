@@ -759,7 +759,9 @@ fn column_values(compiled: &CompiledModel, x: &[f64]) -> Vec<f64> {
     compiled.arc_cols.iter().map(|c| x[c.0]).collect()
 }
 
-/// The exact Pareto front of a mission (no pass limit), every walk validated.
+/// The exact Pareto front of a mission (no pass limit), every walk validated: by the Pareto
+/// DP up to [`crate::planning::front::MAX_TARGETS`] targets, by the epsilon-constraint method
+/// on the reduced model above.
 pub fn pareto_front(graph: &Graph, mission: &Mission) -> Result<crate::planning::front::Front> {
     use crate::planning::front::{Bounds, Front};
     check_mission(graph, mission)?;
@@ -771,7 +773,12 @@ pub fn pareto_front(graph: &Graph, mission: &Mission) -> Result<crate::planning:
             graph.label(mission.start)
         )));
     }
-    let front = Front::compute(graph, mission, Bounds::NONE)?;
+    let front = if mission.targets().count() <= crate::planning::front::MAX_TARGETS {
+        Front::compute(graph, mission, Bounds::NONE)?
+    } else {
+        let settings = SolveSettings::default().lp_bound(false);
+        super::reduced::front_by_epsilon_constraint(graph, mission, &settings)?
+    };
     for p in &front.points {
         validate(
             graph,
