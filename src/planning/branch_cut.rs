@@ -168,7 +168,6 @@ impl Lp {
             .try_set_option("output_flag", false)
             .and_then(|_| model.try_set_option("presolve", "off"))
             .and_then(|_| model.try_set_option("random_seed", 0))
-            .and_then(|_| model.try_set_option("primal_feasibility_tolerance", 1e-9))
             .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
         if let Some(t) = self.threads {
             model
@@ -260,7 +259,26 @@ impl Lp {
         })
     }
 
+    /// Solves the LP; a solve that ends neither optimal nor infeasible (HiGHS's `Unknown` after
+    /// numerical trouble) is repeated once from a fresh instance, without the old basis.
     fn solve(&mut self) -> Result<LpResult> {
+        match self.solve_once()? {
+            Some(r) => Ok(r),
+            None => {
+                self.rebuild()?;
+                let fixes = std::mem::take(&mut self.node_fixes);
+                self.set_bounds(&fixes);
+                self.solve_once()?.ok_or_else(|| {
+                    Error::Solver(
+                        "HiGHS ended an LP of the branch and cut neither optimal nor infeasible, twice"
+                            .into(),
+                    )
+                })
+            }
+        }
+    }
+
+    fn solve_once(&mut self) -> Result<Option<LpResult>> {
         self.solves += 1;
         if self.active.is_empty() {
             // HiGHS calls a model without columns empty; the zero point decides it.
@@ -269,7 +287,7 @@ impl Lp {
                 .rows
                 .iter()
                 .all(|(_, lo, hi)| *lo <= 1e-9 && *hi >= -1e-9);
-            return Ok(if feasible {
+            return Ok(Some(if feasible {
                 LpResult::Optimal {
                     objective: 0.0,
                     x: vec![0.0; n],
@@ -277,7 +295,7 @@ impl Lp {
                 }
             } else {
                 LpResult::Infeasible
-            });
+            }));
         }
         let model = self.model.take().expect("the LP is kept between solves");
         let solved = model
@@ -299,14 +317,13 @@ impl Lp {
                 }
             }
             HighsModelStatus::Infeasible => LpResult::Infeasible,
-            other => {
-                return Err(Error::Solver(format!(
-                    "HiGHS ended an LP of the branch and cut with status {other:?}"
-                )))
+            _ => {
+                self.model = Some(highs::Model::from(solved));
+                return Ok(None);
             }
         };
         self.model = Some(highs::Model::from(solved));
-        Ok(result)
+        Ok(Some(result))
     }
 }
 
