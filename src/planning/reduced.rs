@@ -176,9 +176,7 @@ impl StageSolver for ReducedRun<'_> {
         caps: Vec<Cap>,
     ) -> Result<StageResult> {
         let started = Instant::now();
-        let mut report = StageReport::new(name);
-        report.minimise = Some(objective);
-        report.caps = caps.clone();
+        let mut report = StageReport::for_stage(name, objective, &caps);
         // Owned: the search below borrows `self` mutably.
         let tg = self.terminal_graph(objective, &caps).clone();
         let tour = compile(&tg, objective, &caps, &self.cuts);
@@ -196,11 +194,7 @@ impl StageSolver for ReducedRun<'_> {
         if let (Some(x), Some(v)) = (&outcome.values, outcome.objective) {
             check_point(&tour.model, x, v)?;
         }
-        report.status = match outcome.status {
-            MilpStatus::Optimal => StageStatus::Optimal,
-            MilpStatus::TimeLimit => StageStatus::TimeLimit,
-            MilpStatus::Infeasible => StageStatus::Infeasible,
-        };
+        report.status = outcome.status.into();
         report.objective = outcome.objective;
         report.dual_bound = outcome.dual_bound;
         report.mip_gap = match (outcome.objective, outcome.dual_bound) {

@@ -71,7 +71,26 @@ pub struct StageReport {
     pub seconds: f64,
 }
 
+impl From<super::milp::MilpStatus> for StageStatus {
+    fn from(s: super::milp::MilpStatus) -> Self {
+        use super::milp::MilpStatus;
+        match s {
+            MilpStatus::Optimal => StageStatus::Optimal,
+            MilpStatus::TimeLimit => StageStatus::TimeLimit,
+            MilpStatus::Infeasible => StageStatus::Infeasible,
+        }
+    }
+}
+
 impl StageReport {
+    /// A report for a stage that minimises `objective` subject to `caps`.
+    pub fn for_stage(name: &str, objective: StageObjective, caps: &[Cap]) -> Self {
+        let mut r = Self::new(name);
+        r.minimise = Some(objective);
+        r.caps = caps.to_vec();
+        r
+    }
+
     pub fn new(name: &str) -> Self {
         Self {
             name: name.into(),

@@ -523,9 +523,7 @@ impl StageSolver for MilpRun<'_> {
         caps: Vec<Cap>,
     ) -> Result<StageResult> {
         let started = Instant::now();
-        let mut report = StageReport::new(name);
-        report.minimise = Some(objective);
-        report.caps = caps.clone();
+        let mut report = StageReport::for_stage(name, objective, &caps);
         let mut rounds = 0usize;
         if self.connectivity == Connectivity::LpCutRounds {
             self.fractional_cuts(objective, &caps)?;
@@ -558,11 +556,7 @@ impl StageSolver for MilpRun<'_> {
             }
             break (compiled, outcome);
         };
-        report.status = match outcome.status {
-            MilpStatus::Optimal => StageStatus::Optimal,
-            MilpStatus::TimeLimit => StageStatus::TimeLimit,
-            MilpStatus::Infeasible => StageStatus::Infeasible,
-        };
+        report.status = outcome.status.into();
         report.objective = outcome.objective;
         report.dual_bound = outcome.dual_bound;
         report.mip_gap = outcome.mip_gap;
