@@ -20,32 +20,55 @@ fn select<'a>(rows: &'a [RunRow], group: &str, method: &str) -> Vec<&'a RunRow> 
         .collect()
 }
 
-/// Table 1 as CSV: one row per group and method.
-pub fn table1_csv(rows: &[RunRow]) -> String {
-    let mut out = String::from(
-        "weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std,interventions_mean100_mean,interventions_expected_mean\n",
-    );
+/// Table 1's figures for one group and method: (mean, median, std) of distance and of
+/// sampled interventions, and the means of the 100-simulation and expected counts.
+struct Table1Row {
+    group: &'static str,
+    method: &'static str,
+    n: usize,
+    distance: (f64, f64, f64),
+    interventions: (f64, f64, f64),
+    mean100: f64,
+    expected: f64,
+}
+
+fn table1_rows(rows: &[RunRow]) -> Vec<Table1Row> {
+    let mut out = Vec::new();
     for g in groups() {
         for m in METHODS {
             let sel = select(rows, g, m.name);
             if sel.is_empty() {
                 continue;
             }
-            let d: Vec<f64> = sel.iter().map(|r| r.distance).collect();
-            let i: Vec<f64> = sel.iter().map(|r| f64::from(r.interventions)).collect();
-            let m100: Vec<f64> = sel.iter().map(|r| r.interventions_mean100).collect();
-            let ex: Vec<f64> = sel.iter().map(|r| r.interventions_expected).collect();
-            let (dm, dmed, dsd) = describe(&d);
-            let (im, imed, isd) = describe(&i);
-            let _ = writeln!(
-                out,
-                "{g},{},{},{dm:.3},{dmed:.3},{dsd:.3},{im:.4},{imed:.4},{isd:.4},{:.4},{:.4}",
-                m.name,
-                sel.len(),
-                describe(&m100).0,
-                describe(&ex).0
-            );
+            let stat = |f: &dyn Fn(&RunRow) -> f64| {
+                describe(&sel.iter().map(|r| f(r)).collect::<Vec<f64>>())
+            };
+            out.push(Table1Row {
+                group: g,
+                method: m.name,
+                n: sel.len(),
+                distance: stat(&|r| r.distance),
+                interventions: stat(&|r| f64::from(r.interventions)),
+                mean100: stat(&|r| r.interventions_mean100).0,
+                expected: stat(&|r| r.interventions_expected).0,
+            });
         }
+    }
+    out
+}
+
+/// Table 1 as CSV: one row per group and method.
+pub fn table1_csv(rows: &[RunRow]) -> String {
+    let mut out = String::from(
+        "weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std,interventions_mean100_mean,interventions_expected_mean\n",
+    );
+    for r in table1_rows(rows) {
+        let ((dm, dmed, dsd), (im, imed, isd)) = (r.distance, r.interventions);
+        let _ = writeln!(
+            out,
+            "{},{},{},{dm:.3},{dmed:.3},{dsd:.3},{im:.4},{imed:.4},{isd:.4},{:.4},{:.4}",
+            r.group, r.method, r.n, r.mean100, r.expected
+        );
     }
     out
 }
@@ -60,39 +83,17 @@ pub fn table1_md(rows: &[RunRow]) -> String {
     );
     out.push_str("| weather | method | n | distance mean | median | std | interventions mean | median | std | mean of 100 sims | expected | paper (PCO) |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for g in groups() {
-        for m in METHODS {
-            let sel = select(rows, g, m.name);
-            if sel.is_empty() {
-                continue;
-            }
-            let d: Vec<f64> = sel.iter().map(|r| r.distance).collect();
-            let i: Vec<f64> = sel.iter().map(|r| f64::from(r.interventions)).collect();
-            let (dm, dmed, dsd) = describe(&d);
-            let (im, imed, isd) = describe(&i);
-            let m100 = describe(
-                &sel.iter()
-                    .map(|r| r.interventions_mean100)
-                    .collect::<Vec<_>>(),
-            )
-            .0;
-            let ex = describe(
-                &sel.iter()
-                    .map(|r| r.interventions_expected)
-                    .collect::<Vec<_>>(),
-            )
-            .0;
-            let paper = PAPER_PCO_INTERVENTIONS
-                .iter()
-                .find(|(c, _)| *c == g && m.name == "PCO")
-                .map_or(String::new(), |(_, v)| format!("{v}"));
-            let _ = writeln!(
-                out,
-                "| {g} | {} | {} | {dm:.0} | {dmed:.0} | {dsd:.0} | {im:.2} | {imed:.1} | {isd:.2} | {m100:.2} | {ex:.2} | {paper} |",
-                m.name,
-                sel.len()
-            );
-        }
+    for r in table1_rows(rows) {
+        let ((dm, dmed, dsd), (im, imed, isd)) = (r.distance, r.interventions);
+        let paper = PAPER_PCO_INTERVENTIONS
+            .iter()
+            .find(|(c, _)| *c == r.group && r.method == "PCO")
+            .map_or(String::new(), |(_, v)| format!("{v}"));
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {dm:.0} | {dmed:.0} | {dsd:.0} | {im:.2} | {imed:.1} | {isd:.2} | {:.2} | {:.2} | {paper} |",
+            r.group, r.method, r.n, r.mean100, r.expected
+        );
     }
     out
 }

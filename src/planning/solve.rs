@@ -207,6 +207,24 @@ fn solve_dp(
     Ok(())
 }
 
+/// The paper's probe walk (least preference first) as a heuristic stage, with its costs
+/// recomputed by the validator.
+fn probe_stage(
+    graph: &Graph,
+    mission: &Mission,
+) -> Result<(super::validation::Recomputed, StageReport)> {
+    let started = Instant::now();
+    let walk = probe_walk(graph, mission)
+        .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
+    let probe = validate(graph, mission, &walk, None, &Requirements::default())
+        .map_err(Error::Validation)?;
+    let mut r = StageReport::new("probe");
+    r.status = StageStatus::Heuristic;
+    r.objective = Some(probe.preference);
+    r.seconds = started.elapsed().as_secs_f64();
+    Ok((probe, r))
+}
+
 /// A stage of an exact DP: optimal, with its value as the bound.
 fn exact_stage(name: &str, value: f64, seconds: f64) -> StageReport {
     let mut r = StageReport::new(name);
@@ -306,13 +324,7 @@ fn solve_pareto(
             (p, Requirements::default())
         }
         Objective::Probe => {
-            let walk = probe_walk(graph, mission)
-                .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
-            let probe = validate(graph, mission, &walk, None, &Requirements::default())
-                .map_err(Error::Validation)?;
-            let mut r = StageReport::new("probe");
-            r.status = StageStatus::Heuristic;
-            r.objective = Some(probe.preference);
+            let (probe, r) = probe_stage(graph, mission)?;
             stages.push(r);
             // The probe walk itself has preference P0: the answer is no longer than it.
             let front = front_within(bounds(probe.distance, probe.preference))?;
@@ -643,15 +655,7 @@ pub(crate) fn run_stages(
             }
         }
         Objective::Probe => {
-            let started = Instant::now();
-            let walk = probe_walk(graph, mission)
-                .ok_or_else(|| Error::Solver("the probe walk found no path".into()))?;
-            let probe = validate(graph, mission, &walk, None, &Requirements::default())
-                .map_err(Error::Validation)?;
-            let mut r = StageReport::new("probe");
-            r.status = StageStatus::Heuristic;
-            r.objective = Some(probe.preference);
-            r.seconds = started.elapsed().as_secs_f64();
+            let (probe, r) = probe_stage(graph, mission)?;
             push(StageResult {
                 report: r,
                 solution: None,
