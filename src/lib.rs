@@ -6,6 +6,7 @@
 
 pub mod algo;
 pub mod bench;
+pub mod display;
 pub mod error;
 pub mod experiments;
 pub mod graph;

@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 /// repeats; it may contain the start or the end.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Mission {
+    /// Where the walk starts.
     pub start: NodeId,
+    /// Where it ends.
     pub end: NodeId,
+    /// The nodes it must visit, sorted, without repeats.
     pub mandatory: Vec<NodeId>,
 }
 
@@ -36,6 +39,19 @@ impl MandatorySpec {
                     .map(String::from)
                     .collect(),
             )
+        }
+    }
+}
+
+impl MandatorySpec {
+    /// The labels the spec names on `graph` (every node's for [`MandatorySpec::All`]).
+    pub fn labels(&self, graph: &Graph) -> Vec<String> {
+        match self {
+            MandatorySpec::All => graph
+                .node_ids()
+                .map(|v| graph.label(v).to_string())
+                .collect(),
+            MandatorySpec::Labels(l) => l.clone(),
         }
     }
 }

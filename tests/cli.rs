@@ -2,7 +2,7 @@
 
 use assert_cmd::Command;
 use predicates::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn repo(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -16,35 +16,44 @@ fn json_of(out: &[u8]) -> serde_json::Value {
     serde_json::from_slice(out).expect("stdout is one JSON object")
 }
 
-/// `agvplan solve --graph GRAPH ARGS --json`, which must succeed; its JSON.
-fn solve_json(graph: &str, args: &[&str]) -> serde_json::Value {
-    let out = agvplan()
-        .args(["solve", "--graph"])
-        .arg(repo(graph))
-        .args(args)
-        .arg("--json")
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    json_of(&out)
+/// `agvplan COMMAND --graph GRAPH --start S --end D [--mandatory M]`, for more arguments.
+fn on_mission(command: &str, graph: &Path, [s, d, m]: [&str; 3]) -> Command {
+    let mut cmd = agvplan();
+    cmd.arg(command)
+        .arg("--graph")
+        .arg(graph)
+        .args(["--start", s, "--end", d]);
+    if !m.is_empty() {
+        cmd.args(["--mandatory", m]);
+    }
+    cmd
 }
+
+/// The stdout of a command that must succeed, as JSON.
+fn success_json(cmd: &mut Command) -> serde_json::Value {
+    json_of(&cmd.assert().success().get_output().stdout)
+}
+
+/// `agvplan solve ... ARGS --json` on a shipped graph, which must succeed.
+fn solve_json(graph: &str, mission: [&str; 3], args: &[&str]) -> serde_json::Value {
+    success_json(
+        on_mission("solve", &repo(graph), mission)
+            .args(args)
+            .arg("--json"),
+    )
+}
+
+const SAMPLE: &str = "instances/sample.tsv";
+const JACKSBORO: &str = "instances/jacksboro.json";
+const JACKSBORO_MISSION: [&str; 3] = ["w0", "w12", "w3,w7,w30,w93"];
+const ORACLE: [&str; 3] = ["--oracle", "--weather", "7,3,5"];
 
 #[test]
 fn solve_json_on_tsplib() {
     let v = solve_json(
         "instances/tsplib/gr17.tsp",
-        &[
-            "--start",
-            "1",
-            "--end",
-            "1",
-            "--mandatory",
-            "all",
-            "--engine",
-            "milp",
-        ],
+        ["1", "1", "all"],
+        &["--engine", "milp"],
     );
     assert_eq!(v["status"], "optimal");
     assert_eq!(v["distance"], 2085.0);
@@ -67,11 +76,8 @@ fn solve_json_on_tsplib() {
 
 #[test]
 fn solve_json_on_edge_list_lex() {
-    let mission = ["--start", "depot", "--end", "goal", "--mandatory", "c,d"];
-    let v = solve_json(
-        "instances/sample.tsv",
-        &[&mission[..], &["--objective", "lex"]].concat(),
-    );
+    let mission = ["depot", "goal", "c,d"];
+    let v = solve_json(SAMPLE, mission, &["--objective", "lex"]);
     assert_eq!(v["status"], "optimal");
     let stages = v["stages"].as_array().unwrap();
     assert_eq!(stages.len(), 2);
@@ -79,25 +85,38 @@ fn solve_json_on_edge_list_lex() {
     assert_eq!(stages[1]["name"], "preference");
     // The lexicographic optimum has the shortest distance.
     assert_eq!(v["distance"], stages[0]["objective"]);
-    let w = solve_json(
-        "instances/sample.tsv",
-        &[&mission[..], &["--objective", "lex", "--engine", "dp"]].concat(),
-    );
+    let w = solve_json(SAMPLE, mission, &["--objective", "lex", "--engine", "dp"]);
     assert_eq!(v["distance"], w["distance"]);
     assert_eq!(v["preference"], w["preference"]);
 }
 
 #[test]
-fn summary_is_human_readable() {
-    agvplan()
-        .args(["solve", "--graph"])
-        .arg(repo("instances/sample.tsv"))
-        .args(["--start", "depot", "--end", "goal", "--mandatory", "e"])
+fn summary_is_human_readable_and_rounded() {
+    on_mission("solve", &repo(SAMPLE), ["depot", "goal", "e"])
         .assert()
         .success()
         .stdout(
             predicate::str::contains("status: optimal").and(predicate::str::contains("walk (")),
         );
+    // berlin52's LP bound is 7541.99999...: the summary rounds it, the JSON keeps it.
+    let berlin = repo("instances/tsplib/berlin52.tsp");
+    let out = on_mission("solve", &berlin, ["1", "1", "all"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(text.contains("distance: 7542\n"), "{text}");
+    let bound_line = text
+        .lines()
+        .find(|l| l.starts_with("LP relaxation bound:"))
+        .expect("an LP bound line");
+    let bound = bound_line.split_whitespace().nth(3).unwrap();
+    assert!(
+        bound.len() <= 8,
+        "rounded for people: {bound_line} in {text}"
+    );
 }
 
 #[test]
@@ -106,18 +125,15 @@ fn export_does_not_overwrite_without_force() {
     let out = dir.path().join("m.lp");
     std::fs::write(&out, "keep me").unwrap();
     let export = |extra: &[&str]| {
-        let mut cmd = agvplan();
-        cmd.args(["export-lp", "--graph"])
-            .arg(repo("instances/sample.tsv"))
-            .args(["--start", "depot", "--end", "goal", "--mandatory", "c"])
+        on_mission("export-lp", &repo(SAMPLE), ["depot", "goal", "c"])
             .args(extra)
             .arg("--out")
-            .arg(&out);
-        cmd.assert()
+            .arg(&out)
+            .assert()
     };
     export(&[])
         .code(2)
-        .stderr(predicate::str::contains("--force"));
+        .stderr(predicate::str::contains("exists; pass --force"));
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me");
     export(&["--force"]).success();
     assert!(std::fs::read_to_string(&out).unwrap().contains("x_0_1"));
@@ -153,15 +169,8 @@ fn bad_input_is_reported() {
         (write("zero.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEDGE_WEIGHT_SECTION\n1 2\n0\nEOF\n"), ["1", "1", "all"], 2, vec!["zero.tsp:8", "distance"]),
         (write("atsp.tsp", "NAME: x\nTYPE: ATSP\nDIMENSION: 3\n"), ["1", "1", "all"], 2, vec!["atsp.tsp:2", "ATSP"]),
     ];
-    for (path, [s, d, m], code, needles) in cases {
-        let mut cmd = agvplan();
-        cmd.args(["solve", "--graph"])
-            .arg(&path)
-            .args(["--start", s, "--end", d]);
-        if !m.is_empty() {
-            cmd.args(["--mandatory", m]);
-        }
-        let assert = cmd.assert().code(code);
+    for (path, mission, code, needles) in cases {
+        let assert = on_mission("solve", &path, mission).assert().code(code);
         let out = assert.get_output();
         let text = format!(
             "{}{}",
@@ -178,31 +187,31 @@ fn bad_input_is_reported() {
     }
 }
 
+/// A bad setting exits 2, and the message names the flag to change.
 #[test]
-fn bad_settings_are_usage_errors() {
-    let g = repo("instances/sample.tsv");
-    for args in [
-        vec!["--objective", "lex", "--eps", "-1"],
-        vec!["--max-passes", "0"],
-        vec!["--time-limit", "0"],
-        vec!["--engine", "dp", "--max-passes", "2"],
-        vec!["--engine", "reduced", "--max-passes", "2"],
-        vec!["--engine", "scalar-dp", "--objective", "probe"],
-        vec!["--objective", "nonsense"],
+fn bad_settings_name_their_flag() {
+    let g = repo(SAMPLE);
+    for (args, flag) in [
+        (vec!["--objective", "lex", "--eps=-1"], "--eps"),
+        (vec!["--max-passes", "0"], "--max-passes"),
+        (vec!["--time-limit", "0"], "--time-limit"),
+        (vec!["--engine", "dp", "--max-passes", "2"], "--engine"),
+        (vec!["--engine", "reduced", "--max-passes", "2"], "--engine"),
+        (
+            vec!["--engine", "scalar-dp", "--objective", "probe"],
+            "--engine",
+        ),
+        (vec!["--objective", "nonsense"], "--objective"),
     ] {
-        agvplan()
-            .args(["solve", "--graph"])
-            .arg(&g)
-            .args(["--start", "depot", "--end", "goal"])
+        on_mission("solve", &g, ["depot", "goal", ""])
             .args(&args)
             .assert()
-            .code(2);
+            .code(2)
+            .stderr(predicate::str::contains(flag));
     }
     // Preference objectives need preferences on every edge.
-    agvplan()
-        .args(["solve", "--graph"])
-        .arg(repo("instances/tsplib/gr17.tsp"))
-        .args(["--start", "1", "--end", "2", "--objective", "lex"])
+    on_mission("solve", &repo("instances/tsplib/gr17.tsp"), ["1", "2", ""])
+        .args(["--objective", "lex"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("needs a preference"));
@@ -215,20 +224,8 @@ fn pass_limit_infeasible_exits_1() {
     let p = dir.path().join("star.tsv");
     std::fs::write(&p, "c x 1\nc y 1\nc z 1\n").unwrap();
     let run = |passes: &str| {
-        agvplan()
-            .args(["solve", "--graph"])
-            .arg(&p)
-            .args([
-                "--start",
-                "x",
-                "--end",
-                "x",
-                "--mandatory",
-                "y,z",
-                "--max-passes",
-                passes,
-                "--json",
-            ])
+        on_mission("solve", &p, ["x", "x", "y,z"])
+            .args(["--max-passes", passes, "--json"])
             .assert()
     };
     run("1")
@@ -238,6 +235,56 @@ fn pass_limit_infeasible_exits_1() {
     assert_eq!(json_of(&out)["distance"], 6.0);
 }
 
+/// `-` is standard output (and input), and a closed pipe ends the program quietly.
+#[test]
+fn unix_manners() {
+    // The front's JSON on standard output; the summary then goes to standard error.
+    let out = on_mission("pareto", &repo(JACKSBORO), JACKSBORO_MISSION)
+        .args(ORACLE)
+        .args(["--out", "-"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("non-dominated points"))
+        .get_output()
+        .stdout
+        .clone();
+    assert!(json_of(&out)["points"].as_array().unwrap().len() >= 2);
+    // A model as LP on standard output, then read back from standard input as a graph? No:
+    // the graph itself from standard input, with --format.
+    let lp = on_mission("export-lp", &repo(SAMPLE), ["depot", "goal", "c"])
+        .args(["--out", "-", "--model-format", "lp"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    assert!(String::from_utf8(lp).unwrap().contains("Minimize"));
+    let sample = std::fs::read_to_string(repo(SAMPLE)).unwrap();
+    let v = success_json(
+        on_mission("solve", Path::new("-"), ["depot", "goal", "c,d"])
+            .args(["--format", "edgelist", "--json"])
+            .write_stdin(sample),
+    );
+    assert_eq!(v["status"], "optimal");
+    // A dataset to standard output, cut off by a reader that stops early: no panic, no
+    // error message, the status of a process ended by SIGPIPE.
+    let dir = tempfile::tempdir().unwrap();
+    let script = format!(
+        "'{}' simulate --graph '{}' --missions 2000 --calibration 0 --out - | head -c 100 >/dev/null; echo \"status ${{PIPESTATUS[0]}}\"",
+        assert_cmd::cargo::cargo_bin("agvplan").display(),
+        repo(JACKSBORO).display()
+    );
+    let out = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(&script)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "status 141");
+}
+
 /// The whole pipeline on a small procedural terrain: terrain, simulate, train both learners,
 /// evaluate, and plan with learned and oracle preferences.
 #[test]
@@ -245,16 +292,8 @@ fn terrain_simulate_train_solve_pipeline() {
     let dir = tempfile::tempdir().unwrap();
     let p = |name: &str| dir.path().join(name);
     agvplan()
-        .args([
-            "terrain",
-            "--procedural",
-            "70",
-            "--waypoints",
-            "90",
-            "--seed",
-            "2",
-            "--out",
-        ])
+        .args(["terrain", "--procedural", "70", "--waypoints", "90"])
+        .args(["--seed", "2", "--out"])
         .arg(p("g.json"))
         .arg("--map")
         .arg(p("map.png"))
@@ -275,7 +314,8 @@ fn terrain_simulate_train_solve_pipeline() {
         .arg(p("d.csv"))
         .assert()
         .success()
-        .stdout(predicate::str::contains("feasible rate"));
+        .stderr(predicate::str::contains("feasible rate"));
+    let mission = ["w0", "w5", "w9"];
     for learner in ["mlp", "logistic"] {
         let model = p(&format!("{learner}.json"));
         let metrics = p(&format!("{learner}-metrics.json"));
@@ -309,67 +349,36 @@ fn terrain_simulate_train_solve_pipeline() {
             .assert()
             .success()
             .stdout(predicate::str::contains("\"auc\""));
-        let out = agvplan()
-            .args(["solve", "--graph"])
-            .arg(p("g.json"))
-            .args([
-                "--start",
-                "w0",
-                "--end",
-                "w5",
-                "--mandatory",
-                "w9",
-                "--objective",
-                "probe",
-            ])
-            .args(["--weather", "7,3,2", "--json", "--model"])
-            .arg(&model)
-            .assert()
-            .success()
-            .get_output()
-            .stdout
-            .clone();
-        let v = json_of(&out);
+        let v = success_json(
+            on_mission("solve", &p("g.json"), mission)
+                .args(["--objective", "probe", "--weather", "7,3,2", "--json"])
+                .arg("--model")
+                .arg(&model),
+        );
         assert_eq!(v["status"], "optimal");
         assert!(v["preference"].as_f64().unwrap() > 0.0);
     }
-    agvplan()
-        .args(["solve", "--graph"])
-        .arg(p("g.json"))
-        .args([
-            "--start",
-            "w0",
-            "--end",
-            "w5",
-            "--objective",
-            "lex",
-            "--oracle",
-            "--weather",
-            "7,3,2",
-        ])
-        .assert()
-        .success();
+    let lex = |extra: &[&str]| {
+        on_mission("solve", &p("g.json"), ["w0", "w5", ""])
+            .args(["--objective", "lex"])
+            .args(extra)
+            .assert()
+    };
+    lex(&["--oracle", "--weather", "7,3,2"]).success();
     // Errors: a corrupt model, a missing weather, a weather out of range, an overwrite.
     std::fs::write(p("bad.json"), "{\"format\": \"agvplan-model\",").unwrap();
-    let solve_with = |extra: &[&str]| {
-        let mut cmd = agvplan();
-        cmd.args(["solve", "--graph"])
-            .arg(p("g.json"))
-            .args(["--start", "w0", "--end", "w5", "--objective", "lex"])
-            .args(extra);
-        cmd.assert()
-    };
     let bad = p("bad.json");
-    let bad = bad.to_str().unwrap();
-    solve_with(&["--model", bad, "--weather", "1,1,1"])
+    lex(&["--model", bad.to_str().unwrap(), "--weather", "1,1,1"])
         .code(2)
         .stderr(predicate::str::contains("bad.json"));
-    solve_with(&["--oracle"])
+    lex(&["--oracle"])
         .code(2)
         .stderr(predicate::str::contains("--weather"));
-    solve_with(&["--oracle", "--weather", "1,11,1"])
+    lex(&["--oracle", "--weather", "1,11,1"])
         .code(2)
-        .stderr(predicate::str::contains("fog must be an integer in 0..=10"));
+        .stderr(predicate::str::contains(
+            "--weather fog must be an integer in 0..=10",
+        ));
     agvplan()
         .args(["simulate", "--graph"])
         .arg(p("g.json"))
@@ -383,24 +392,11 @@ fn terrain_simulate_train_solve_pipeline() {
 #[test]
 fn pareto_and_replan_on_the_default_graph() {
     let dir = tempfile::tempdir().unwrap();
-    let (json, csv, png, svg) = (
-        dir.path().join("f.json"),
-        dir.path().join("f.csv"),
-        dir.path().join("f.png"),
-        dir.path().join("f.svg"),
-    );
-    agvplan()
-        .args(["pareto", "--graph"])
-        .arg(repo("instances/jacksboro.json"))
-        .args([
-            "--start",
-            "w0",
-            "--end",
-            "w12",
-            "--mandatory",
-            "w3,w7,w30,w93",
-        ])
-        .args(["--oracle", "--weather", "7,3,5", "--eps", "0.1", "--out"])
+    let file = |name: &str| dir.path().join(name);
+    let (json, csv, png, svg) = (file("f.json"), file("f.csv"), file("f.png"), file("f.svg"));
+    on_mission("pareto", &repo(JACKSBORO), JACKSBORO_MISSION)
+        .args(ORACLE)
+        .args(["--eps", "0.1", "--out"])
         .arg(&json)
         .arg("--csv")
         .arg(&csv)
@@ -420,35 +416,28 @@ fn pareto_and_replan_on_the_default_graph() {
     }
     // The marked points agree with solve.
     let lex = solve_json(
-        "instances/jacksboro.json",
+        JACKSBORO,
+        JACKSBORO_MISSION,
         &[
-            "--start",
-            "w0",
-            "--end",
-            "w12",
-            "--mandatory",
-            "w3,w7,w30,w93",
-            "--oracle",
-            "--weather",
-            "7,3,5",
-            "--objective",
-            "lex",
-            "--eps",
-            "0.1",
-            "--engine",
-            "milp",
-            "--no-lp-bound",
-        ],
+            &ORACLE[..],
+            &["--objective", "lex", "--eps", "0.1"],
+            &["--engine", "milp", "--no-lp-bound"],
+        ]
+        .concat(),
     );
-    assert!(
-        (lex["preference"].as_f64().unwrap() - v["lex"]["point"]["preference"].as_f64().unwrap())
-            .abs()
-            < 1e-6
-    );
-    assert!(
-        (lex["distance"].as_f64().unwrap() - v["lex"]["point"]["distance"].as_f64().unwrap()).abs()
-            < 1e-3
-    );
+    let close = |a: &serde_json::Value, b: &serde_json::Value, tol: f64| {
+        (a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < tol
+    };
+    assert!(close(
+        &lex["preference"],
+        &v["lex"]["point"]["preference"],
+        1e-6
+    ));
+    assert!(close(
+        &lex["distance"],
+        &v["lex"]["point"]["distance"],
+        1e-3
+    ));
     assert_eq!(
         std::fs::read_to_string(&csv).unwrap().lines().count(),
         points.len() + 1
@@ -456,36 +445,21 @@ fn pareto_and_replan_on_the_default_graph() {
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 
-    // Replan from w3 after blocking the edge the plan took next, with a new mandatory node.
-    let out = agvplan()
-        .args(["replan", "--graph"])
-        .arg(repo("instances/jacksboro.json"))
-        .args([
-            "--current",
-            "w3",
-            "--end",
-            "w12",
-            "--mandatory",
-            "w3,w7,w30,w93",
-            "--visited",
-            "w3",
-        ])
-        .args([
-            "--block",
-            "w3:w179",
-            "--add-mandatory",
-            "w50",
-            "--oracle",
-            "--weather",
-            "7,3,5",
-        ])
-        .args(["--objective", "lex", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let r = json_of(&out);
+    // Replan from w3 after blocking the edge the plan took next, with a new mandatory node;
+    // then the same after planning the mission from w0 first, reusing its searches.
+    let replan = |extra: &[&str]| {
+        let mut cmd = agvplan();
+        cmd.args(["replan", "--graph"])
+            .arg(repo(JACKSBORO))
+            .args(extra)
+            .args(["--current", "w3", "--end", "w12"])
+            .args(["--mandatory", "w3,w7,w30,w93", "--visited", "w3"])
+            .args(["--block", "w3:w179", "--add-mandatory", "w50"])
+            .args(ORACLE)
+            .args(["--objective", "lex", "--json"]);
+        success_json(&mut cmd)
+    };
+    let r = replan(&[]);
     assert_eq!(r["status"], "optimal");
     let walk: Vec<&str> = r["walk"]
         .as_array()
@@ -501,27 +475,7 @@ fn pareto_and_replan_on_the_default_graph() {
     assert!(!walk
         .windows(2)
         .any(|s| (s[0], s[1]) == ("w3", "w179") || (s[0], s[1]) == ("w179", "w3")));
-    // The same replan after planning the mission from w0 first, reusing its searches.
-    let kept = agvplan()
-        .args(["replan", "--graph"])
-        .arg(repo("instances/jacksboro.json"))
-        .args(["--start", "w0", "--current", "w3", "--end", "w12"])
-        .args(["--mandatory", "w3,w7,w30,w93", "--visited", "w3"])
-        .args(["--block", "w3:w179", "--add-mandatory", "w50"])
-        .args([
-            "--oracle",
-            "--weather",
-            "7,3,5",
-            "--objective",
-            "lex",
-            "--json",
-        ])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let k = json_of(&kept);
+    let k = replan(&["--start", "w0"]);
     assert_eq!(k["status"], "optimal");
     for key in ["distance", "preference"] {
         let (a, b) = (k[key].as_f64().unwrap(), r[key].as_f64().unwrap());
@@ -534,9 +488,52 @@ fn pareto_and_replan_on_the_default_graph() {
     assert_eq!(r["reused_searches"].as_u64(), Some(0));
     agvplan()
         .args(["replan", "--graph"])
-        .arg(repo("instances/jacksboro.json"))
+        .arg(repo(JACKSBORO))
         .args(["--current", "w3", "--end", "w12", "--block", "w3:w4"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("no edge w3-w4"));
+    agvplan()
+        .args(["replan", "--graph"])
+        .arg(repo(JACKSBORO))
+        .args(["--current", "w3", "--end", "w12", "--recost", "w3:w179=x"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--recost 'w3:w179=x'"));
+}
+
+/// The benchmarks are one command group; each writes its Markdown where asked.
+#[test]
+fn bench_group_writes_markdown() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bench.md");
+    agvplan()
+        .args(["bench", "engines", "--sizes", "30", "--mandatory", "2"])
+        .args(["--repeats", "1", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("agvplan bench engines"), "{text}");
+    let predicted = agvplan()
+        .args([
+            "bench",
+            "predict",
+            "--edges",
+            "300",
+            "--repeats",
+            "2",
+            "--model",
+        ])
+        .arg(repo("results/model-mlp.json"))
+        .args(["--out", "-"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    assert!(String::from_utf8(predicted)
+        .unwrap()
+        .contains("# Prediction time"));
+    agvplan().args(["bench-predict"]).assert().code(2);
 }

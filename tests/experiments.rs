@@ -92,7 +92,10 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
     // A shard given twice is refused.
     let mut twice = parts.clone();
     twice.push(parts[0].clone());
-    assert!(merge(twice).unwrap_err().to_string().contains("two shards"));
+    assert!(merge(twice)
+        .unwrap_err()
+        .to_string()
+        .contains("two shard files"));
 
     let t1 = table1_csv(&merged);
     assert!(t1.starts_with("weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std"));

@@ -6,10 +6,12 @@ mod common;
 use agvplan::graph::generate::{random_geometric, random_nodes};
 use agvplan::io::json::{parse_document, write, GraphDocument};
 use agvplan::mission::Mission;
-use agvplan::planning::export::{write_model, ModelFormat};
-use agvplan::planning::formulation::{Connectivity, Criterion, FlowFormulation, StageObjective};
-use agvplan::planning::milp::{self, MilpSettings, MilpStatus};
-use agvplan::planning::relaxation::{lp_relaxation, LpOutcome};
+use agvplan::planning::model::export::{write_model, ModelFormat};
+use agvplan::planning::model::formulation::{
+    Connectivity, Criterion, FlowFormulation, StageObjective,
+};
+use agvplan::planning::solvers::clarabel::{lp_relaxation, LpOutcome};
+use agvplan::planning::solvers::highs::{self, MilpSettings, MilpStatus};
 use std::ffi::CString;
 
 fn instance(n: usize, k: usize, seed: u64) -> (agvplan::graph::Graph, Mission) {
@@ -34,14 +36,14 @@ fn clarabel_lp_bound_equals_highs_lp_relaxation() {
         ] {
             let mut f = FlowFormulation::new(&g, &m);
             if let Some(factor) = cap {
-                let d = milp::solve(&f.minimise(StageObjective::Distance).model, &NO_LIMIT)
+                let d = highs::solve(&f.minimise(StageObjective::Distance).model, &NO_LIMIT)
                     .unwrap()
                     .objective
                     .unwrap();
                 f = f.cap(Criterion::Distance, factor * d);
             }
             let model = f.minimise(objective).model;
-            let highs_lp = milp::solve(&model.relaxed(), &NO_LIMIT).unwrap();
+            let highs_lp = highs::solve(&model.relaxed(), &NO_LIMIT).unwrap();
             assert_eq!(highs_lp.status, MilpStatus::Optimal);
             let h = highs_lp.objective.unwrap();
             let LpOutcome::Solved(c) = lp_relaxation(&model, None).unwrap() else {
@@ -53,7 +55,7 @@ fn clarabel_lp_bound_equals_highs_lp_relaxation() {
                 "seed {seed} {objective:?}: clarabel {} vs HiGHS {h}",
                 c.value
             );
-            let mip = milp::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
+            let mip = highs::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
             assert!(c.value <= mip + 1e-6 * mip.abs().max(1.0));
         }
     }
@@ -90,7 +92,7 @@ fn exported_models_solve_to_the_same_optimum_in_highs() {
                 .connectivity(conn)
                 .minimise(StageObjective::Distance)
                 .model;
-            let ours = milp::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
+            let ours = highs::solve(&model, &NO_LIMIT).unwrap().objective.unwrap();
             for format in [ModelFormat::Lp, ModelFormat::Mps] {
                 let ext = if format == ModelFormat::Lp {
                     "lp"

@@ -2,10 +2,13 @@
 
 mod common;
 
-use agvplan::planning::formulation::Connectivity;
 use agvplan::planning::front::Front;
+use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::validation::{validate, Requirements};
-use agvplan::planning::{solve, ConnectivityChoice, Engine, Objective, SolveSettings, SolveStatus};
+use agvplan::planning::{
+    pareto_front_by, solve, ConnectivityChoice, Engine, FrontMethod, Objective, SolveSettings,
+    SolveStatus,
+};
 use common::{at_least_500_cases, least_preference_by_distance, small_case, Case};
 use proptest::prelude::*;
 
@@ -102,7 +105,7 @@ proptest! {
 
     #[test]
     fn pareto_front_equals_exhaustive_search(case in small_case(6, 3)) {
-        let front = Front::compute(&case.graph, &case.mission, agvplan::planning::front::Bounds::NONE).unwrap();
+        let front = pareto_front_by(&case.graph, &case.mission, FrontMethod::Dp).unwrap();
         for p in &front.points {
             validate(&case.graph, &case.mission, &p.walk, Some((p.distance, p.preference)), &Requirements::default())
                 .expect("front walks are valid");
@@ -171,9 +174,8 @@ proptest! {
 
     #[test]
     fn epsilon_constraint_front_on_the_reduced_model_equals_the_dp_front(case in small_case(8, 5)) {
-        let dp = Front::compute(&case.graph, &case.mission, agvplan::planning::front::Bounds::NONE).unwrap();
-        let settings = SolveSettings::default().lp_bound(false);
-        let eps = agvplan::planning::reduced::front_by_epsilon_constraint(&case.graph, &case.mission, &settings).unwrap();
+        let dp = pareto_front_by(&case.graph, &case.mission, FrontMethod::Dp).unwrap();
+        let eps = pareto_front_by(&case.graph, &case.mission, FrontMethod::EpsilonConstraint).unwrap();
         for p in &eps.points {
             validate(&case.graph, &case.mission, &p.walk, Some((p.distance, p.preference)), &Requirements::default())
                 .expect("front walks are valid");

@@ -2,7 +2,7 @@
 
 use agvplan::graph::{Edge, Graph, GraphBuilder, NodeId};
 use agvplan::mission::Mission;
-use agvplan::planning::formulation::Connectivity;
+use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::{solve, ConnectivityChoice, Engine, Objective, SolveSettings};
 
 /// Nodes `n0..n{n-1}` in that order (the order matters: it fixes the model HiGHS sees).
@@ -144,8 +144,7 @@ fn pareto_piece_through_another_terminal() {
     assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 0.0 }), (3.0, 5.0));
     assert_eq!(all_engines(&g, &m, Objective::Lex { eps: 2.0 }), (7.0, 0.0));
     let front =
-        agvplan::planning::front::Front::compute(&g, &m, agvplan::planning::front::Bounds::NONE)
-            .unwrap();
+        agvplan::planning::pareto_front_by(&g, &m, agvplan::planning::FrontMethod::Dp).unwrap();
     let points: Vec<_> = front
         .points
         .iter()

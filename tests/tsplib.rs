@@ -122,7 +122,7 @@ fn dp_engine_agrees_on_burma14() {
 /// with a published optimum, pr76 included; brazil58's closed walk is 9 below its tour.
 #[test]
 fn reduced_engine_proves_every_tsplib_closed_walk() {
-    for (name, optimum) in agvplan::bench::TSPLIB_OPTIMA {
+    for (name, optimum) in agvplan::bench::tsplib::TSPLIB_OPTIMA {
         let expected = if name == "brazil58" { 25386.0 } else { optimum };
         assert_eq!(
             closed_walk_optimum(name, Engine::Reduced),

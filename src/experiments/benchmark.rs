@@ -54,6 +54,9 @@ pub struct Benchmark {
 /// The groups, in table order.
 pub const GROUPS: [&str; 4] = ["fine", "moderate", "difficult", "mixed"];
 
+/// Instances per group of the shipped benchmark.
+pub const DEFAULT_PER_GROUP: usize = 50;
+
 /// `per_group` instances for each of [`GROUPS`], missions as in the datasets (1-10 mandatory
 /// nodes within 1.5 km of the start). Deterministic in `seed`.
 pub fn generate(graph: &Graph, graph_name: &str, per_group: usize, seed: u64) -> Benchmark {
@@ -95,11 +98,9 @@ impl Benchmark {
         serde_json::to_string_pretty(self).expect("benchmarks serialise") + "\n"
     }
 
+    /// Reads and checks a benchmark file (`-`: standard input).
     pub fn load(path: &Path) -> Result<Benchmark> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::files::read_text(path)?;
         let at = |line| Location::new(Some(path.to_path_buf()), line);
         let b: Benchmark = serde_json::from_str(&text)
             .map_err(|e| Error::parse(at(Some(e.line())), format!("not a benchmark file: {e}")))?;

@@ -107,7 +107,7 @@ pub fn walk_map(
             .lp_bound(false),
     )?;
     let (Some(a), Some(b)) = (pco.plan, nn.plan) else {
-        return Err(Error::Solver(format!(
+        return Err(Error::Internal(format!(
             "instance {}: no walk to draw",
             instance.id
         )));

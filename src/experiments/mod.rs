@@ -2,6 +2,7 @@
 
 pub mod benchmark;
 pub mod figures;
+pub mod pipeline;
 pub mod runs;
 pub mod stats;
 pub mod tables;

@@ -144,22 +144,22 @@ fn run_instance(
         Source::Logistic,
         Source::Oracle,
     ]
-    .map(|s| with_source(s).map(|g| (s, g)));
+    .into_iter()
+    .map(|s| with_source(s).map(|g| (s, g)))
+    .collect::<Result<Vec<_>>>()?;
     let mut out = Vec::new();
     for method in METHODS {
         let (_, g) = graphs
             .iter()
-            .find(|r| r.as_ref().is_ok_and(|(s, _)| *s == method.source))
-            .expect("every source")
-            .as_ref()
-            .map_err(|e| Error::Solver(format!("preferences: {e}")))?;
+            .find(|(s, _)| *s == method.source)
+            .expect("a graph for every source");
         let settings = SolveSettings::default()
             .objective(method.objective)
             .engine(Engine::Auto)
             .lp_bound(false);
         let report = solve(g, &mission, &settings)?;
         let plan = report.plan.as_ref().ok_or_else(|| {
-            Error::Solver(format!(
+            Error::Internal(format!(
                 "instance {}: {} found no walk",
                 instance.id, method.name
             ))
@@ -221,14 +221,31 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// Every instance: one shard of one.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Whether the instance at position `k` belongs to this shard (round robin).
+    pub fn selects(&self, k: usize) -> bool {
+        k % self.count == self.index
+    }
+
+    /// How many of `n` instances belong to this shard.
+    pub fn size_of(&self, n: usize) -> usize {
+        (0..n).filter(|&k| self.selects(k)).count()
+    }
+
+    /// The shard's file name tag, `I-of-N` (1-based).
+    pub fn tag(&self) -> String {
+        format!("{}-of-{}", self.index + 1, self.count)
+    }
 
     /// Parses `I/N` (1-based `I`, as a batch scheduler's array index usually is).
     pub fn parse(text: &str) -> Result<Shard> {
         let bad = || {
-            Error::InvalidSetting(format!(
-                "--shard must be I/N with 1 <= I <= N, got '{text}'"
-            ))
+            Error::setting(
+                "shard",
+                format!("must be I/N with 1 <= I <= N, got '{text}'"),
+            )
         };
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (i, n): (usize, usize) = (
@@ -258,7 +275,7 @@ pub fn run(
         .instances
         .iter()
         .enumerate()
-        .filter(|(k, _)| k % shard.count == shard.index)
+        .filter(|(k, _)| shard.selects(*k))
         .map(|(_, i)| i)
         .collect();
     let results: Vec<Result<Vec<(RunRow, RunTime)>>> = chosen
@@ -287,10 +304,8 @@ pub fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
 
 /// Reads run rows back (for `merge` and the tables).
 pub fn read_rows(path: &Path) -> Result<Vec<RunRow>> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e),
-    })?;
+    let text = crate::io::files::read_text(path)?;
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize()
         .enumerate()
         .map(|(i, row)| {
@@ -310,8 +325,8 @@ pub fn merge(parts: Vec<Vec<RunRow>>) -> Result<Vec<RunRow>> {
     let order = |name: &str| METHODS.iter().position(|m| m.name == name);
     let mut rows: Vec<RunRow> = parts.into_iter().flatten().collect();
     if let Some(r) = rows.iter().find(|r| order(&r.method).is_none()) {
-        return Err(Error::InvalidSetting(format!(
-            "unknown method '{}' in the shards",
+        return Err(Error::InvalidMission(format!(
+            "unknown method '{}' in the shard files",
             r.method
         )));
     }
@@ -320,8 +335,8 @@ pub fn merge(parts: Vec<Vec<RunRow>>) -> Result<Vec<RunRow>> {
         .windows(2)
         .find(|w| w[0].instance == w[1].instance && w[0].method == w[1].method)
     {
-        return Err(Error::InvalidSetting(format!(
-            "instance {} method '{}' appears in two shards",
+        return Err(Error::InvalidMission(format!(
+            "instance {} method '{}' appears in two shard files",
             w[0].instance, w[0].method
         )));
     }

@@ -1,6 +1,7 @@
 //! Readers and writers of graph files. Every error names the file, the line and the problem.
 
 pub mod edgelist;
+pub mod files;
 pub mod json;
 pub mod tsplib;
 
@@ -43,21 +44,22 @@ impl GraphFormat {
     }
 }
 
-/// Reads a graph file, choosing the format from `format` or else the extension.
+/// Reads a graph file (`-`: standard input), choosing the format from `format` or else the
+/// extension.
 pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
     let format = match format.or_else(|| GraphFormat::from_path(path)) {
         Some(f) => f,
         None => {
-            return Err(Error::InvalidSetting(format!(
-                "cannot tell the format of {} from its extension (.json, .tsp, .tsv, .txt); pass --format",
-                path.display()
-            )))
+            return Err(Error::setting(
+                "format",
+                format!(
+                    "cannot tell the format of {} from its extension (.json, .tsp, .tsv, .txt); name the format",
+                    path.display()
+                ),
+            ))
         }
     };
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = files::read_text(path)?;
     let file = Some(path.to_path_buf());
     match format {
         GraphFormat::Json => json::parse(&text, file),
@@ -66,15 +68,8 @@ pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
     }
 }
 
-/// Writes serialisable records as CSV (a header from the field names, one line per record).
+/// Writes serialisable records as CSV (a header from the field names, one line per record) to
+/// `path` (`-`: standard output).
 pub fn write_csv_records<T: serde::Serialize>(path: &Path, records: &[T]) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let mut w = csv::Writer::from_path(path).map_err(|e| io(std::io::Error::other(e)))?;
-    for r in records {
-        w.serialize(r).map_err(|e| io(std::io::Error::other(e)))?;
-    }
-    w.flush().map_err(io)
+    files::write_bytes(path, &files::csv_text(records)?)
 }

@@ -22,6 +22,7 @@ pub enum CostKind {
 pub const MIN_PROBABILITY: f64 = 1e-9;
 
 impl CostKind {
+    /// The cost of an edge traversed autonomously with probability `p_feasible`.
     pub fn cost(self, p_feasible: f64) -> f64 {
         match self {
             CostKind::Expected => (1.0 - p_feasible).clamp(0.0, 1.0),
@@ -88,4 +89,39 @@ pub fn apply_oracle(
         graph.edge_mut(e).preference = Some(kind.cost(p));
     }
     Ok(())
+}
+
+/// Where per-edge preferences come from when a graph does not carry its own.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PreferenceSource {
+    /// The graph's own preferences (or none).
+    Graph,
+    /// A model file's predictions under a weather.
+    Model {
+        /// The model file (agvplan JSON).
+        path: std::path::PathBuf,
+        /// The weather the predictions are made for.
+        weather: Weather,
+    },
+    /// The simulator's true failure probabilities under a weather.
+    Oracle {
+        /// The weather.
+        weather: Weather,
+    },
+}
+
+impl PreferenceSource {
+    /// Sets `graph`'s preferences from this source, as `kind` costs.
+    pub fn apply(&self, graph: &mut Graph, kind: CostKind) -> Result<()> {
+        match self {
+            PreferenceSource::Graph => Ok(()),
+            PreferenceSource::Model { path, weather } => {
+                let file = super::model_file::ModelFile::load(path)?;
+                apply_model(graph, &file.model, *weather, kind)
+            }
+            PreferenceSource::Oracle { weather } => {
+                apply_oracle(graph, &crate::sim::FailureModel::default(), *weather, kind)
+            }
+        }
+    }
 }

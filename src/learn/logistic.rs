@@ -39,14 +39,15 @@ pub struct ValidLogisticParams(LogisticParams);
 impl LogisticParams {
     pub fn check(&self) -> Result<ValidLogisticParams> {
         if !(self.alpha.is_finite() && self.alpha >= 0.0) {
-            return Err(Error::InvalidSetting("logistic: alpha must be >= 0".into()));
+            return Err(Error::setting("alpha", "must be finite and >= 0"));
         }
         if self.max_iterations == 0
             || self.gradient_tolerance.is_nan()
             || self.gradient_tolerance <= 0.0
         {
-            return Err(Error::InvalidSetting(
-                "logistic: iterations must be >= 1 and the tolerance > 0".into(),
+            return Err(Error::setting(
+                "max_iterations",
+                "iterations must be >= 1 and the gradient tolerance > 0",
             ));
         }
         Ok(ValidLogisticParams(*self))
@@ -106,7 +107,7 @@ impl Fit for ValidLogisticParams {
             .max_iterations(p.max_iterations)
             .gradient_tolerance(p.gradient_tolerance)
             .fit(&dataset)
-            .map_err(|e| Error::InvalidSetting(format!("logistic regression failed: {e}")))?;
+            .map_err(|e| Error::Solver(format!("logistic regression (linfa) failed: {e}")))?;
         // linfa's probabilities are of its `pos` class; we want those of label 1.
         let sign = if fitted.labels().pos.class == 1 {
             1.0

@@ -122,6 +122,13 @@ pub fn reliability(p: &[f64], labels: &[u8], bins: usize) -> Vec<ReliabilityBin>
         .collect()
 }
 
+/// Scores `model` on every row of a dataset (10 reliability bins).
+pub fn evaluate(model: &dyn crate::learn::Predict, rows: &[crate::sim::dataset::Row]) -> Scores {
+    let all: Vec<usize> = (0..rows.len()).collect();
+    let samples = crate::learn::Samples::from_rows(rows, &all);
+    score(&model.predict_feasible(&samples.x), &samples.y, 10)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -51,7 +51,7 @@ pub struct ValidMlpParams(MlpParams);
 
 impl MlpParams {
     pub fn check(&self) -> Result<ValidMlpParams> {
-        let bad = |m: &str| Err(Error::InvalidSetting(format!("mlp: {m}")));
+        let bad = |m: &str| Err(Error::setting("mlp", m));
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden layer widths must be at least 1, and at least one layer is needed");
         }
@@ -231,9 +231,7 @@ impl Fit for ValidMlpParams {
     ) -> Result<(Mlp, TrainHistory)> {
         let p = &self.0;
         if train.is_empty() || valid.is_empty() {
-            return Err(Error::InvalidSetting(
-                "mlp: empty training or validation set".into(),
-            ));
+            return Err(Error::setting("data", "empty training or validation set"));
         }
         let started = Instant::now();
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
@@ -283,9 +281,12 @@ impl Fit for ValidMlpParams {
             history.epochs = epoch;
             progress(epoch, train_loss, valid_loss);
             if !valid_loss.is_finite() {
-                return Err(Error::InvalidSetting(format!(
-                    "mlp: the validation loss diverged at epoch {epoch}; lower the learning rate"
-                )));
+                return Err(Error::setting(
+                    "learning_rate",
+                    format!(
+                        "the validation loss diverged at epoch {epoch}; lower the learning rate"
+                    ),
+                ));
             }
             if valid_loss < best.0 {
                 best = (valid_loss, epoch, net.clone());

@@ -131,11 +131,9 @@ impl ModelFile {
         Ok(mf)
     }
 
+    /// Reads and checks a model file (`-`: standard input).
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::files::read_text(path)?;
         Self::parse(&text, Some(path))
     }
 }

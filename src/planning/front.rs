@@ -1,36 +1,37 @@
-//! The exact Pareto front of a mission, by terminal reduction and a bi-objective Held-Karp DP.
+//! The exact Pareto front of a mission: the result type and the points read off it (the
+//! distance-only, lexicographic, probe-capped and weighted optima).
 //!
-//! Cut a walk at the first visit of each target: each piece joins two terminals (start,
-//! targets, end). Replacing a piece by one between the same terminals that is no worse in both
-//! criteria keeps the walk valid and no worse. So every non-dominated `(distance, preference)`
-//! point is reached by concatenating Pareto-optimal pieces ([`pareto_paths`]) in some order of
-//! the targets, and the DP over (visited set, last target) that keeps a Pareto set per state
-//! finds them all, supported and unsupported. Exact without a pass limit (pieces may pass
-//! through any node any number of times). Time `O(2^k k^2 F^2 P)` in the worst case, for `k`
-//! targets, `F` labels per state and `P` pieces per terminal pair. Bounds on either criterion
-//! prune every label that cannot end within them: its cost so far plus a lower bound on the rest
-//! (a scalar Held-Karp over the cheapest pieces, run backwards) must stay within the bound.
+//! The front is computed by the Pareto DP (`engines/pareto_dp.rs`) or, above its target limit,
+//! by the epsilon-constraint method on the reduced model (`engines/epsilon_constraint.rs`); see
+//! [`crate::planning::pareto_front`].
 
+use crate::display::number;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
-use crate::planning::pieces::ParetoTrees;
-use crate::planning::solve::with_slack;
+use crate::planning::engines::probe::probe_walk;
+use crate::planning::model::formulation::with_slack;
+use crate::planning::validation::{validate, Requirements};
 
 /// One non-dominated point with a walk that attains it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrontPoint {
+    /// Total distance of the walk.
     pub distance: f64,
+    /// Total preference of the walk.
     pub preference: f64,
+    /// The walk, start to end.
     pub walk: Vec<NodeId>,
 }
 
 /// The Pareto front, by increasing distance (so strictly decreasing preference).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Front {
+    /// The non-dominated points, by increasing distance.
     pub points: Vec<FrontPoint>,
-    /// Seconds spent on the terminal pieces and on the DP (or the reduced MILPs).
+    /// Seconds spent on the Pareto searches between terminals.
     pub reduction_seconds: f64,
+    /// Seconds spent on the DP over the terminals (or on the reduced MILPs).
     pub dp_seconds: f64,
     /// Pareto pieces between terminal pairs (the terminal multigraph's arcs).
     pub pieces: usize,
@@ -39,220 +40,21 @@ pub struct Front {
 /// Upper bounds on the points sought; `Bounds::NONE` asks for the whole front.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
+    /// Largest distance of a point sought.
     pub distance: f64,
+    /// Largest preference of a point sought.
     pub preference: f64,
 }
 
 impl Bounds {
+    /// No bound: the whole front.
     pub const NONE: Bounds = Bounds {
         distance: f64::INFINITY,
         preference: f64::INFINITY,
     };
 }
 
-/// Largest number of targets (mandatory nodes besides the start) the DP accepts.
-pub const MAX_TARGETS: usize = 16;
-
-fn check_targets(mission: &Mission) -> Result<()> {
-    let k = mission.targets().count();
-    if k > MAX_TARGETS {
-        return Err(Error::InvalidSetting(format!(
-            "the Pareto DP handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}; use --engine reduced"
-        )));
-    }
-    Ok(())
-}
-
-#[derive(Debug, Clone, Copy)]
-struct DpLabel {
-    distance: f64,
-    preference: f64,
-    /// Previous target (`u8::MAX`: the start) and the label index in its state.
-    prev: u8,
-    prev_label: u32,
-    /// The piece's label index in the previous terminal's tree.
-    piece: u32,
-}
-
-/// Keeps the non-dominated labels, sorted by distance then preference.
-fn pareto_filter(mut v: Vec<DpLabel>) -> Vec<DpLabel> {
-    v.sort_by(|a, b| {
-        a.distance
-            .total_cmp(&b.distance)
-            .then(a.preference.total_cmp(&b.preference))
-    });
-    let mut out: Vec<DpLabel> = Vec::with_capacity(v.len());
-    for l in v {
-        if out.last().is_none_or(|last| l.preference < last.preference) {
-            out.push(l);
-        }
-    }
-    out
-}
-
 impl Front {
-    /// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]).
-    pub fn compute(graph: &Graph, mission: &Mission, bounds: Bounds) -> Result<Front> {
-        check_targets(mission)?;
-        let trees = ParetoTrees::compute(graph, mission, bounds.distance);
-        Self::from_trees(&trees, mission, bounds)
-    }
-
-    /// As [`Front::compute`], on searches already run (bounded by at least `bounds.distance`).
-    pub fn from_trees(trees: &ParetoTrees, mission: &Mission, bounds: Bounds) -> Result<Front> {
-        check_targets(mission)?;
-        let targets = &trees.targets;
-        let k = targets.len();
-        let started = std::time::Instant::now();
-        let start_tree = trees.start_tree();
-        let pieces = |from: usize, to: NodeId| trees.pieces(from, to);
-        let piece_count = trees.piece_count(mission.end);
-        let reduction_seconds = trees.seconds;
-        let trees = &trees.trees;
-        // rest[c][mask * k + j]: least criterion-c cost from target j, having visited `mask`,
-        // through the other targets to the end (cheapest pieces, so a lower bound).
-        let cheapest = |tree: usize, to: NodeId, c: usize| -> f64 {
-            pieces(tree, to)
-                .iter()
-                .map(|&i| {
-                    let l = trees[tree].labels[i as usize];
-                    if c == 0 {
-                        l.distance
-                    } else {
-                        l.preference
-                    }
-                })
-                .fold(f64::INFINITY, f64::min)
-        };
-        let full_mask = if k == 0 { 0 } else { (1usize << k) - 1 };
-        let mut rest = vec![vec![f64::INFINITY; (full_mask + 1) * k.max(1)]; 2];
-        for (c, rest_c) in rest.iter_mut().enumerate() {
-            for mask in (1..=full_mask).rev() {
-                for j in (0..k).filter(|j| mask & (1 << j) != 0) {
-                    rest_c[mask * k + j] = if mask == full_mask {
-                        cheapest(j, mission.end, c)
-                    } else {
-                        (0..k)
-                            .filter(|t| mask & (1 << t) == 0)
-                            .map(|t| cheapest(j, targets[t], c) + rest_c[(mask | (1 << t)) * k + t])
-                            .fold(f64::INFINITY, f64::min)
-                    };
-                }
-            }
-        }
-        let within = |mask: usize, t: usize, d: f64, p: f64| {
-            d + rest[0][mask * k + t] <= bounds.distance
-                && p + rest[1][mask * k + t] <= bounds.preference
-        };
-
-        let full = full_mask;
-        let mut states: Vec<Vec<DpLabel>> = vec![Vec::new(); (full + 1) * k.max(1)];
-        for mask in 1..=full {
-            for t in (0..k).filter(|t| mask & (1 << t) != 0) {
-                let prev_mask = mask ^ (1 << t);
-                let mut cand = Vec::new();
-                let mut extend = |prev: u8, prev_label: u32, d0: f64, p0: f64, tree: usize| {
-                    for &pi in pieces(tree, targets[t]) {
-                        let l = trees[tree].labels[pi as usize];
-                        let (d, p) = (d0 + l.distance, p0 + l.preference);
-                        if within(mask, t, d, p) {
-                            cand.push(DpLabel {
-                                distance: d,
-                                preference: p,
-                                prev,
-                                prev_label,
-                                piece: pi,
-                            });
-                        }
-                    }
-                };
-                if prev_mask == 0 {
-                    extend(u8::MAX, 0, 0.0, 0.0, start_tree);
-                } else {
-                    for j in (0..k).filter(|j| prev_mask & (1 << j) != 0) {
-                        for (li, l) in states[prev_mask * k + j].iter().enumerate() {
-                            extend(j as u8, li as u32, l.distance, l.preference, j);
-                        }
-                    }
-                }
-                states[mask * k + t] = pareto_filter(cand);
-            }
-        }
-        // Last leg to the end.
-        let mut finals: Vec<(DpLabel, u8)> = Vec::new();
-        let to_end = |last: u8,
-                      prev_label: u32,
-                      d0: f64,
-                      p0: f64,
-                      tree: usize,
-                      out: &mut Vec<(DpLabel, u8)>| {
-            for &pi in pieces(tree, mission.end) {
-                let l = trees[tree].labels[pi as usize];
-                let (d, p) = (d0 + l.distance, p0 + l.preference);
-                if d <= bounds.distance && p <= bounds.preference {
-                    out.push((
-                        DpLabel {
-                            distance: d,
-                            preference: p,
-                            prev: last,
-                            prev_label,
-                            piece: pi,
-                        },
-                        last,
-                    ));
-                }
-            }
-        };
-        if k == 0 {
-            to_end(u8::MAX, 0, 0.0, 0.0, start_tree, &mut finals);
-        } else {
-            for j in 0..k {
-                for (li, l) in states[full * k + j].iter().enumerate() {
-                    to_end(j as u8, li as u32, l.distance, l.preference, j, &mut finals);
-                }
-            }
-        }
-        let kept = pareto_filter(finals.iter().map(|f| f.0).collect());
-        let tree_of = |prev: u8| {
-            if prev == u8::MAX {
-                start_tree
-            } else {
-                prev as usize
-            }
-        };
-        let points = kept
-            .iter()
-            .map(|fl| {
-                // Walk back: the last piece into the end, then each target's piece.
-                let mut legs: Vec<Vec<NodeId>> = vec![trees[tree_of(fl.prev)].path(fl.piece)];
-                let (mut mask, mut at, mut li) = (full, fl.prev, fl.prev_label);
-                while at != u8::MAX {
-                    let l = states[mask * k + at as usize][li as usize];
-                    legs.push(trees[tree_of(l.prev)].path(l.piece));
-                    mask ^= 1 << at;
-                    at = l.prev;
-                    li = l.prev_label;
-                }
-                legs.reverse();
-                let mut walk = vec![mission.start];
-                for leg in legs {
-                    walk.extend_from_slice(&leg[1..]);
-                }
-                FrontPoint {
-                    distance: fl.distance,
-                    preference: fl.preference,
-                    walk,
-                }
-            })
-            .collect();
-        Ok(Front {
-            points,
-            reduction_seconds,
-            dp_seconds: started.elapsed().as_secs_f64(),
-            pieces: piece_count,
-        })
-    }
-
     /// Least distance, then least preference: the lexicographic optimum with `eps = 0`.
     pub fn shortest(&self) -> Option<&FrontPoint> {
         self.points.first()
@@ -278,5 +80,124 @@ impl Front {
                 .total_cmp(&(b.distance + lambda * b.preference))
                 .then(a.distance.total_cmp(&b.distance))
         })
+    }
+}
+
+/// A front with the points a planner compares marked on it: distance only (the paper's PCO),
+/// the lexicographic point within `(1 + eps)` of the shortest distance, and the probe-capped
+/// point (PCMCO: least distance with preference at most the probe walk's `P0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkedFront {
+    /// The front itself.
+    pub front: Front,
+    /// The lexicographic point's distance slack.
+    pub eps: f64,
+    /// The preference `P0` of the paper's greedy probe walk.
+    pub probe_preference: f64,
+    shortest: usize,
+    lex: usize,
+    probe: usize,
+}
+
+impl MarkedFront {
+    /// Marks the points of `front`, the exact front of `mission` on `graph`.
+    pub fn new(graph: &Graph, mission: &Mission, front: Front, eps: f64) -> Result<Self> {
+        if !(eps.is_finite() && eps >= 0.0) {
+            return Err(Error::setting(
+                "eps",
+                format!("must be finite and >= 0, got {eps}"),
+            ));
+        }
+        let missing = |what: &str| Error::Internal(format!("the exact front has no {what} point"));
+        let index = |p: Option<&FrontPoint>, what: &str| {
+            p.map(|p| p as *const FrontPoint)
+                .and_then(|p| front.points.iter().position(|q| std::ptr::eq(q, p)))
+                .ok_or_else(|| missing(what))
+        };
+        let walk = probe_walk(graph, mission)
+            .ok_or_else(|| Error::Internal("the probe walk found no path".into()))?;
+        let probe_preference = validate(graph, mission, &walk, None, &Requirements::default())
+            .map_err(Error::Validation)?
+            .preference;
+        let shortest = index(front.shortest(), "shortest")?;
+        let lex = index(front.lex(eps), "lexicographic")?;
+        let probe = index(front.within_preference(probe_preference), "probe-capped")?;
+        Ok(Self {
+            front,
+            eps,
+            probe_preference,
+            shortest,
+            lex,
+            probe,
+        })
+    }
+
+    /// The distance-only point (PCO).
+    pub fn shortest(&self) -> &FrontPoint {
+        &self.front.points[self.shortest]
+    }
+
+    /// The lexicographic point at `eps`.
+    pub fn lex(&self) -> &FrontPoint {
+        &self.front.points[self.lex]
+    }
+
+    /// The probe-capped point (PCMCO).
+    pub fn probe(&self) -> &FrontPoint {
+        &self.front.points[self.probe]
+    }
+
+    /// The JSON document of `agvplan pareto`: every point with its walk (labels), the marked
+    /// points, and the reduction's figures. Full precision.
+    pub fn to_json(&self, graph: &Graph) -> serde_json::Value {
+        let point = |p: &FrontPoint| {
+            serde_json::json!({
+                "distance": p.distance,
+                "preference": p.preference,
+                "walk": p.walk.iter().map(|&v| graph.label(v)).collect::<Vec<_>>(),
+            })
+        };
+        serde_json::json!({
+            "points": self.front.points.iter().map(point).collect::<Vec<_>>(),
+            "distance_only": point(self.shortest()),
+            "lex": { "eps": self.eps, "point": point(self.lex()) },
+            "probe": { "probe_preference": self.probe_preference, "point": point(self.probe()) },
+            "pieces": self.front.pieces,
+            "reduction_seconds": self.front.reduction_seconds,
+            "dp_seconds": self.front.dp_seconds,
+        })
+    }
+
+    /// One CSV line per point: `distance,preference,steps`. Full precision.
+    pub fn to_csv(&self) -> String {
+        let mut text = String::from("distance,preference,steps\n");
+        for p in &self.front.points {
+            text.push_str(&format!(
+                "{},{},{}\n",
+                p.distance,
+                p.preference,
+                p.walk.len() - 1
+            ));
+        }
+        text
+    }
+
+    /// A one-line summary for people (numbers rounded).
+    pub fn summary(&self) -> String {
+        let (first, last) = (
+            self.shortest(),
+            &self.front.points[self.front.points.len() - 1],
+        );
+        format!(
+            "{} non-dominated points (distance {} .. {}, preference {} .. {}); {} Pareto pieces; reduction {:.3} s, DP {:.3} s",
+            self.front.points.len(),
+            number(first.distance),
+            number(last.distance),
+            number(first.preference),
+            number(last.preference),
+            self.front.pieces,
+            self.front.reduction_seconds,
+            self.front.dp_seconds
+        )
     }
 }

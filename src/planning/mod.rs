@@ -1,25 +1,32 @@
-//! Planning: the flow formulation, its solvers, the exact DP cross-check, and validation.
+//! Planning: the public face (solve, settings, report, front, validation, replan) over the model
+//! layer, the solver back ends, the terminal reduction and the engines.
+//!
+//! - [`solve`] / [`pareto_front`]: the entry points; they pick an engine and validate its plan.
+//! - [`settings`]: [`SolveSettings`] with documented defaults, checked into [`CheckedSettings`].
+//! - [`report`]: what a solve returns: a [`SolveStatus`], the [`Plan`] and one report per stage.
+//! - [`front`]: the exact Pareto [`Front`] and the points read off it.
+//! - [`validation`]: the independent validator every returned plan passes.
+//! - [`replan`]: planning again during a mission, reusing the Pareto searches.
+//! - [`model`]: the solver-neutral linear model, the paper's flow formulation, the tour model on
+//!   the terminal multigraph, and LP/MPS export.
+//! - [`solvers`]: HiGHS (MILP) and clarabel (LP relaxation) on a [`model::linear::LinearModel`].
+//! - `reduction` and `engines` are internal: the Pareto pieces between terminals, and the
+//!   engines `full`, `reduced`, `dp` (Pareto DP) and `scalar-dp` chosen by [`Engine`].
 
-pub mod branch_cut;
-pub mod dp;
-pub mod export;
-pub mod formulation;
+pub(crate) mod engines;
 pub mod front;
-pub mod linear;
-pub mod milp;
-pub mod pieces;
-pub mod probe;
-pub mod reduced;
-pub mod relaxation;
+pub mod model;
+pub(crate) mod reduction;
 pub mod replan;
 pub mod report;
 pub mod settings;
-pub mod solve;
-pub mod terminal_graph;
-pub mod tour;
+mod solve;
+pub mod solvers;
 pub mod validation;
-pub mod walk;
 
+pub use front::{Bounds, Front, FrontPoint};
+pub use reduction::pieces::PieceCache;
+pub use replan::{Changes, ReplanRequest, Replanned, Replanner};
 pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
 pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, SolveSettings};
-pub use solve::{pareto_front, solve, solve_cached, solve_checked};
+pub use solve::{pareto_front, pareto_front_by, solve, solve_cached, solve_checked, FrontMethod};

@@ -4,10 +4,10 @@
 //! A [`Replanner`] keeps the Pareto searches of the engines on pieces (`dp`, `reduced`) in a
 //! [`PieceCache`] from plan to plan: after edges are blocked or made costlier, a search is
 //! reused wherever none of its Pareto pieces to the terminals crosses a changed edge (see
-//! [`crate::planning::pieces`] for why that is exact); an edge made cheaper empties the cache.
+//! [`crate::planning::reduction::pieces`] for why that is exact); an edge made cheaper empties the cache.
 //! The full-graph MILP (with a pass limit) reuses nothing.
 
-use super::pieces::PieceCache;
+use super::reduction::pieces::PieceCache;
 use super::report::SolveReport;
 use super::settings::{CheckedSettings, SolveSettings};
 use super::solve::solve_cached;
@@ -26,20 +26,70 @@ pub struct Changes {
     pub new_mandatory: Vec<String>,
 }
 
+impl Changes {
+    /// Parses an edge written `U:V` (node labels).
+    ///
+    /// ```
+    /// use agvplan::planning::Changes;
+    /// assert_eq!(Changes::parse_edge("w3:w179").unwrap(), ("w3".into(), "w179".into()));
+    /// assert!(Changes::parse_edge("w3").is_err());
+    /// ```
+    pub fn parse_edge(text: &str) -> Result<(String, String)> {
+        match text.split_once(':') {
+            Some((u, v)) if !u.trim().is_empty() && !v.trim().is_empty() => {
+                Ok((u.trim().to_string(), v.trim().to_string()))
+            }
+            _ => Err(Error::setting(
+                "block",
+                format!("edge '{text}' must be written U:V"),
+            )),
+        }
+    }
+
+    /// Parses a new preference written `U:V=COST`.
+    ///
+    /// ```
+    /// use agvplan::planning::Changes;
+    /// let ((u, v), cost) = Changes::parse_recost("a:b=2.5").unwrap();
+    /// assert_eq!((u.as_str(), v.as_str(), cost), ("a", "b", 2.5));
+    /// assert!(Changes::parse_recost("a:b=x").is_err());
+    /// ```
+    pub fn parse_recost(text: &str) -> Result<((String, String), f64)> {
+        let bad = |why: &str| Error::setting("recost", format!("'{text}' {why}"));
+        let (edge, cost) = text
+            .split_once('=')
+            .ok_or_else(|| bad("must be written U:V=COST"))?;
+        let cost: f64 = cost
+            .trim()
+            .parse()
+            .map_err(|_| bad("has a COST that is not a number"))?;
+        let edge = Self::parse_edge(edge).map_err(|_| bad("must be written U:V=COST"))?;
+        Ok((edge, cost))
+    }
+}
+
 /// A replanning request: where the vehicle is, what it has visited, where it must end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplanRequest {
+    /// Where the vehicle is now.
     pub current: String,
+    /// Where the mission ends.
     pub end: String,
+    /// The mission's mandatory nodes (visited or not).
     pub mandatory: Vec<String>,
+    /// Mandatory nodes already visited.
     pub visited: Vec<String>,
+    /// What changed.
     pub changes: Changes,
 }
 
 /// The changed graph, the remaining mission, and its plan.
 pub struct Replanned {
+    /// The graph with the changes applied.
     pub graph: Graph,
+    /// The remaining mission: from the current node through the unvisited mandatory nodes.
     pub mission: Mission,
+    /// Its plan.
     pub report: SolveReport,
 }
 
@@ -132,10 +182,13 @@ fn apply_changes(graph: &Graph, changes: &Changes) -> Result<Changed> {
     let mut cheaper = false;
     for (pair, p) in &changes.recost {
         if !(p.is_finite() && *p >= 0.0) {
-            return Err(Error::InvalidSetting(format!(
-                "new preference of {}-{} must be finite and >= 0, got {p}",
-                pair.0, pair.1
-            )));
+            return Err(Error::setting(
+                "recost",
+                format!(
+                    "new preference of {}-{} must be finite and >= 0, got {p}",
+                    pair.0, pair.1
+                ),
+            ));
         }
         let e = edge_of(graph, pair)?;
         recost[e.index()] = Some(*p);

@@ -1,20 +1,26 @@
 //! What a solve returns: a status (as Clarabel does, not an error), the plan if any, and one
 //! report per solved stage.
 
-use super::formulation::{Cap, StageObjective};
+use super::model::formulation::{Cap, StageObjective};
 use super::settings::{Engine, Objective};
+use super::solvers::highs::MilpStatus;
+use crate::display::{number, optional};
 use crate::graph::{Graph, NodeId};
 use serde::Serialize;
 
 /// A validated walk with its costs (recomputed by the validator).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
+    /// The walk, start to end.
     pub walk: Vec<NodeId>,
+    /// Its total distance.
     pub distance: f64,
+    /// Its total preference.
     pub preference: f64,
 }
 
 impl Plan {
+    /// The walk's node labels.
     pub fn labels(&self, graph: &Graph) -> Vec<String> {
         self.walk
             .iter()
@@ -39,8 +45,11 @@ pub enum SolveStatus {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StageStatus {
+    /// Proven optimal.
     Optimal,
+    /// Stopped at the time limit: the objective (if any) is an incumbent, not proven.
     TimeLimit,
+    /// No solution satisfies the stage.
     Infeasible,
     /// A heuristic stage (the probe walk): feasible, with no optimality claim.
     Heuristic,
@@ -49,14 +58,19 @@ pub enum StageStatus {
 /// One solved stage.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageReport {
+    /// The stage's name (`distance`, `preference`, `distance-at-preference`, `probe`, ...).
     pub name: String,
+    /// What the stage minimises (none for the probe stage).
     pub minimise: Option<StageObjective>,
+    /// The caps it is subject to.
     pub caps: Vec<Cap>,
+    /// How it ended.
     pub status: StageStatus,
     /// Objective value of the stage's best solution.
     pub objective: Option<f64>,
     /// Best proven lower bound from the solver (HiGHS's dual bound; the exact value for dp).
     pub dual_bound: Option<f64>,
+    /// Relative gap between the objective and the dual bound.
     pub mip_gap: Option<f64>,
     /// The LP relaxation's optimum (clarabel).
     pub lp_bound: Option<f64>,
@@ -66,14 +80,16 @@ pub struct StageReport {
     pub cut_rounds: Option<usize>,
     /// Branch-and-cut nodes (reduced engine).
     pub nodes: Option<usize>,
+    /// Columns of the stage's model (MILP engines).
     pub columns: Option<usize>,
+    /// Rows of the stage's model (MILP engines).
     pub rows: Option<usize>,
+    /// Wall-clock seconds of the stage.
     pub seconds: f64,
 }
 
-impl From<super::milp::MilpStatus> for StageStatus {
-    fn from(s: super::milp::MilpStatus) -> Self {
-        use super::milp::MilpStatus;
+impl From<MilpStatus> for StageStatus {
+    fn from(s: MilpStatus) -> Self {
         match s {
             MilpStatus::Optimal => StageStatus::Optimal,
             MilpStatus::TimeLimit => StageStatus::TimeLimit,
@@ -91,6 +107,7 @@ impl StageReport {
         r
     }
 
+    /// An empty report for a stage called `name`.
     pub fn new(name: &str) -> Self {
         Self {
             name: name.into(),
@@ -114,25 +131,51 @@ impl StageReport {
 /// Everything a solve returns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolveReport {
+    /// The overall outcome.
     pub status: SolveStatus,
+    /// The objective asked for.
     pub objective_kind: Objective,
+    /// The engine that ran (what `auto` resolved to).
     pub engine: Engine,
+    /// The validated plan, if any.
     pub plan: Option<Plan>,
     /// Value of the last stage's objective for the plan.
     pub objective: Option<f64>,
     /// LP relaxation bound of the last stage (clarabel), if computed.
     pub lower_bound: Option<f64>,
+    /// One report per stage, in order.
     pub stages: Vec<StageReport>,
+    /// Why the mission is infeasible, when it is.
     pub infeasible_reason: Option<String>,
+    /// Remarks for the reader (e.g. why `auto` chose its engine).
     pub notes: Vec<String>,
     /// Time spent on the terminal reduction (Pareto engine), included in `solve_seconds`.
     pub reduction_seconds: Option<f64>,
-    /// Pareto searches taken from a [`crate::planning::pieces::PieceCache`] (replanning).
+    /// Pareto searches taken from a [`crate::planning::PieceCache`] (replanning).
     pub reused_searches: Option<usize>,
+    /// Wall-clock seconds of the whole solve.
     pub solve_seconds: f64,
 }
 
 impl SolveReport {
+    /// An infeasible report with nothing solved yet, for `objective` on `engine`.
+    pub fn new(objective: Objective, engine: Engine) -> Self {
+        SolveReport {
+            status: SolveStatus::Infeasible,
+            objective_kind: objective,
+            engine,
+            plan: None,
+            objective: None,
+            lower_bound: None,
+            stages: Vec::new(),
+            infeasible_reason: None,
+            notes: Vec::new(),
+            reduction_seconds: None,
+            reused_searches: None,
+            solve_seconds: 0.0,
+        }
+    }
+
     /// Relative gap between the objective and the LP bound: `(objective - bound) / |objective|`.
     pub fn gap(&self) -> Option<f64> {
         let (o, b) = (self.objective?, self.lower_bound?);
@@ -186,8 +229,8 @@ impl SolveReport {
         }
         match &self.plan {
             Some(p) => {
-                let _ = writeln!(s, "distance: {}", p.distance);
-                let _ = writeln!(s, "preference: {}", p.preference);
+                let _ = writeln!(s, "distance: {}", number(p.distance));
+                let _ = writeln!(s, "preference: {}", number(p.preference));
                 let labels = p.labels(graph);
                 let shown = if labels.len() > 40 {
                     format!(
@@ -206,18 +249,22 @@ impl SolveReport {
             None => {}
         }
         if let (Some(lb), Some(gap)) = (self.lower_bound, self.gap()) {
-            let _ = writeln!(s, "LP relaxation bound: {lb} (gap {:.3} %)", 100.0 * gap);
+            let _ = writeln!(
+                s,
+                "LP relaxation bound: {} (gap {:.3} %)",
+                number(lb),
+                100.0 * gap
+            );
         }
         for st in &self.stages {
-            let fmt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v}"));
             let _ = writeln!(
                 s,
                 "  stage {:<24} {:<10} objective {:<14} dual bound {:<14} LP {:<14} {:.3} s",
                 st.name,
                 format!("{:?}", st.status).to_lowercase(),
-                fmt(st.objective),
-                fmt(st.dual_bound),
-                fmt(st.lp_bound),
+                optional(st.objective),
+                optional(st.dual_bound),
+                optional(st.lp_bound),
                 st.seconds
             );
         }

@@ -1,9 +1,14 @@
 //! Solve settings with documented defaults, checked before any solve (as linfa checks its
 //! hyper-parameters before `fit`).
 
-use super::formulation::Connectivity;
+pub use super::model::formulation::ConnectivityChoice;
 use crate::error::{Error, Result};
 use serde::Serialize;
+
+/// The default distance slack of [`Objective::Lex`]: 0, the exact lexicographic optimum.
+pub const DEFAULT_EPS: f64 = 0.0;
+/// The default weight of preference in [`Objective::Weighted`].
+pub const DEFAULT_LAMBDA: f64 = 1.0;
 
 /// What to optimise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -46,28 +51,18 @@ pub enum Engine {
     Auto,
     /// The flow MILP on the whole graph, solved with HiGHS (exact with or without a pass limit).
     Full,
-    /// Terminal reduction to Pareto pieces, then the tour MILP on the terminal multigraph
-    /// ([`crate::planning::reduced`]): exact for every objective without a pass limit, any
-    /// number of targets.
+    /// Terminal reduction to Pareto pieces, then the tour MILP on the terminal multigraph by
+    /// branch and cut (`engines/reduced.rs`; `formulations/README.md`, "Reduced model"): exact
+    /// for every objective without a pass limit, any number of targets.
     Reduced,
     /// Terminal reduction to Pareto pieces, then a bi-objective Held-Karp DP
-    /// ([`crate::planning::front`]): exact for every objective without a pass limit, at most
-    /// [`crate::planning::front::MAX_TARGETS`] targets.
+    /// (`engines/pareto_dp.rs`): exact for every objective without a pass limit, at most
+    /// [`SolveSettings::AUTO_DP_MAX_TARGETS`] targets.
     Dp,
     /// The cross-check: terminal shortest paths and Held-Karp over the mandatory set (exact for
     /// `distance`, `lex` with `eps = 0` and `weighted`; no pass limit; at most
     /// [`crate::algo::held_karp::MAX_TARGETS`] mandatory nodes).
     ScalarDp,
-}
-
-/// How the MILP enforces connectivity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ConnectivityChoice {
-    /// Multi-commodity flow up to [`SolveSettings::MULTI_COMMODITY_MAX_TARGETS`] mandatory
-    /// nodes, cut rounds above.
-    Auto,
-    Fixed(Connectivity),
 }
 
 /// Settings of a solve. Defaults: `objective` Distance, `engine` Auto, no pass limit, no time
@@ -113,7 +108,7 @@ impl CheckedSettings {
 
 impl SolveSettings {
     /// Above this many mandatory nodes (besides the start), `Auto` connectivity uses cut rounds.
-    pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
+    pub const MULTI_COMMODITY_MAX_TARGETS: usize = ConnectivityChoice::MULTI_COMMODITY_MAX_TARGETS;
     /// Up to this many targets (and without a pass limit), `Auto` runs the Pareto DP.
     pub const AUTO_DP_MAX_TARGETS: usize = 16;
 
@@ -159,47 +154,50 @@ impl SolveSettings {
 
     /// Validates every setting against its documented range.
     pub fn check(&self) -> Result<CheckedSettings> {
-        let bad = |m: String| Err(Error::InvalidSetting(m));
+        let bad = |setting: &str, m: String| Err(Error::setting(setting, m));
         match self.objective {
             Objective::Lex { eps } if !(eps.is_finite() && eps >= 0.0) => {
-                return bad(format!("eps must be finite and >= 0, got {eps}"))
+                return bad("eps", format!("must be finite and >= 0, got {eps}"))
             }
             Objective::Weighted { lambda } if !(lambda.is_finite() && lambda >= 0.0) => {
-                return bad(format!("lambda must be finite and >= 0, got {lambda}"))
+                return bad("lambda", format!("must be finite and >= 0, got {lambda}"))
             }
             _ => {}
         }
         if self.max_passes == Some(0) {
-            return bad("max passes must be at least 1".into());
+            return bad("max_passes", "must be at least 1".into());
         }
         if let Some(t) = self.time_limit {
             if !(t.is_finite() && t > 0.0) {
-                return bad(format!(
-                    "time limit must be a positive number of seconds, got {t}"
-                ));
+                return bad(
+                    "time_limit",
+                    format!("must be a positive number of seconds, got {t}"),
+                );
             }
         }
         if self.threads == Some(0) {
-            return bad("threads must be at least 1".into());
+            return bad("threads", "must be at least 1".into());
         }
         if matches!(self.engine, Engine::Dp | Engine::Reduced) && self.max_passes.is_some() {
-            return bad(format!(
-                "the {} engine works on Pareto pieces, exact only without a pass limit; use --engine full",
+            return bad("engine", format!(
+                "the {} engine works on Pareto pieces, exact only without a pass limit; the full engine takes one",
                 if self.engine == Engine::Dp { "dp" } else { "reduced" }
             ));
         }
         if self.engine == Engine::ScalarDp {
             if self.max_passes.is_some() {
                 return bad(
-                    "the scalar-dp engine does not support a pass limit; use --engine full".into(),
+                    "engine",
+                    "the scalar-dp engine does not support a pass limit; the full engine does"
+                        .into(),
                 );
             }
             match self.objective {
                 Objective::Distance | Objective::Weighted { .. } => {}
                 Objective::Lex { eps: 0.0 } => {}
                 o => {
-                    return bad(format!(
-                        "the scalar-dp engine is exact only for distance, lex with eps 0 and weighted, not {}{}; use --engine full",
+                    return bad("engine", format!(
+                        "the scalar-dp engine is exact only for distance, lex with eps 0 and weighted, not {}{}; the other engines are exact for every objective",
                         o.name(),
                         if let Objective::Lex { eps } = o { format!(" with eps {eps}") } else { String::new() }
                     ))

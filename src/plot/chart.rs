@@ -1,6 +1,6 @@
 //! Charts: a Pareto front with marked points, and reliability (calibration) curves.
 
-use super::{draw_error, register_font, ImageFormat};
+use super::{draw_error, register_font, write_svg, ImageFormat};
 use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -8,8 +8,11 @@ use std::path::Path;
 
 /// A named, coloured set of points drawn as a line with markers.
 pub struct Series<'a> {
+    /// The legend's text.
     pub name: &'a str,
+    /// The points, in drawing order.
     pub points: Vec<(f64, f64)>,
+    /// The colour of line and markers.
     pub color: RGBColor,
     /// Join the points with a line (a front, a curve) or not (marked points).
     pub line: bool,
@@ -17,10 +20,15 @@ pub struct Series<'a> {
 
 /// An x-y chart with a legend; `diagonal` adds the line `y = x` (for calibration curves).
 pub struct Chart<'a> {
+    /// The caption.
     pub title: &'a str,
+    /// The x axis's label.
     pub x_label: &'a str,
+    /// The y axis's label.
     pub y_label: &'a str,
+    /// The series, drawn in order.
     pub series: Vec<Series<'a>>,
+    /// Draw `y = x`.
     pub diagonal: bool,
 }
 
@@ -101,14 +109,14 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Writes the chart as PNG or SVG (by extension), 900 x 600 pixels.
+/// Writes the chart as PNG or SVG (by extension; `-`: SVG on standard output), 900 x 600
+/// pixels.
 pub fn write_chart(path: &Path, chart: &Chart) -> Result<()> {
     register_font();
     let size = (900, 600);
     match ImageFormat::of(path)? {
         ImageFormat::Png => draw(BitMapBackend::new(path, size).into_drawing_area(), chart)
             .map_err(|e| draw_error(path, e)),
-        ImageFormat::Svg => draw(SVGBackend::new(path, size).into_drawing_area(), chart)
-            .map_err(|e| draw_error(path, e)),
+        ImageFormat::Svg => write_svg(path, size, |area| draw(area, chart)),
     }
 }

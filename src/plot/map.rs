@@ -1,6 +1,6 @@
 //! A terrain map: hillshade, the graph's edges and waypoints, and optional walks on top.
 
-use super::{draw_error, ImageFormat};
+use super::{draw_error, write_svg, ImageFormat};
 use crate::error::Result;
 use crate::graph::{Graph, NodeId};
 use crate::terrain::Terrain;
@@ -115,13 +115,6 @@ pub fn write_map(path: &Path, t: &Terrain, graph: &Graph, walks: &[WalkLayer]) -
             scale,
         )
         .map_err(|e| draw_error(path, e)),
-        ImageFormat::Svg => draw(
-            SVGBackend::new(path, size).into_drawing_area(),
-            t,
-            graph,
-            walks,
-            scale,
-        )
-        .map_err(|e| draw_error(path, e)),
+        ImageFormat::Svg => write_svg(path, size, |area| draw(area, t, graph, walks, scale)),
     }
 }

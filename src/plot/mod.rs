@@ -4,6 +4,7 @@
 //! needed (plotters' `ab_glyph` backend).
 
 pub mod chart;
+pub mod front;
 pub mod map;
 
 use crate::error::{Error, Result};
@@ -25,12 +26,18 @@ pub fn register_font() {
 /// The picture format implied by a file name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageFormat {
+    /// A bitmap (`.png`).
     Png,
+    /// Vector graphics (`.svg`; also what `-`, standard output, receives).
     Svg,
 }
 
 impl ImageFormat {
+    /// The format of `path` by its extension; `-` (standard output) is SVG.
     pub fn of(path: &Path) -> Result<Self> {
+        if crate::io::files::is_stdio(path) {
+            return Ok(Self::Svg);
+        }
         match path
             .extension()
             .and_then(|e| e.to_str())
@@ -39,12 +46,28 @@ impl ImageFormat {
         {
             Some("png") => Ok(Self::Png),
             Some("svg") => Ok(Self::Svg),
-            _ => Err(Error::InvalidSetting(format!(
-                "picture file must end in .png or .svg: {}",
-                path.display()
-            ))),
+            _ => Err(Error::setting(
+                "picture",
+                format!("the file must end in .png or .svg: {}", path.display()),
+            )),
         }
     }
+}
+
+/// Draws with `draw` on an SVG backend of `size` and writes the SVG to `path` (`-`: standard
+/// output).
+pub(crate) fn write_svg<E: std::fmt::Display>(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(
+        plotters::drawing::DrawingArea<plotters::backend::SVGBackend, plotters::coord::Shift>,
+    ) -> std::result::Result<(), E>,
+) -> Result<()> {
+    use plotters::prelude::IntoDrawingArea;
+    let mut text = String::new();
+    draw(plotters::backend::SVGBackend::with_string(&mut text, size).into_drawing_area())
+        .map_err(|e| draw_error(path, e))?;
+    crate::io::files::write_bytes(path, text.as_bytes())
 }
 
 /// An I/O error for a picture file.

@@ -7,7 +7,7 @@ use crate::error::{Error, Location, Result};
 use crate::graph::generate::random_nodes;
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
-use crate::planning::dp;
+use crate::planning::engines::scalar_dp::scalar_dp;
 use crate::planning::Objective;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -106,13 +106,13 @@ pub fn planned_walk(
     factors: Option<&[f64]>,
 ) -> Result<Vec<NodeId>> {
     let planned = match factors {
-        None => dp::solve(graph, mission, Objective::Distance)?,
+        None => scalar_dp(graph, mission, Objective::Distance)?,
         Some(f) => {
             let mut g = graph.clone();
             for e in graph.edge_ids() {
                 g.edge_mut(e).distance *= f[e.index()];
             }
-            dp::solve(&g, mission, Objective::Distance)?
+            scalar_dp(&g, mission, Objective::Distance)?
         }
     };
     planned
@@ -193,10 +193,7 @@ pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
 /// Reads a dataset CSV (ours or another simulator's with the same columns); every bad row is
 /// reported with its line number.
 pub fn read_csv(path: &Path) -> Result<Vec<Row>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
+    let text = crate::io::files::read_text(path)?;
     parse_csv(&text, Some(path))
 }
 
@@ -350,6 +347,9 @@ pub struct ClassCalibration {
     pub mean_steps: f64,
 }
 
+/// Random missions per weather class of the calibration summary `agvplan simulate` prints.
+pub const DEFAULT_CALIBRATION_MISSIONS: usize = 50;
+
 /// Measures [`ClassCalibration`] for each weather class; deterministic in `seed`.
 pub fn intervention_calibration(
     graph: &Graph,
@@ -386,4 +386,37 @@ pub fn intervention_calibration(
         });
     }
     Ok(out)
+}
+
+/// Feasible rates of a dataset, overall and per weather class.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeasibilitySummary {
+    /// Rows in all.
+    pub rows: usize,
+    /// Share of rows labelled feasible.
+    pub feasible_rate: f64,
+    /// Per class: the class, its rows and their feasible rate.
+    pub by_class: Vec<(WeatherClass, usize, f64)>,
+}
+
+impl FeasibilitySummary {
+    /// The summary of `rows` (rates of an empty set are 0).
+    pub fn of(rows: &[Row]) -> Self {
+        let rate = |of: &[&Row]| {
+            of.iter().filter(|r| r.label == 1).count() as f64 / of.len().max(1) as f64
+        };
+        let all: Vec<&Row> = rows.iter().collect();
+        let by_class = WeatherClass::ALL
+            .into_iter()
+            .map(|class| {
+                let of: Vec<&Row> = rows.iter().filter(|r| r.weather_class == class).collect();
+                (class, of.len(), rate(&of))
+            })
+            .collect();
+        Self {
+            rows: rows.len(),
+            feasible_rate: rate(&all),
+            by_class,
+        }
+    }
 }

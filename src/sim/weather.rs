@@ -29,9 +29,10 @@ impl Weather {
             if (0..=10).contains(&v) {
                 Ok(v as u8)
             } else {
-                Err(Error::InvalidSetting(format!(
-                    "{name} must be an integer in 0..=10, got {v}"
-                )))
+                Err(Error::setting(
+                    "weather",
+                    format!("{name} must be an integer in 0..=10, got {v}"),
+                ))
             }
         };
         Ok(Self {
@@ -45,9 +46,10 @@ impl Weather {
     pub fn parse(text: &str) -> Result<Self> {
         let parts: Vec<&str> = text.split(',').map(str::trim).collect();
         let bad = || {
-            Error::InvalidSetting(format!(
-                "weather must be 'rain,fog,wind' integers, got '{text}'"
-            ))
+            Error::setting(
+                "weather",
+                format!("must be RAIN,FOG,WIND integers in 0..=10, got '{text}'"),
+            )
         };
         if parts.len() != 3 {
             return Err(bad());

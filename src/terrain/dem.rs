@@ -136,11 +136,14 @@ impl Terrain {
     /// A rectangular window `[row0, row0 + rows) x [col0, col0 + cols)`.
     pub fn window(&self, row0: usize, col0: usize, rows: usize, cols: usize) -> Result<Terrain> {
         if rows < 2 || cols < 2 || row0 + rows > self.rows() || col0 + cols > self.cols() {
-            return Err(Error::InvalidSetting(format!(
-                "window {rows}x{cols} at ({row0}, {col0}) does not fit the {}x{} grid",
-                self.rows(),
-                self.cols()
-            )));
+            return Err(Error::setting(
+                "window",
+                format!(
+                    "{rows}x{cols} at ({row0}, {col0}) does not fit the {}x{} grid",
+                    self.rows(),
+                    self.cols()
+                ),
+            ));
         }
         Ok(Terrain {
             elevation: self

@@ -8,7 +8,7 @@ pub mod waypoints;
 
 pub use dem::Terrain;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::io::json::GraphDocument;
 use std::path::PathBuf;
 
@@ -17,11 +17,67 @@ use std::path::PathBuf;
 pub enum TerrainSource {
     /// A DEM file and an optional window `(row0, col0, rows, cols)`.
     Dem {
+        /// The DEM file.
         path: PathBuf,
+        /// The window `[row0, col0, rows, cols]`; `None`: the whole grid.
         window: Option<[usize; 4]>,
     },
     /// A procedural `size x size` grid with 30 m cells and 300 m relief.
-    Procedural { size: usize },
+    Procedural {
+        /// Cells per side.
+        size: usize,
+    },
+}
+
+impl TerrainSource {
+    /// A DEM source: `path` (default: the shipped DEM) and `window` as [`parse_window`] reads
+    /// it (default: [`DEFAULT_WINDOW`] on the shipped DEM, the whole grid on another).
+    pub fn dem(path: Option<PathBuf>, window: Option<&str>) -> Result<Self> {
+        let window = match window {
+            Some(text) => parse_window(text)?,
+            None if path.is_none() => Some(DEFAULT_WINDOW),
+            None => None,
+        };
+        Ok(TerrainSource::Dem {
+            path: path.unwrap_or_else(default_dem_path),
+            window,
+        })
+    }
+}
+
+/// Parses a DEM window `ROW0,COL0,ROWS,COLS`, or `full` (the whole grid: `None`).
+///
+/// ```
+/// use agvplan::terrain::parse_window;
+/// assert_eq!(parse_window("120,140,100,120").unwrap(), Some([120, 140, 100, 120]));
+/// assert_eq!(parse_window("full").unwrap(), None);
+/// assert!(parse_window("1,2,3").is_err());
+/// ```
+pub fn parse_window(text: &str) -> Result<Option<[usize; 4]>> {
+    if text.trim().eq_ignore_ascii_case("full") {
+        return Ok(None);
+    }
+    let bad = || {
+        Error::setting(
+            "window",
+            format!("'{text}' must be ROW0,COL0,ROWS,COLS or full"),
+        )
+    };
+    let v: Vec<usize> = text
+        .split(',')
+        .map(|x| x.trim().parse::<usize>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| bad())?;
+    match v[..] {
+        [a, b, c, d] => Ok(Some([a, b, c, d])),
+        _ => Err(bad()),
+    }
+}
+
+/// The shipped DEM cut to [`DEFAULT_WINDOW`]: the terrain of the default graph.
+pub fn default_terrain() -> Result<Terrain> {
+    let [r, c, h, w] = DEFAULT_WINDOW;
+    Terrain::from_npz(&default_dem_path())?.window(r, c, h, w)
 }
 
 /// The window of the shipped Jacksboro DEM used by default: about 8.9 km by 9.2 km around the

@@ -130,13 +130,15 @@ pub fn waypoint_graph(
     params: &WaypointParams,
 ) -> Result<GraphDocument> {
     if params.waypoints < 3 {
-        return Err(Error::InvalidSetting(
-            "at least 3 waypoints are needed".into(),
+        return Err(Error::setting(
+            "waypoints",
+            "at least 3 waypoints are needed",
         ));
     }
     if !(params.max_slope > 0.0 && params.max_edge_factor > 0.0) {
-        return Err(Error::InvalidSetting(
-            "max slope and edge factor must be positive".into(),
+        return Err(Error::setting(
+            "max_slope",
+            "the max slope and the edge factor must be positive",
         ));
     }
     let (w, h) = t.extent();
@@ -147,7 +149,7 @@ pub fn waypoint_graph(
     for (i, p) in pts.iter().enumerate() {
         let handle = tri
             .insert(Point2::new(p[0], p[1]))
-            .map_err(|e| Error::InvalidSetting(format!("Delaunay insertion failed: {e:?}")))?;
+            .map_err(|e| Error::Internal(format!("Delaunay insertion failed: {e:?}")))?;
         if handle.index() >= index_of_vertex.len() {
             index_of_vertex.resize(handle.index() + 1, usize::MAX);
         }

@@ -4,8 +4,8 @@
 //! clarabel's `Ax + s = b` form: equalities to the zero cone, inequalities and finite column
 //! bounds to the non-negative cone.
 
-use super::linear::{LinearModel, Sense};
 use crate::error::{Error, Result};
+use crate::planning::model::linear::{LinearModel, Sense};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,

@@ -6,8 +6,12 @@
 
 use crate::algo::dijkstra::dijkstra_with_adjacency;
 use crate::algo::Lex;
+use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
+use crate::planning::report::{StageReport, StageStatus};
+use crate::planning::validation::{validate, Recomputed, Requirements};
+use std::time::Instant;
 
 /// The probe walk's node sequence, or `None` if some node cannot be reached.
 pub fn probe_walk(graph: &Graph, mission: &Mission) -> Option<Vec<NodeId>> {
@@ -45,4 +49,20 @@ pub fn probe_walk(graph: &Graph, mission: &Mission) -> Option<Vec<NodeId>> {
             return Some(walk);
         }
     }
+}
+
+/// The paper's probe walk (least preference first) as a heuristic stage, with its costs
+/// recomputed by the validator.
+pub(crate) fn probe_stage(graph: &Graph, mission: &Mission) -> Result<(Recomputed, StageReport)> {
+    let started = Instant::now();
+    let walk = probe_walk(graph, mission).ok_or_else(|| {
+        Error::Internal("the probe walk found no path to a node that is reachable".into())
+    })?;
+    let probe = validate(graph, mission, &walk, None, &Requirements::default())
+        .map_err(Error::Validation)?;
+    let mut r = StageReport::new("probe");
+    r.status = StageStatus::Heuristic;
+    r.objective = Some(probe.preference);
+    r.seconds = started.elapsed().as_secs_f64();
+    Ok((probe, r))
 }

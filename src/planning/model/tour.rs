@@ -1,7 +1,7 @@
 //! The tour MILP on the terminal multigraph (`formulations/README.md`, section "Reduced
 //! model"), and the separation of its subtour-elimination constraints.
 //!
-//! By the first-visit argument of [`crate::planning::pieces`], some optimal walk visits the
+//! By the first-visit argument of [`crate::planning::reduction::pieces`], some optimal walk visits the
 //! terminals in one order, one piece between consecutive ones: a Hamiltonian path from the
 //! start to the end on the terminal multigraph (a Hamiltonian cycle when they coincide). With
 //! the closing end-start step implicit, every terminal has degree 2 (eq. R1), and every set of
@@ -13,8 +13,8 @@
 
 use super::formulation::{Cap, Criterion, StageObjective};
 use super::linear::{Col, LinExpr, LinearModel, Sense};
-use super::terminal_graph::TerminalGraph;
 use crate::algo::max_flow::FlowNetwork;
+use crate::planning::reduction::terminal_graph::TerminalGraph;
 use petgraph::unionfind::UnionFind;
 
 /// A set of terminal indices, sorted.

@@ -7,11 +7,14 @@ use std::fmt::Write;
 /// Model file formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelFormat {
+    /// CPLEX LP.
     Lp,
+    /// Free MPS.
     Mps,
 }
 
 impl ModelFormat {
+    /// The format implied by `.lp` or `.mps`.
     pub fn from_extension(path: &std::path::Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "lp" => Some(Self::Lp),
@@ -211,12 +214,11 @@ pub fn export_mission(
     graph: &crate::graph::Graph,
     mission: &crate::mission::Mission,
     max_passes: Option<u32>,
-    connectivity: super::settings::ConnectivityChoice,
+    connectivity: super::formulation::ConnectivityChoice,
     distance_cap: Option<f64>,
     format: ModelFormat,
 ) -> crate::Result<String> {
-    use super::formulation::{Connectivity, Criterion, FlowFormulation, StageObjective};
-    use super::settings::{ConnectivityChoice, SolveSettings};
+    use super::formulation::{Criterion, FlowFormulation, StageObjective};
     if let Some(v) = mission.unreachable_node(graph) {
         return Err(crate::Error::InvalidMission(format!(
             "node '{}' is not reachable from the start '{}'",
@@ -224,22 +226,14 @@ pub fn export_mission(
             graph.label(mission.start)
         )));
     }
-    let conn = match connectivity {
-        ConnectivityChoice::Fixed(c) => c,
-        ConnectivityChoice::Auto
-            if mission.targets().count() <= SolveSettings::MULTI_COMMODITY_MAX_TARGETS =>
-        {
-            Connectivity::MultiCommodity
-        }
-        ConnectivityChoice::Auto => Connectivity::CutRounds,
-    };
+    let conn = connectivity.resolve(mission.targets().count());
     let mut f = FlowFormulation::new(graph, mission)
         .max_passes(max_passes)
         .connectivity(conn);
     let objective = match distance_cap {
         Some(cap) => {
             if !graph.has_preferences() {
-                return Err(crate::Error::InvalidSetting(
+                return Err(crate::Error::InvalidGraph(
                     "stage 2 minimises preference: every edge needs one".into(),
                 ));
             }

@@ -6,22 +6,25 @@
 //! worse. For `distance` and `lex` (eps 0) the costs are lexicographic pairs (distance,
 //! preference); for `weighted`, the scalar `distance + lambda * preference`.
 
-use super::report::{StageReport, StageStatus};
-use super::settings::Objective;
+use super::stages::{exact_stage, validated_plan};
 use crate::algo::dijkstra::{dijkstra_with_adjacency, ShortestPaths};
 use crate::algo::held_karp::{held_karp, MAX_TARGETS};
 use crate::algo::{Lex, PathCost};
 use crate::error::{Error, Result};
 use crate::graph::{EdgeId, Graph, NodeId};
 use crate::mission::Mission;
+use crate::planning::report::{SolveReport, SolveStatus, StageReport};
+use crate::planning::settings::Objective;
+use crate::planning::settings::SolveSettings;
+use crate::planning::validation::Requirements;
 use std::time::Instant;
 
 /// The DP engine's answer before validation: a walk, the engine's own cost sums, stage reports.
-pub struct DpAnswer {
-    pub walk: Vec<NodeId>,
-    pub distance: f64,
-    pub preference: f64,
-    pub stages: Vec<StageReport>,
+pub(crate) struct DpAnswer {
+    pub(crate) walk: Vec<NodeId>,
+    pub(crate) distance: f64,
+    pub(crate) preference: f64,
+    pub(crate) stages: Vec<StageReport>,
 }
 
 fn best_walk<C: PathCost>(
@@ -59,12 +62,17 @@ fn best_walk<C: PathCost>(
 }
 
 /// Solves with the DP engine; `Ok(None)` when some terminal is unreachable.
-pub fn solve(graph: &Graph, mission: &Mission, objective: Objective) -> Result<Option<DpAnswer>> {
+pub(crate) fn scalar_dp(
+    graph: &Graph,
+    mission: &Mission,
+    objective: Objective,
+) -> Result<Option<DpAnswer>> {
     let k = mission.targets().count();
     if k > MAX_TARGETS {
-        return Err(Error::InvalidSetting(format!(
-            "the dp engine handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}"
-        )));
+        return Err(Error::setting(
+            "engine",
+            format!("the scalar-dp engine handles at most {MAX_TARGETS} mandatory nodes besides the start, got {k}"),
+        ));
     }
     let started = Instant::now();
     let sums = |walk: &[NodeId]| {
@@ -73,15 +81,7 @@ pub fn solve(graph: &Graph, mission: &Mission, objective: Objective) -> Result<O
             (d + graph.distance(e), p + graph.preference(e))
         })
     };
-    let finish = |name: &str, value: f64| {
-        let mut r = StageReport::new(name);
-        r.status = StageStatus::Optimal;
-        r.objective = Some(value);
-        r.dual_bound = Some(value);
-        r.mip_gap = Some(0.0);
-        r.seconds = started.elapsed().as_secs_f64();
-        r
-    };
+    let finish = |name: &str, value: f64| exact_stage(name, value, started.elapsed().as_secs_f64());
     let answer = match objective {
         Objective::Distance | Objective::Lex { .. } => {
             let Some((cost, walk)) = best_walk(graph, mission, |e| {
@@ -115,10 +115,36 @@ pub fn solve(graph: &Graph, mission: &Mission, objective: Objective) -> Result<O
             }
         }
         Objective::Probe => {
-            return Err(Error::InvalidSetting(
-                "the dp engine does not solve probe; use --engine milp".into(),
+            return Err(Error::Internal(
+                "the scalar DP was asked for the probe objective, which settings refuse".into(),
             ))
         }
     };
     Ok(Some(answer))
+}
+
+/// The scalar-dp engine: [`scalar_dp`], then validation.
+pub(crate) fn solve_scalar_dp(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let Some(answer) = scalar_dp(graph, mission, settings.objective)? else {
+        report.infeasible_reason = Some("a terminal is unreachable".into());
+        return Ok(());
+    };
+    let plan = validated_plan(
+        graph,
+        mission,
+        answer.walk,
+        (answer.distance, answer.preference),
+        &Requirements::default(),
+    )?;
+    report.objective = answer.stages.last().and_then(|s| s.objective);
+    report.lower_bound = None;
+    report.stages = answer.stages;
+    report.status = SolveStatus::Optimal;
+    report.plan = Some(plan);
+    Ok(())
 }

@@ -1,8 +1,8 @@
 //! Solving a [`LinearModel`] with HiGHS, built through good_lp; the `highs` crate gives what good_lp
 //! does not expose (dual bound, MIP gap, initial solution on the raw model).
 
-use super::linear::{LinearModel, Sense};
 use crate::error::{Error, Result};
+use crate::planning::model::linear::{LinearModel, Sense};
 use good_lp::{variable, Expression, ProblemVariables, SolverModel, Variable};
 use highs::HighsModelStatus;
 use std::time::Instant;
@@ -122,7 +122,7 @@ fn run_highs(
             vars.add(def)
         })
         .collect();
-    let expr = |terms: &[(super::linear::Col, f64)]| -> Expression {
+    let expr = |terms: &[(crate::planning::model::linear::Col, f64)]| -> Expression {
         let mut e = Expression::with_capacity(terms.len());
         for &(c, a) in terms {
             e.add_mul(a, cols[c.0]);
@@ -233,7 +233,7 @@ pub(crate) fn check_point(model: &LinearModel, x: &[f64], objective: f64) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planning::linear::{LinExpr, LinearModel};
+    use crate::planning::model::linear::{LinExpr, LinearModel};
 
     fn model() -> LinearModel {
         let mut m = LinearModel::new("t");

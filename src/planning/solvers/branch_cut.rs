@@ -1,4 +1,4 @@
-//! Branch and cut for the tour model ([`super::tour`]), with HiGHS's dual simplex as the LP
+//! Branch and cut for the tour model ([`crate::planning::model::tour`]), with HiGHS's dual simplex as the LP
 //! solver (the `highs` crate: one LP kept across nodes, so each re-solve starts from the last
 //! basis).
 //!
@@ -12,11 +12,11 @@
 //! Reference: Padberg and Rinaldi, "A branch-and-cut algorithm for the resolution of
 //! large-scale symmetric traveling salesman problems", SIAM Review 33 (1991).
 
-use super::linear::Sense;
-use super::milp::MilpStatus;
-use super::terminal_graph::TerminalGraph;
-use super::tour::{component_cuts, cut_row, fractional_cuts, Cut, TourModel};
+use super::highs::MilpStatus;
 use crate::error::{Error, Result};
+use crate::planning::model::linear::Sense;
+use crate::planning::model::tour::{component_cuts, cut_row, fractional_cuts, Cut, TourModel};
+use crate::planning::reduction::terminal_graph::TerminalGraph;
 use highs::HighsModelStatus;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -40,10 +40,8 @@ pub struct BranchCutOutcome {
     pub objective: Option<f64>,
     /// Least bound of the nodes left open (the objective when optimal).
     pub dual_bound: Option<f64>,
-    /// The root LP's bound after its cuts.
-    pub root_bound: Option<f64>,
+    /// Branch-and-cut nodes solved.
     pub nodes: usize,
-    pub lp_solves: usize,
 }
 
 #[derive(Debug, Clone)]
@@ -96,7 +94,6 @@ struct Lp {
     /// Columns whose bounds the current node changed, and how.
     changed: Vec<usize>,
     node_fixes: Vec<(usize, f64, f64)>,
-    solves: usize,
 }
 
 enum LpResult {
@@ -136,7 +133,6 @@ impl Lp {
             active: Vec::new(),
             changed: Vec::new(),
             node_fixes: Vec::new(),
-            solves: 0,
         };
         lp.rebuild()?;
         Ok(lp)
@@ -279,7 +275,6 @@ impl Lp {
     }
 
     fn solve_once(&mut self) -> Result<Option<LpResult>> {
-        self.solves += 1;
         if self.active.is_empty() {
             // HiGHS calls a model without columns empty; the zero point decides it.
             let n = self.costs.len();
@@ -373,7 +368,6 @@ pub fn branch_and_cut(
     });
     let mut next_id = 1;
     let mut nodes = 0;
-    let mut root_bound = None;
     let mut root_lp: Option<(f64, Vec<f64>, Vec<f64>)> = None;
     // The incumbent value the last reduced-cost fixing used.
     let mut fixed_for: Option<f64> = None;
@@ -464,7 +458,6 @@ pub fn branch_and_cut(
             continue; // infeasible or pruned
         };
         if node.depth == 0 {
-            root_bound = Some(objective);
             root_lp = Some((objective, x.clone(), reduced));
         }
         if integral {
@@ -566,8 +559,6 @@ pub fn branch_and_cut(
         objective: best.as_ref().map(|b| b.0),
         values: best.map(|b| b.1),
         dual_bound,
-        root_bound,
         nodes,
-        lp_solves: lp.solves,
     })
 }

@@ -3,7 +3,7 @@
 //! back into a walk.
 //!
 //! Edges are undirected because the graph is: a piece read backwards is a piece between the
-//! same terminals with the same costs. See [`crate::planning::pieces`] for why pieces between
+//! same terminals with the same costs. See [`super::pieces`] for why pieces between
 //! terminals are all an exact engine needs.
 
 use super::pieces::ParetoTrees;
@@ -153,7 +153,7 @@ impl TerminalGraph {
         let mut at = 0;
         for step in 0..instances.len() {
             let Some(&i) = incident[at].iter().find(|&&i| !taken[i]) else {
-                return Err(Error::Solver(format!(
+                return Err(Error::Internal(format!(
                     "the tour breaks off at terminal {at} after {step} pieces"
                 )));
             };
@@ -173,7 +173,7 @@ impl TerminalGraph {
             seen[self.pieces[p].b] = true;
         }
         if taken.iter().any(|t| !t) || at != self.end || seen.iter().any(|s| !s) {
-            return Err(Error::Solver(
+            return Err(Error::Internal(
                 "the pieces chosen do not form one tour through every terminal".into(),
             ));
         }

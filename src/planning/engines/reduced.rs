@@ -1,29 +1,32 @@
-//! The reduced engine: each stage solved as a tour MILP ([`super::tour`]) on a terminal
-//! multigraph ([`super::terminal_graph`]), with subtour cuts in rounds, and the tour expanded
-//! into a walk on the graph.
+//! The reduced engine: each stage solved as a tour MILP ([`crate::planning::model::tour`]) on a
+//! terminal multigraph ([`crate::planning::reduction::terminal_graph`]) by branch and cut, and
+//! the tour expanded into a walk on the graph.
 //!
 //! Which pieces a stage needs: without caps, one least-cost piece per terminal pair by the
 //! stage's own objective (plain Dijkstra); with caps, every Pareto piece no longer than the
 //! distance cap (bi-objective label setting bounded by it). Cut sets are sets of terminals, so
 //! they stay valid from stage to stage.
 
-use super::branch_cut::branch_and_cut;
-use super::formulation::{Cap, Criterion, StageObjective};
-use super::milp::{check_point, MilpStatus};
-use super::pieces::{ParetoTrees, PieceCache};
-use super::relaxation::lp_relaxation;
-use super::report::{StageReport, StageStatus};
-use super::settings::SolveSettings;
-use super::solve::{StageResult, StageSolution, StageSolver};
-use super::terminal_graph::TerminalGraph;
-use super::tour::{compile, Cut, TourModel};
+use super::stages::{StageResult, StageSolution, StageSolver};
 use crate::algo::local_search::{good_order, Ends};
 use crate::algo::Lex;
 use crate::error::Result;
 use crate::graph::Graph;
 use crate::mission::Mission;
+use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
+use crate::planning::model::linear::{LinearModel, Sense};
+use crate::planning::model::tour::{compile, Cut, TourModel};
+use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
+use crate::planning::reduction::terminal_graph::TerminalGraph;
+use crate::planning::report::StageReport;
+use crate::planning::settings::SolveSettings;
+use crate::planning::solvers::branch_cut::branch_and_cut;
+use crate::planning::solvers::clarabel::lp_relaxation;
+use crate::planning::solvers::highs::{check_point, MilpStatus};
 use std::time::Instant;
 
+/// The reduced engine for one solve: terminal graphs built so far, cuts (sets of terminals,
+/// valid for every stage) and the last tour's order (the next stage's first incumbent).
 pub(crate) struct ReducedRun<'a> {
     graph: &'a Graph,
     mission: &'a Mission,
@@ -38,13 +41,14 @@ pub(crate) struct ReducedRun<'a> {
     /// The last stage's order of terminals.
     last_order: Option<Vec<usize>>,
     /// Searches reused from the cache.
-    pub reused_searches: usize,
+    pub(crate) reused_searches: usize,
     /// Time spent building terminal graphs.
-    pub reduction_seconds: f64,
+    pub(crate) reduction_seconds: f64,
 }
 
 impl<'a> ReducedRun<'a> {
-    pub fn new(
+    /// An engine run for one solve; `cache` lends and keeps the Pareto searches.
+    pub(crate) fn new(
         graph: &'a Graph,
         mission: &'a Mission,
         settings: &'a SolveSettings,
@@ -64,6 +68,11 @@ impl<'a> ReducedRun<'a> {
             reused_searches: 0,
             reduction_seconds: 0.0,
         }
+    }
+
+    /// Pareto pieces of the capped stages' terminal graph (0 if no capped stage ran).
+    pub(crate) fn pareto_piece_count(&self) -> usize {
+        self.pareto.as_ref().map_or(0, |(_, tg)| tg.pieces.len())
     }
 
     fn remaining(&self) -> Option<f64> {
@@ -228,8 +237,7 @@ impl StageSolver for ReducedRun<'_> {
 }
 
 /// Whether `x` meets every row of `model` within `1e-12` relative (no solver tolerance).
-pub(crate) fn satisfies_strictly(model: &super::linear::LinearModel, x: &[f64]) -> bool {
-    use super::linear::Sense;
+pub(crate) fn satisfies_strictly(model: &LinearModel, x: &[f64]) -> bool {
     model.rows.iter().all(|row| {
         let lhs: f64 = row.terms.iter().map(|&(c, a)| a * x[c.0]).sum();
         let tol = 1e-12 * row.rhs.abs().max(1.0);
@@ -238,99 +246,5 @@ pub(crate) fn satisfies_strictly(model: &super::linear::LinearModel, x: &[f64]) 
             Sense::Ge => lhs >= row.rhs - tol,
             Sense::Eq => (lhs - row.rhs).abs() <= tol,
         }
-    })
-}
-
-/// Relative step by which the epsilon-constraint loop lowers the distance cap below the last
-/// point: well above HiGHS's feasibility tolerance (`1e-7`), so the last point is cut off.
-const FRONT_STEP: f64 = 1e-6;
-
-/// The exact Pareto front by the epsilon-constraint method on the reduced model, for missions
-/// with more targets than the Pareto DP takes: minimise preference subject to
-/// `distance <= cap`, then distance at that preference; that is a non-dominated point; lower
-/// the cap just below its distance and repeat until no walk is left. Points whose distances
-/// differ by less than `1e-9` relative are taken as one (the cap is lowered by that much).
-/// Each stage is a branch and cut; a stage stopped by the time limit is an error, since the
-/// front would not be exact.
-pub fn front_by_epsilon_constraint(
-    graph: &Graph,
-    mission: &Mission,
-    settings: &SolveSettings,
-) -> Result<crate::planning::front::Front> {
-    use crate::planning::front::{Front, FrontPoint};
-    let started = Instant::now();
-    let deadline = settings
-        .time_limit
-        .map(|t| started + std::time::Duration::from_secs_f64(t));
-    let mut run = ReducedRun::new(graph, mission, settings, deadline, None);
-    let mut points: Vec<FrontPoint> = Vec::new();
-    let mut cap = f64::INFINITY;
-    let optimal = |r: &StageResult| -> Result<bool> {
-        match r.report.status {
-            StageStatus::Optimal => Ok(true),
-            StageStatus::Infeasible => Ok(false),
-            s => Err(crate::Error::Solver(format!(
-                "stage '{}' of the front ended {s:?}: the front would not be exact",
-                r.report.name
-            ))),
-        }
-    };
-    loop {
-        let distance_cap: Vec<Cap> = if cap.is_finite() {
-            vec![Cap {
-                criterion: Criterion::Distance,
-                value: cap,
-            }]
-        } else {
-            vec![]
-        };
-        let least = run.stage(
-            "preference",
-            StageObjective::Preference,
-            distance_cap.clone(),
-        )?;
-        if !optimal(&least)? {
-            break;
-        }
-        let p = least
-            .report
-            .objective
-            .expect("an optimal stage has a value");
-        let mut caps = distance_cap;
-        caps.push(Cap {
-            criterion: Criterion::Preference,
-            value: super::solve::with_slack(p),
-        });
-        let shortest = run.stage("distance-at-preference", StageObjective::Distance, caps)?;
-        if !optimal(&shortest)? {
-            return Err(crate::Error::Solver(
-                "the distance stage of a front point was infeasible after its preference stage found a walk".into(),
-            ));
-        }
-        let s = shortest.solution.expect("an optimal stage has a walk");
-        if points
-            .last()
-            .is_some_and(|last| s.distance >= last.distance)
-        {
-            return Err(crate::Error::Solver(format!(
-                "the epsilon-constraint loop did not move below distance {}",
-                s.distance
-            )));
-        }
-        cap = s.distance - FRONT_STEP * s.distance.abs().max(1.0);
-        points.push(FrontPoint {
-            distance: s.distance,
-            preference: s.preference,
-            walk: s.walk,
-        });
-    }
-    points.reverse();
-    let pieces = run.pareto.as_ref().map_or(0, |(_, tg)| tg.pieces.len());
-    let total = started.elapsed().as_secs_f64();
-    Ok(Front {
-        points,
-        reduction_seconds: run.reduction_seconds,
-        dp_seconds: total - run.reduction_seconds,
-        pieces,
     })
 }

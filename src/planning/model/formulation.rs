@@ -26,6 +26,43 @@ impl Connectivity {
     }
 }
 
+/// How the full MILP's connectivity is chosen: by the mission's size, or fixed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConnectivityChoice {
+    /// Multi-commodity flow up to [`ConnectivityChoice::MULTI_COMMODITY_MAX_TARGETS`]
+    /// mandatory nodes, cut rounds above.
+    Auto,
+    /// Always this one.
+    Fixed(Connectivity),
+}
+
+impl ConnectivityChoice {
+    /// Above this many mandatory nodes (besides the start), `Auto` uses cut rounds: the
+    /// multi-commodity model grows with one commodity per target.
+    pub const MULTI_COMMODITY_MAX_TARGETS: usize = 12;
+
+    /// The connectivity used for a mission with `targets` mandatory nodes besides the start.
+    pub fn resolve(self, targets: usize) -> Connectivity {
+        match self {
+            ConnectivityChoice::Fixed(c) => c,
+            ConnectivityChoice::Auto if targets <= Self::MULTI_COMMODITY_MAX_TARGETS => {
+                Connectivity::MultiCommodity
+            }
+            ConnectivityChoice::Auto => Connectivity::CutRounds,
+        }
+    }
+}
+
+/// Relative slack added to a cap taken from a previous stage's optimum, so that float
+/// summation order cannot cut off that optimum.
+const CAP_SLACK: f64 = 1e-9;
+
+/// `v` raised by the cap slack (`1e-9` relative, at least `1e-9`).
+pub fn with_slack(v: f64) -> f64 {
+    v + CAP_SLACK * v.abs().max(1.0)
+}
+
 /// Which expression a stage minimises.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -64,7 +101,7 @@ pub struct CompiledModel {
 /// Builder of the flow MILP, in the style of good_lp: configure, then [`FlowFormulation::minimise`].
 ///
 /// ```
-/// use agvplan::planning::formulation::{FlowFormulation, StageObjective};
+/// use agvplan::planning::model::formulation::{FlowFormulation, StageObjective};
 /// let g = agvplan::io::edgelist::parse("a b 1 0\nb c 1 0\n", None).unwrap();
 /// let m = agvplan::mission::Mission::new(g.find("a").unwrap(), g.find("c").unwrap(), vec![]);
 /// let compiled = FlowFormulation::new(&g, &m).minimise(StageObjective::Distance);

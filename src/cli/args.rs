@@ -1,0 +1,239 @@
+//! Argument groups shared by several commands, and their conversion to library settings.
+//! Defaults come from the library's own.
+
+use agvplan::io::{read_graph, GraphFormat};
+use agvplan::learn::costs::{CostKind, PreferenceSource};
+use agvplan::mission::{MandatorySpec, Mission};
+use agvplan::planning::model::formulation::Connectivity;
+use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};
+use agvplan::planning::{ConnectivityChoice, Engine, Objective, SolveSettings};
+use agvplan::sim::Weather;
+use anyhow::bail;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+/// A graph file and a mission on it.
+#[derive(Args)]
+pub struct MissionArgs {
+    /// Graph file (.json, .tsp, .tsv/.txt edge list; `-`: standard input, with --format).
+    #[arg(long)]
+    pub graph: PathBuf,
+    /// Override the format implied by the extension: json, tsplib, edgelist.
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Start node label.
+    #[arg(long)]
+    pub start: String,
+    /// End node label (equal to --start for a closed walk).
+    #[arg(long)]
+    pub end: String,
+    /// Mandatory node labels, comma-separated, or `all`.
+    #[arg(long, default_value = "")]
+    pub mandatory: String,
+    /// At most this many passes through any node.
+    #[arg(long)]
+    pub max_passes: Option<u32>,
+    /// How the full MILP keeps the walk connected.
+    #[arg(long, value_enum, default_value_t = ConnectivityArg::Auto)]
+    pub connectivity: ConnectivityArg,
+}
+
+impl MissionArgs {
+    /// Reads the graph and resolves the mission's labels on it.
+    pub fn load(&self) -> anyhow::Result<(agvplan::graph::Graph, Mission)> {
+        let graph = read_graph(&self.graph, graph_format(self.format.as_deref())?)?;
+        let mission = Mission::from_labels(
+            &graph,
+            &self.start,
+            &self.end,
+            &MandatorySpec::parse(&self.mandatory),
+        )?;
+        Ok((graph, mission))
+    }
+}
+
+/// The graph format named by `--format`, if any.
+pub fn graph_format(name: Option<&str>) -> anyhow::Result<Option<GraphFormat>> {
+    match name {
+        None => Ok(None),
+        Some(name) => match GraphFormat::from_name(name) {
+            Some(f) => Ok(Some(f)),
+            None => bail!("unknown --format '{name}' (json, tsplib, edgelist)"),
+        },
+    }
+}
+
+/// `--connectivity`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ConnectivityArg {
+    /// Multi-commodity flow up to 12 mandatory nodes, cut rounds above.
+    Auto,
+    /// Multi-commodity flow.
+    Mcf,
+    /// Cut constraints added in rounds.
+    Cuts,
+    /// Cut rounds that start from the cuts the LP relaxation violates (max-flow separation).
+    CutsLp,
+}
+
+impl From<ConnectivityArg> for ConnectivityChoice {
+    fn from(arg: ConnectivityArg) -> Self {
+        match arg {
+            ConnectivityArg::Auto => ConnectivityChoice::Auto,
+            ConnectivityArg::Mcf => ConnectivityChoice::Fixed(Connectivity::MultiCommodity),
+            ConnectivityArg::Cuts => ConnectivityChoice::Fixed(Connectivity::CutRounds),
+            ConnectivityArg::CutsLp => ConnectivityChoice::Fixed(Connectivity::LpCutRounds),
+        }
+    }
+}
+
+/// `--objective`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ObjectiveArg {
+    /// Shortest distance (the paper's PCO).
+    Distance,
+    /// Shortest distance, then least preference within (1 + eps) of it.
+    Lex,
+    /// The paper's PCMCO: distance under the probe walk's preference, then preference.
+    Probe,
+    /// Least distance + lambda * preference.
+    Weighted,
+}
+
+/// `--engine`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum EngineArg {
+    /// The fastest exact engine for the case: dp up to 16 mandatory nodes, reduced above, full
+    /// when a pass limit is set.
+    Auto,
+    /// The flow MILP on the whole graph (HiGHS); the only engine exact with a pass limit.
+    #[value(alias = "milp")]
+    Full,
+    /// Terminal reduction to Pareto pieces, then the tour MILP on the terminal multigraph.
+    Reduced,
+    /// Terminal reduction to Pareto pieces, then a bi-objective Held-Karp DP (<= 16 targets).
+    #[value(alias = "pareto")]
+    Dp,
+    /// The cross-check: lexicographic shortest paths and Held-Karp (distance, lex with eps 0,
+    /// weighted).
+    ScalarDp,
+}
+
+impl From<EngineArg> for Engine {
+    fn from(arg: EngineArg) -> Self {
+        match arg {
+            EngineArg::Auto => Engine::Auto,
+            EngineArg::Full => Engine::Full,
+            EngineArg::Reduced => Engine::Reduced,
+            EngineArg::Dp => Engine::Dp,
+            EngineArg::ScalarDp => Engine::ScalarDp,
+        }
+    }
+}
+
+/// How to plan, shared by `solve` and `replan`.
+#[derive(Args)]
+pub struct PlanArgs {
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::Distance)]
+    pub objective: ObjectiveArg,
+    /// lex: allowed relative excess over the shortest distance.
+    #[arg(long, default_value_t = DEFAULT_EPS)]
+    pub eps: f64,
+    /// weighted: weight of preference against distance.
+    #[arg(long, default_value_t = DEFAULT_LAMBDA)]
+    pub lambda: f64,
+    #[arg(long, value_enum, default_value_t = EngineArg::Auto)]
+    pub engine: EngineArg,
+    /// Wall-clock budget in seconds for all stages.
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+    /// HiGHS threads.
+    #[arg(long)]
+    pub threads: Option<u32>,
+    /// Skip the LP relaxation bound (clarabel).
+    #[arg(long)]
+    pub no_lp_bound: bool,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl PlanArgs {
+    /// The solve settings these arguments ask for.
+    pub fn settings(&self, max_passes: Option<u32>, conn: ConnectivityArg) -> SolveSettings {
+        let objective = match self.objective {
+            ObjectiveArg::Distance => Objective::Distance,
+            ObjectiveArg::Lex => Objective::Lex { eps: self.eps },
+            ObjectiveArg::Probe => Objective::Probe,
+            ObjectiveArg::Weighted => Objective::Weighted {
+                lambda: self.lambda,
+            },
+        };
+        SolveSettings::default()
+            .objective(objective)
+            .engine(self.engine.into())
+            .max_passes(max_passes)
+            .time_limit(self.time_limit)
+            .threads(self.threads)
+            .lp_bound(!self.no_lp_bound)
+            .connectivity(conn.into())
+    }
+}
+
+/// `--cost`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CostArg {
+    /// 1 - p: expected interventions.
+    Expected,
+    /// 1 if p < 0.5: the rounded prediction.
+    Binary,
+    /// -ln p: maximise the probability of no intervention.
+    Neglog,
+}
+
+impl From<CostArg> for CostKind {
+    fn from(arg: CostArg) -> Self {
+        match arg {
+            CostArg::Expected => CostKind::Expected,
+            CostArg::Binary => CostKind::Binary,
+            CostArg::Neglog => CostKind::Neglog,
+        }
+    }
+}
+
+/// Where edge preferences come from.
+#[derive(Args)]
+pub struct PreferenceArgs {
+    /// Fill edge preferences from this model file's predictions (needs --weather).
+    #[arg(long, conflicts_with = "oracle")]
+    pub model: Option<PathBuf>,
+    /// Fill edge preferences from the simulator's true failure probabilities (needs --weather).
+    #[arg(long)]
+    pub oracle: bool,
+    /// Weather RAIN,FOG,WIND (integers 0..10) for --model or --oracle.
+    #[arg(long)]
+    pub weather: Option<String>,
+    /// How predictions become preferences.
+    #[arg(long, value_enum, default_value_t = CostArg::Expected)]
+    pub cost: CostArg,
+}
+
+impl PreferenceArgs {
+    /// Sets the graph's preferences from a model or the oracle, if asked.
+    pub fn apply(&self, graph: &mut agvplan::graph::Graph) -> anyhow::Result<()> {
+        let source = match (&self.model, self.oracle, &self.weather) {
+            (None, false, None) => PreferenceSource::Graph,
+            (None, false, Some(_)) => bail!("--weather is used with --model or --oracle"),
+            (_, _, None) => bail!("--model and --oracle need --weather RAIN,FOG,WIND"),
+            (Some(path), _, Some(w)) => PreferenceSource::Model {
+                path: path.clone(),
+                weather: Weather::parse(w)?,
+            },
+            (None, true, Some(w)) => PreferenceSource::Oracle {
+                weather: Weather::parse(w)?,
+            },
+        };
+        source.apply(graph, self.cost.into())?;
+        Ok(())
+    }
+}

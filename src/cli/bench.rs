@@ -1,0 +1,157 @@
+//! `agvplan bench <engines|pareto|tsplib|predict>`: the benchmarks, each writing Markdown.
+
+use super::args::ConnectivityArg;
+use agvplan::bench::engines::{run, run_with_targets, BenchConfig};
+use agvplan::bench::pareto::{run_pareto, ParetoBenchConfig};
+use agvplan::bench::predict::{bench_prediction, DEFAULT_EDGES, DEFAULT_REPEATS};
+use agvplan::bench::tsplib::{run_tsplib, DEFAULT_TIME_LIMIT};
+use agvplan::io::files::write_bytes;
+use agvplan::io::read_graph;
+use agvplan::learn::model_file::ModelFile;
+use agvplan::planning::SolveSettings;
+use clap::{Args, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The benchmarks.
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// Time the engines side by side on seeded random geometric graphs.
+    Engines(EnginesArgs),
+    /// Time the Pareto engine on terrain graphs (lex, the exact front, 10,000 waypoints,
+    /// replanning).
+    Pareto(ParetoArgs),
+    /// Solve every TSPLIB instance of a folder as a closed walk through all nodes.
+    Tsplib(TsplibArgs),
+    /// Time filling the preferences of a 10,000-edge graph from a model.
+    Predict(PredictArgs),
+}
+
+/// Runs one benchmark.
+pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
+    let progress = &mut |line: String| eprintln!("{line}");
+    let (table, out) = match command {
+        BenchCommand::Engines(a) => {
+            let d = BenchConfig::default();
+            let config = BenchConfig {
+                sizes: a.sizes.unwrap_or(d.sizes),
+                mandatory: a.mandatory.unwrap_or(d.mandatory),
+                repeats: a.repeats,
+                time_limit: a.time_limit,
+                seed: a.seed,
+            };
+            let table = if a.with_targets {
+                let graph = read_graph(&a.graph, None)?;
+                run_with_targets(&config, &graph, &a.tsplib_dir, progress)?
+            } else {
+                run(&config, progress)?
+            };
+            (table, a.out)
+        }
+        BenchCommand::Pareto(a) => {
+            let graph = read_graph(&a.graph, None)?;
+            let config = ParetoBenchConfig {
+                instances: a.instances,
+                large_instances: a.large_instances,
+                large_waypoints: a.large_waypoints,
+                seed: a.seed,
+            };
+            (run_pareto(&config, &graph, progress)?, a.out)
+        }
+        BenchCommand::Tsplib(a) => {
+            let settings = SolveSettings::default()
+                .time_limit(Some(a.time_limit))
+                .lp_bound(false)
+                .connectivity(a.connectivity.into());
+            (run_tsplib(&a.dir, &settings, progress)?, a.out)
+        }
+        BenchCommand::Predict(a) => {
+            let file = ModelFile::load(&a.model)?;
+            let table = bench_prediction(&file.model, file.model.kind(), a.edges, a.repeats)?;
+            (table, a.out)
+        }
+    };
+    write_bytes(&out, table.as_bytes())?;
+    if out != Path::new("-") {
+        eprintln!("wrote {}", out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan bench engines`.
+#[derive(Args)]
+pub struct EnginesArgs {
+    /// Markdown file to write (`-`: standard output).
+    #[arg(long, default_value = "results/bench-solve.md")]
+    out: PathBuf,
+    /// Graph sizes (nodes); default 100,300,1000.
+    #[arg(long, value_delimiter = ',')]
+    sizes: Option<Vec<usize>>,
+    /// Mandatory set sizes; default 5,10.
+    #[arg(long, value_delimiter = ',')]
+    mandatory: Option<Vec<usize>>,
+    /// Seeded instances per configuration (the median is reported).
+    #[arg(long, default_value_t = BenchConfig::default().repeats)]
+    repeats: usize,
+    /// Time limit per solve, seconds.
+    #[arg(long, default_value_t = BenchConfig::default().time_limit)]
+    time_limit: f64,
+    #[arg(long, default_value_t = BenchConfig::default().seed)]
+    seed: u64,
+    /// Also measure the targets of the fast-engine issue and append them: `bench pareto` on
+    /// `--graph` and `bench tsplib` on `--tsplib-dir` (time limit 60 s each).
+    #[arg(long)]
+    with_targets: bool,
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    #[arg(long, default_value = "instances/tsplib")]
+    tsplib_dir: PathBuf,
+}
+
+/// `agvplan bench pareto`.
+#[derive(Args)]
+pub struct ParetoArgs {
+    /// The 300-node terrain graph.
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: PathBuf,
+    #[arg(long, default_value_t = ParetoBenchConfig::default().instances)]
+    instances: usize,
+    #[arg(long, default_value_t = ParetoBenchConfig::default().large_instances)]
+    large_instances: usize,
+    #[arg(long, default_value_t = ParetoBenchConfig::default().large_waypoints)]
+    large_waypoints: usize,
+    #[arg(long, default_value_t = ParetoBenchConfig::default().seed)]
+    seed: u64,
+    /// Markdown file to write (`-`: standard output).
+    #[arg(long, default_value = "results/bench-pareto.md")]
+    out: PathBuf,
+}
+
+/// `agvplan bench tsplib`.
+#[derive(Args)]
+pub struct TsplibArgs {
+    #[arg(long, default_value = "instances/tsplib")]
+    dir: PathBuf,
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT)]
+    time_limit: f64,
+    #[arg(long, value_enum, default_value_t = ConnectivityArg::Auto)]
+    connectivity: ConnectivityArg,
+    /// Markdown file to write (`-`: standard output).
+    #[arg(long, default_value = "results/bench-tsplib.md")]
+    out: PathBuf,
+}
+
+/// `agvplan bench predict`.
+#[derive(Args)]
+pub struct PredictArgs {
+    /// Model file.
+    #[arg(long)]
+    model: PathBuf,
+    #[arg(long, default_value_t = DEFAULT_EDGES)]
+    edges: usize,
+    #[arg(long, default_value_t = DEFAULT_REPEATS)]
+    repeats: usize,
+    /// Markdown file to write (`-`: standard output).
+    #[arg(long, default_value = "results/bench-predict.md")]
+    out: PathBuf,
+}

@@ -1,0 +1,287 @@
+//! Data and learning commands: `terrain`, `simulate`, `train`, `evaluate`.
+
+use super::progress::Bar;
+use agvplan::io::files::{check_writable, write_bytes};
+use agvplan::io::read_graph;
+use agvplan::learn::logistic::LogisticParams;
+use agvplan::learn::metrics::Scores;
+use agvplan::learn::mlp::MlpParams;
+use agvplan::learn::model_file::ModelFile;
+use agvplan::learn::train::{train as fit, LearnerKind};
+use agvplan::sim::dataset::{
+    intervention_calibration, read_csv, simulate as run_missions, write_csv, DatasetParams,
+    FeasibilitySummary, DEFAULT_CALIBRATION_MISSIONS,
+};
+use agvplan::sim::FailureModel;
+use agvplan::terrain::waypoints::WaypointParams;
+use agvplan::terrain::TerrainSource;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// `agvplan terrain`.
+#[derive(Args)]
+pub struct TerrainArgs {
+    /// DEM file (.npz); default instances/dem/jacksboro_fault_dem.npz.
+    #[arg(long, conflicts_with = "procedural")]
+    dem: Option<PathBuf>,
+    /// Use a seeded procedural terrain of SIZE x SIZE cells (30 m) instead of a DEM.
+    #[arg(long)]
+    procedural: Option<usize>,
+    /// DEM window ROW0,COL0,ROWS,COLS; default for the shipped DEM: 120,140,100,120; `full` for all.
+    #[arg(long)]
+    window: Option<String>,
+    #[arg(long, default_value_t = WaypointParams::default().waypoints)]
+    waypoints: usize,
+    /// Steepest passable edge, degrees.
+    #[arg(long, default_value_t = WaypointParams::default().max_slope)]
+    max_slope: f64,
+    #[arg(long, default_value_t = WaypointParams::default().seed)]
+    seed: u64,
+    /// Graph JSON to write (`-`: standard output).
+    #[arg(long)]
+    out: PathBuf,
+    /// Map to write (.png or .svg).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Builds a waypoint graph and writes it (and its map).
+pub fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
+    check_writable(&args.out, args.force)?;
+    if let Some(m) = &args.map {
+        check_writable(m, args.force)?;
+    }
+    let source = match args.procedural {
+        Some(size) => TerrainSource::Procedural { size },
+        None => TerrainSource::dem(args.dem.clone(), args.window.as_deref())?,
+    };
+    let params = WaypointParams {
+        waypoints: args.waypoints,
+        max_slope: args.max_slope,
+        seed: args.seed,
+        ..Default::default()
+    };
+    let (terrain, doc) = agvplan::terrain::build(&source, &params)?;
+    write_bytes(&args.out, agvplan::io::json::write(&doc).as_bytes())?;
+    eprintln!(
+        "wrote {}: {} waypoints, {} edges ({})",
+        args.out.display(),
+        doc.graph.node_count(),
+        doc.graph.edge_count(),
+        terrain.source
+    );
+    if let Some(m) = &args.map {
+        agvplan::plot::map::write_map(m, &terrain, &doc.graph, &[])?;
+        eprintln!("wrote {}", m.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan simulate`.
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// Terrain graph JSON (from `agvplan terrain`).
+    #[arg(long)]
+    graph: PathBuf,
+    #[arg(long, default_value_t = DatasetParams::default().missions)]
+    missions: usize,
+    #[arg(long, default_value_t = DatasetParams::default().seed)]
+    seed: u64,
+    /// Dataset CSV to write (`-`: standard output).
+    #[arg(long)]
+    out: PathBuf,
+    /// Random missions per weather class for the intervention calibration summary.
+    #[arg(long, default_value_t = DEFAULT_CALIBRATION_MISSIONS)]
+    calibration: usize,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Simulates missions and writes the dataset; prints the feasible rates and the calibration.
+pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
+    check_writable(&args.out, args.force)?;
+    let graph = read_graph(&args.graph, None)?;
+    let teacher = FailureModel::default();
+    let params = DatasetParams {
+        missions: args.missions,
+        seed: args.seed,
+        ..DatasetParams::default()
+    };
+    let started = std::time::Instant::now();
+    let rows = run_missions(&graph, &teacher, &params)?;
+    write_csv(&args.out, &rows)?;
+    let summary = FeasibilitySummary::of(&rows);
+    eprintln!(
+        "wrote {}: {} rows from {} missions in {:.2} s; feasible rate {:.4}",
+        args.out.display(),
+        summary.rows,
+        args.missions,
+        started.elapsed().as_secs_f64(),
+        summary.feasible_rate
+    );
+    for (class, count, rate) in &summary.by_class {
+        eprintln!(
+            "  {:<9} rows {count:>6}, feasible rate {rate:.4}",
+            class.name()
+        );
+    }
+    if args.calibration > 0 {
+        eprintln!("interventions of distance-optimal walks ({} random missions per class, 1-10 mandatory nodes):", args.calibration);
+        for c in intervention_calibration(&graph, &teacher, args.calibration, 10, args.seed)? {
+            eprintln!(
+                "  {:<9} sampled mean {:.2}, expected mean {:.2}, mean walk {:.0} m in {:.1} steps",
+                c.class.name(),
+                c.mean_sampled,
+                c.mean_expected,
+                c.mean_distance_m,
+                c.mean_steps
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--model` of `train`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LearnerArg {
+    /// The paper's network (4 fully connected layers).
+    Mlp,
+    /// Logistic regression (linfa), the baseline.
+    Logistic,
+}
+
+/// `agvplan train`.
+#[derive(Args)]
+pub struct TrainArgs {
+    #[arg(long, value_enum)]
+    model: LearnerArg,
+    /// Dataset CSV (from `agvplan simulate` or another simulator with the same columns; `-`:
+    /// standard input).
+    #[arg(long)]
+    data: PathBuf,
+    /// Model file to write (`-`: standard output).
+    #[arg(long)]
+    out: PathBuf,
+    /// Metrics JSON to write.
+    #[arg(long)]
+    metrics: Option<PathBuf>,
+    /// Seed of the split and of the network's initialisation and shuffling.
+    #[arg(long, default_value_t = MlpParams::default().seed)]
+    seed: u64,
+    /// MLP hidden layer widths.
+    #[arg(long, value_delimiter = ',', default_values_t = MlpParams::default().hidden)]
+    hidden: Vec<usize>,
+    #[arg(long, default_value_t = MlpParams::default().learning_rate)]
+    learning_rate: f64,
+    #[arg(long, default_value_t = MlpParams::default().momentum)]
+    momentum: f64,
+    #[arg(long, default_value_t = MlpParams::default().batch_size)]
+    batch_size: usize,
+    #[arg(long, default_value_t = MlpParams::default().max_epochs)]
+    max_epochs: usize,
+    #[arg(long, default_value_t = MlpParams::default().patience)]
+    patience: usize,
+    /// Logistic regression: L2 weight.
+    #[arg(long, default_value_t = LogisticParams::default().alpha)]
+    alpha: f64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Trains a learner, writes the model (and metrics) and prints its scores.
+pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
+    check_writable(&args.out, args.force)?;
+    if let Some(m) = &args.metrics {
+        check_writable(m, args.force)?;
+    }
+    let rows = read_csv(&args.data)?;
+    let kind = match args.model {
+        LearnerArg::Mlp => LearnerKind::Mlp,
+        LearnerArg::Logistic => LearnerKind::Logistic,
+    };
+    let mlp = MlpParams {
+        hidden: args.hidden.clone(),
+        learning_rate: args.learning_rate,
+        momentum: args.momentum,
+        batch_size: args.batch_size,
+        max_epochs: args.max_epochs,
+        patience: args.patience,
+        seed: args.seed,
+    };
+    let logistic = LogisticParams {
+        alpha: args.alpha,
+        ..Default::default()
+    };
+    let bar = Bar::new(
+        !args.quiet && kind == LearnerKind::Mlp,
+        "{bar:40} epoch {pos}/{len} {msg}",
+    );
+    bar.start_with(args.max_epochs);
+    let mut progress = |epoch: usize, tl: f64, vl: f64| {
+        bar.set(epoch, format!("train loss {tl:.4} validation loss {vl:.4}"));
+    };
+    let (file, metrics) = fit(&rows, kind, args.seed, &mlp, &logistic, &mut progress)?;
+    bar.finish();
+    write_bytes(&args.out, file.to_json().as_bytes())?;
+    if let Some(m) = &args.metrics {
+        write_bytes(
+            m,
+            (serde_json::to_string_pretty(&metrics)? + "\n").as_bytes(),
+        )?;
+    }
+    eprintln!(
+        "trained {} on {} rows in {:.2} s{}",
+        file.model.kind(),
+        metrics.train.rows,
+        metrics.train_seconds,
+        match (metrics.epochs, metrics.best_epoch, metrics.rows_per_second) {
+            (Some(e), Some(b), Some(r)) =>
+                format!(" ({e} epochs, best {b}, {:.2} M rows/s)", r / 1e6),
+            _ => String::new(),
+        }
+    );
+    for (name, s) in [
+        ("train", &metrics.train),
+        ("validation", &metrics.validation),
+        ("test", &metrics.test),
+    ] {
+        eprintln!("{}", scores_line(name, s));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn scores_line(name: &str, s: &Scores) -> String {
+    format!(
+        "  {name:<10} rows {:>6}  accuracy {:.4}  majority {:.4}  log loss {:.4}  Brier {:.4}  AUC {:.4}",
+        s.rows, s.accuracy, s.majority_rate, s.log_loss, s.brier, s.auc
+    )
+}
+
+/// `agvplan evaluate`.
+#[derive(Args)]
+pub struct EvaluateArgs {
+    /// Model file.
+    #[arg(long)]
+    model: PathBuf,
+    /// Dataset CSV (`-`: standard input).
+    #[arg(long)]
+    data: PathBuf,
+}
+
+/// Scores a model on every row of a dataset; prints the scores as JSON.
+pub fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
+    let file = ModelFile::load(&args.model)?;
+    let rows = read_csv(&args.data)?;
+    let scores = agvplan::learn::metrics::evaluate(&file.model, &rows);
+    println!("{}", serde_json::to_string_pretty(&scores)?);
+    Ok(ExitCode::SUCCESS)
+}

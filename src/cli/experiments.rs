@@ -1,0 +1,137 @@
+//! Experiment commands: `benchmark-instances`, `experiment`, `merge`.
+
+use super::progress::Bar;
+use agvplan::experiments::benchmark::{generate, DEFAULT_PER_GROUP};
+use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig};
+use agvplan::experiments::runs::Shard;
+use agvplan::io::files::write_new;
+use agvplan::io::read_graph;
+use anyhow::Context;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// `agvplan benchmark-instances`.
+#[derive(Args)]
+pub struct BenchmarkInstancesArgs {
+    #[arg(long, default_value_os_t = ExperimentConfig::default().graph)]
+    graph: PathBuf,
+    /// Instances per group (fine, moderate, difficult, mixed).
+    #[arg(long, default_value_t = DEFAULT_PER_GROUP)]
+    per_group: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Benchmark file to write (`-`: standard output).
+    #[arg(long, default_value_os_t = ExperimentConfig::default().instances)]
+    out: PathBuf,
+    #[arg(long)]
+    force: bool,
+}
+
+/// Draws the seeded benchmark instances.
+pub fn benchmark_instances(args: BenchmarkInstancesArgs) -> anyhow::Result<ExitCode> {
+    let graph = read_graph(&args.graph, None)?;
+    let b = generate(
+        &graph,
+        &args.graph.to_string_lossy(),
+        args.per_group,
+        args.seed,
+    );
+    write_new(&args.out, b.to_json().as_bytes(), args.force)?;
+    eprintln!(
+        "wrote {}: {} instances",
+        args.out.display(),
+        b.instances.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan experiment`.
+#[derive(Args)]
+pub struct ExperimentArgs {
+    #[arg(long, default_value_os_t = ExperimentConfig::default().graph)]
+    graph: PathBuf,
+    #[arg(long, default_value_os_t = ExperimentConfig::default().instances)]
+    instances: PathBuf,
+    /// The network's model file.
+    #[arg(long, default_value_os_t = ExperimentConfig::default().network)]
+    nn: PathBuf,
+    /// Logistic regression's model file.
+    #[arg(long, default_value_os_t = ExperimentConfig::default().logistic)]
+    lr: PathBuf,
+    /// Learners' metrics (for the calibration plot); skipped when absent.
+    #[arg(long, default_value_os_t = ExperimentConfig::default().metrics[0].clone())]
+    nn_metrics: PathBuf,
+    #[arg(long, default_value_os_t = ExperimentConfig::default().metrics[1].clone())]
+    lr_metrics: PathBuf,
+    /// Where the outputs go.
+    #[arg(long, default_value_os_t = ExperimentConfig::default().out_dir)]
+    out_dir: PathBuf,
+    /// Run only shard I of N (1-based): writes runs-shard-I-of-N.csv for `merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs every method on the benchmark instances and writes runs, tables and pictures.
+pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
+    if let Some(t) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .context("setting up threads")?;
+    }
+    let config = ExperimentConfig {
+        graph: args.graph,
+        instances: args.instances,
+        network: args.nn,
+        logistic: args.lr,
+        metrics: [args.nn_metrics, args.lr_metrics],
+        out_dir: args.out_dir,
+        shard: args.shard.as_deref().map(Shard::parse).transpose()?,
+        force: args.force,
+    };
+    let bar = Bar::new(!args.quiet, "{bar:40} {pos}/{len} instances {elapsed}");
+    let outcome = run_experiment(&config, &bar)?;
+    bar.finish();
+    println!(
+        "{} runs of {} instances in {:.1} s -> {}",
+        outcome.runs,
+        outcome.instances,
+        outcome.seconds,
+        outcome.runs_file.display()
+    );
+    for p in &outcome.written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan merge`.
+#[derive(Args)]
+pub struct MergeArgs {
+    /// Shard run files (runs-shard-*.csv).
+    shards: Vec<PathBuf>,
+    #[arg(long, default_value_os_t = ExperimentConfig::default().out_dir)]
+    out_dir: PathBuf,
+    #[arg(long)]
+    force: bool,
+}
+
+/// Joins shards and writes the tables.
+pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
+    let (rows, written) = merge_shards(&args.shards, &args.out_dir, args.force)?;
+    println!("merged {rows} runs");
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

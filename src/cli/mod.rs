@@ -1,0 +1,90 @@
+//! The command line: one file a subject (planning, data and learning, experiments,
+//! benchmarks), the argument groups they share, and how errors become messages and exit codes.
+//! Every pipeline it runs lives in the library.
+
+mod args;
+mod bench;
+mod data;
+mod errors;
+mod experiments;
+mod planning;
+mod progress;
+
+pub use errors::{exit_code, message};
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// `agvplan`: exact multi-criteria mission planning for AGVs.
+#[derive(Parser)]
+#[command(
+    name = "agvplan",
+    version,
+    about = "Exact multi-criteria mission planning for AGVs",
+    after_help = "Exit codes: 0 solved (including a time limit with an incumbent), 1 infeasible or no incumbent, 2 bad input or usage, 3 internal error (a bug), 4 solver failure."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a mission: a walk from --start to --end visiting every --mandatory node.
+    Solve(planning::SolveArgs),
+    /// The exact Pareto front of a mission (JSON, CSV, plots), with the lex, probe and
+    /// distance-only points marked.
+    Pareto(planning::ParetoArgs),
+    /// Plan again from the current node after edges were blocked or re-costed, or new
+    /// mandatory nodes appeared.
+    Replan(planning::ReplanArgs),
+    /// Write the MILP of a mission (stage 1, or stage 2 with --distance-cap) as LP or MPS.
+    ExportLp(planning::ExportArgs),
+    /// Build a waypoint graph on a DEM (default: the shipped one) or a procedural terrain.
+    Terrain(data::TerrainArgs),
+    /// Simulate random missions on a terrain graph and write one CSV row per traversed edge.
+    Simulate(data::SimulateArgs),
+    /// Train a learner of autonomous feasibility on a dataset.
+    Train(data::TrainArgs),
+    /// Score a trained model on a dataset (every row).
+    Evaluate(data::EvaluateArgs),
+    /// Draw the seeded benchmark instances (missions with a weather each).
+    BenchmarkInstances(experiments::BenchmarkInstancesArgs),
+    /// Run every method on the benchmark instances; write runs, tables and pictures.
+    Experiment(experiments::ExperimentArgs),
+    /// Join the runs of `experiment --shard` and write the tables.
+    Merge(experiments::MergeArgs),
+    /// Benchmarks: engines, pareto, tsplib, predict (each writes Markdown to results/).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Solve(a) => planning::solve(a),
+        Command::Pareto(a) => planning::pareto(a),
+        Command::Replan(a) => planning::replan(a),
+        Command::ExportLp(a) => planning::export(a),
+        Command::Terrain(a) => data::terrain(a),
+        Command::Simulate(a) => data::simulate(a),
+        Command::Train(a) => data::train(a),
+        Command::Evaluate(a) => data::evaluate(a),
+        Command::BenchmarkInstances(a) => experiments::benchmark_instances(a),
+        Command::Experiment(a) => experiments::experiment(a),
+        Command::Merge(a) => experiments::merge(a),
+        Command::Bench(c) => bench::bench(c),
+    }
+}
+
+/// Restores the default action of SIGPIPE, so that writing into a closed pipe (`agvplan ... |
+/// head`) ends the program quietly with the usual status, as other Unix tools do. Rust ignores
+/// SIGPIPE by default, which turns the write into a panic.
+pub fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at the start of `main`, before any thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}

@@ -1,0 +1,40 @@
+//! Numbers for people: human-readable summaries round away float noise (`0.7999999999999999`
+//! reads `0.8`); JSON and CSV outputs keep full precision.
+
+/// `x` with at most six significant digits (never fewer than its integer digits), trailing
+/// zeros dropped.
+///
+/// ```
+/// use agvplan::display::number;
+/// assert_eq!(number(0.7999999999999999), "0.8");
+/// assert_eq!(number(7541.999995191418), "7542");
+/// assert_eq!(number(1234567.89), "1234568");
+/// assert_eq!(number(0.000123456789), "0.000123457");
+/// assert_eq!(number(-0.0), "0");
+/// ```
+pub fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let exponent = x.abs().log10().floor() as i32;
+    let decimals = (5 - exponent).clamp(0, 15) as usize;
+    let text = format!("{x:.decimals$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    if text == "-0" {
+        "0".into()
+    } else {
+        text
+    }
+}
+
+/// [`number`] of an optional value, `-` for none.
+pub fn optional(x: Option<f64>) -> String {
+    x.map_or_else(|| "-".to_string(), number)
+}

@@ -1,0 +1,217 @@
+//! The experiment pipeline end to end, as `agvplan experiment` and `agvplan merge` run it:
+//! load the graph, instances and learners, run every method (one shard or all), write the runs,
+//! the tables, the solve times and the pictures.
+
+use super::benchmark::Benchmark;
+use super::runs::{self, Learners, RunRow, Shard};
+use super::{figures, tables};
+use crate::error::{Error, Result};
+use crate::io::files::{check_writable, write_bytes, write_new};
+use crate::io::read_graph;
+use crate::learn::metrics::ReliabilityBin;
+use crate::learn::model_file::ModelFile;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What [`run_experiment`] reads and where it writes. Defaults: the shipped files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentConfig {
+    /// The terrain graph. Default `instances/jacksboro.json`.
+    pub graph: PathBuf,
+    /// The benchmark instances. Default `instances/benchmarks/instances.json`.
+    pub instances: PathBuf,
+    /// The network's model file. Default `results/model-mlp.json`.
+    pub network: PathBuf,
+    /// Logistic regression's model file. Default `results/model-logistic.json`.
+    pub logistic: PathBuf,
+    /// The learners' metrics, for the calibration picture (skipped when either is absent).
+    /// Defaults `results/metrics-mlp.json` and `results/metrics-logistic.json`.
+    pub metrics: [PathBuf; 2],
+    /// Where the outputs go. Default `results`.
+    pub out_dir: PathBuf,
+    /// Run only this shard (its runs go to `runs-shard-I-of-N.csv`, no tables). Default all.
+    pub shard: Option<Shard>,
+    /// Overwrite existing outputs. Default false.
+    pub force: bool,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        Self {
+            graph: "instances/jacksboro.json".into(),
+            instances: "instances/benchmarks/instances.json".into(),
+            network: "results/model-mlp.json".into(),
+            logistic: "results/model-logistic.json".into(),
+            metrics: [
+                "results/metrics-mlp.json".into(),
+                "results/metrics-logistic.json".into(),
+            ],
+            out_dir: "results".into(),
+            shard: None,
+            force: false,
+        }
+    }
+}
+
+/// What an experiment run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentOutcome {
+    /// Runs made (instances times methods).
+    pub runs: usize,
+    /// Instances of the shard.
+    pub instances: usize,
+    /// Wall-clock seconds of the runs.
+    pub seconds: f64,
+    /// The runs file.
+    pub runs_file: PathBuf,
+    /// Every other file written, in order.
+    pub written: Vec<PathBuf>,
+}
+
+/// Progress of a long pipeline, for a progress bar.
+pub trait Progress: Sync {
+    /// The work is `total` steps.
+    fn start(&self, total: usize);
+    /// One step is done.
+    fn advance(&self);
+}
+
+/// A [`Progress`] that shows nothing.
+pub struct Silent;
+
+impl Progress for Silent {
+    fn start(&self, _: usize) {}
+    fn advance(&self) {}
+}
+
+/// Runs the experiment; see the module documentation.
+pub fn run_experiment(
+    config: &ExperimentConfig,
+    progress: &dyn Progress,
+) -> Result<ExperimentOutcome> {
+    let graph = read_graph(&config.graph, None)?;
+    let bench = Benchmark::load(&config.instances)?;
+    let (nn, lr) = (
+        ModelFile::load(&config.network)?,
+        ModelFile::load(&config.logistic)?,
+    );
+    let learners = Learners {
+        network: &nn.model,
+        logistic: &lr.model,
+    };
+    let shard = config.shard.unwrap_or(Shard::ALL);
+    let dir = &config.out_dir;
+    let (runs_file, times_file) = match config.shard {
+        Some(s) => (
+            dir.join(format!("runs-shard-{}.csv", s.tag())),
+            dir.join(format!("times-shard-{}.csv", s.tag())),
+        ),
+        None => (
+            dir.join("experiment-runs.csv"),
+            dir.join("experiment-times.csv"),
+        ),
+    };
+    check_writable(&runs_file, config.force)?;
+    let instances = shard.size_of(bench.instances.len());
+    progress.start(instances);
+    let started = Instant::now();
+    let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| progress.advance())?;
+    let seconds = started.elapsed().as_secs_f64();
+    runs::write_rows(&runs_file, &rows)?;
+    runs::write_rows(&times_file, &times)?;
+    let mut outcome = ExperimentOutcome {
+        runs: rows.len(),
+        instances,
+        seconds,
+        runs_file,
+        written: vec![times_file],
+    };
+    if config.shard.is_some() {
+        return Ok(outcome);
+    }
+    outcome
+        .written
+        .extend(write_tables(dir, &rows, config.force)?);
+    let times_md = dir.join("solve-times.md");
+    write_bytes(&times_md, tables::solve_times_md(&rows, &times).as_bytes())?;
+    outcome.written.push(times_md);
+    // Pictures: the first instance of each weather class, and the learners' calibration.
+    let terrain = crate::terrain::default_terrain()?;
+    for group in ["fine", "moderate", "difficult"] {
+        if let Some(inst) = bench.instances.iter().find(|i| i.group == group) {
+            outcome
+                .written
+                .extend(figures::pareto_fronts(dir, &graph, inst, &learners)?);
+            outcome
+                .written
+                .extend(figures::walk_map(dir, &terrain, &graph, inst, &learners)?);
+        }
+    }
+    let [nn_metrics, lr_metrics] = &config.metrics;
+    if nn_metrics.exists() && lr_metrics.exists() {
+        outcome.written.extend(figures::calibration(
+            dir,
+            &reliability_bins(nn_metrics)?,
+            &reliability_bins(lr_metrics)?,
+        )?);
+    }
+    Ok(outcome)
+}
+
+/// Joins the run files of shards (`runs-shard-*.csv`) into `experiment-runs.csv` in `out_dir`,
+/// byte-identical to one unsharded run, and writes the tables. Returns the rows merged and
+/// the files written.
+pub fn merge_shards(
+    shards: &[PathBuf],
+    out_dir: &Path,
+    force: bool,
+) -> Result<(usize, Vec<PathBuf>)> {
+    if shards.is_empty() {
+        return Err(Error::setting(
+            "shards",
+            "name the shard run files to merge",
+        ));
+    }
+    let parts = shards
+        .iter()
+        .map(|p| runs::read_rows(p))
+        .collect::<Result<Vec<_>>>()?;
+    let rows = runs::merge(parts)?;
+    let out = out_dir.join("experiment-runs.csv");
+    check_writable(&out, force)?;
+    runs::write_rows(&out, &rows)?;
+    let mut written = vec![out];
+    written.extend(write_tables(out_dir, &rows, force)?);
+    Ok((rows.len(), written))
+}
+
+/// Writes Table 1 and Table 2 (Markdown and CSV) of `rows` into `dir`; returns the paths.
+pub fn write_tables(dir: &Path, rows: &[RunRow], force: bool) -> Result<Vec<PathBuf>> {
+    let (t2md, t2csv) = tables::table2(rows);
+    let files = [
+        ("table1.md", tables::table1_md(rows)),
+        ("table1.csv", tables::table1_csv(rows)),
+        ("table2.md", t2md),
+        ("table2.csv", t2csv),
+    ];
+    let mut out = Vec::new();
+    for (name, text) in files {
+        let p = dir.join(name);
+        write_new(&p, text.as_bytes(), force)?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// The test split's reliability bins of a metrics file (from `agvplan train --metrics`).
+pub fn reliability_bins(path: &Path) -> Result<Vec<ReliabilityBin>> {
+    let text = crate::io::files::read_text(path)?;
+    let bad = |e: serde_json::Error| {
+        Error::parse(
+            crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
+            format!("not a metrics file with test reliability bins: {e}"),
+        )
+    };
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(bad)?;
+    serde_json::from_value(v["test"]["reliability"].clone()).map_err(bad)
+}

@@ -1,0 +1,15 @@
+//! The exact engines, one a file, behind the stage contract of [`stages`]:
+//! - [`full`]: the flow MILP on the whole graph (HiGHS);
+//! - [`reduced`]: the tour MILP on the terminal multigraph, by branch and cut;
+//! - [`pareto_dp`]: the bi-objective Held-Karp DP on Pareto pieces;
+//! - [`scalar_dp`]: shortest paths and Held-Karp, the cross-check;
+//! - [`epsilon_constraint`]: the exact front above the DP's target limit;
+//! - [`probe`]: the paper's greedy probe walk (a heuristic stage).
+
+pub(crate) mod epsilon_constraint;
+pub(crate) mod full;
+pub(crate) mod pareto_dp;
+pub(crate) mod probe;
+pub(crate) mod reduced;
+pub(crate) mod scalar_dp;
+pub(crate) mod stages;

@@ -1,0 +1,7 @@
+//! Solver back ends on a [`crate::planning::model::linear::LinearModel`]: HiGHS for the MILP
+//! ([`highs`]), clarabel for the LP relaxation bound ([`clarabel`]), and the reduced engine's
+//! own branch and cut on the tour model (internal).
+
+pub(crate) mod branch_cut;
+pub mod clarabel;
+pub mod highs;
