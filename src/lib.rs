@@ -1,8 +1,33 @@
 //! agvplan: exact multi-criteria mission planning for autonomous ground vehicles.
 //!
 //! A vehicle drives from a start to a destination of a terrain graph, visiting every node of a
-//! mandatory set, minimising distance and then a preference cost (the predicted need for a
-//! human to take over). See `formulations/README.md` for the model.
+//! mandatory set in any order, minimising distance and then a preference cost (the predicted
+//! need for a human to take over). See `formulations/README.md` for the models.
+//!
+//! ```
+//! use agvplan::io::read_graph;
+//! use agvplan::mission::{MandatorySpec, Mission};
+//! use agvplan::planning::{solve, Objective, SolveSettings, SolveStatus};
+//! let graph = read_graph("instances/sample.tsv".as_ref(), None)?;
+//! let mission = Mission::from_labels(&graph, "depot", "goal", &MandatorySpec::parse("c,d"))?;
+//! let settings = SolveSettings::default().objective(Objective::Lex { eps: 0.1 });
+//! let report = solve(&graph, &mission, &settings)?;
+//! assert_eq!(report.status, SolveStatus::Optimal); // proven, and validated
+//! # Ok::<(), agvplan::Error>(())
+//! ```
+//!
+//! The modules, bottom up:
+//! - [`graph`], [`mission`], [`io`]: the graph, the mission `(s, d, M)`, file formats;
+//! - [`algo`]: one algorithm a file (Dijkstra, bi-objective label setting, Held-Karp, max
+//!   flow, local search);
+//! - [`terrain`], [`sim`], [`learn`]: waypoint graphs on DEMs, the simulator (the teacher and
+//!   its datasets), the learners and the preference costs they give;
+//! - [`planning`]: the public face ([`planning::solve`], [`planning::pareto_front`], settings,
+//!   reports, validation, replanning) over the model layer, solvers, reduction and engines;
+//! - [`experiments`], [`mod@bench`], [`plot`], [`display`]: the paper's experiment, the
+//!   benchmarks, pictures, and numbers for people.
+
+#![warn(missing_docs)]
 
 pub mod algo;
 pub mod bench;
@@ -19,3 +44,8 @@ pub mod sim;
 pub mod terrain;
 
 pub use error::{Error, Result};
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -33,8 +33,16 @@ fn accuracy(model: &dyn Predict, s: &Samples) -> f64 {
         / s.len() as f64
 }
 
-fn no_progress() -> impl FnMut(usize, f64, f64) {
-    |_, _, _| {}
+/// Checks `params` and fits them on `train` (with `valid` for early stopping), silently.
+fn fit<F: Fit>(
+    params: agvplan::Result<F>,
+    train: &Samples,
+    valid: &Samples,
+) -> (F::Model, F::History) {
+    params
+        .unwrap()
+        .fit(train, valid, &mut |_, _, _| {})
+        .unwrap()
 }
 
 #[test]
@@ -45,10 +53,8 @@ fn mlp_learns_xor_that_logistic_regression_cannot() {
         synthetic(1000, 2, xor),
         synthetic(1000, 3, xor),
     );
-    let mlp = MlpParams::default().check().unwrap();
-    let (net, _) = mlp.fit(&train, &valid, &mut no_progress()).unwrap();
-    let lr = LogisticParams::default().check().unwrap();
-    let (logit, _) = lr.fit(&train, &valid, &mut no_progress()).unwrap();
+    let (net, _) = fit(MlpParams::default().check(), &train, &valid);
+    let (logit, _) = fit(LogisticParams::default().check(), &train, &valid);
     let (a_mlp, a_lr) = (accuracy(&net, &test), accuracy(&logit, &test));
     assert!(a_mlp > 0.93, "MLP accuracy {a_mlp}");
     assert!(a_lr < 0.65, "logistic accuracy {a_lr}");
@@ -72,11 +78,7 @@ fn early_stopping_restores_the_best_epoch() {
         patience: 5,
         ..MlpParams::default()
     };
-    let (net, h) = params
-        .check()
-        .unwrap()
-        .fit(&train, &valid, &mut no_progress())
-        .unwrap();
+    let (net, h) = fit(params.check(), &train, &valid);
     assert!(h.epochs > h.best_epoch, "stopped after the best epoch");
     assert_eq!(h.epochs - h.best_epoch, 5, "patience");
     let best = h.valid_loss.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -96,23 +98,19 @@ fn early_stopping_restores_the_best_epoch() {
 fn same_seed_same_model_byte_for_byte() {
     let rule = |r: &[f64]| r[0] + r[1] * r[2] > 0.0;
     let (train, valid) = (synthetic(1500, 6, rule), synthetic(300, 7, rule));
-    let fit = |seed: u64| {
+    let model_json = |seed: u64| {
         let params = MlpParams {
             seed,
             max_epochs: 15,
             ..MlpParams::default()
         };
-        let (net, _) = params
-            .check()
-            .unwrap()
-            .fit(&train, &valid, &mut no_progress())
-            .unwrap();
+        let (net, _) = fit(params.check(), &train, &valid);
         ModelFile::new(Model::Mlp(net), serde_json::json!({ "seed": seed })).to_json()
     };
-    assert_eq!(fit(3), fit(3));
+    assert_eq!(model_json(3), model_json(3));
     assert_ne!(
-        fit(3).replace("\"seed\": 4", "\"seed\": 3"),
-        fit(4).replace("\"seed\": 4", "\"seed\": 3")
+        model_json(3).replace("\"seed\": 4", "\"seed\": 3"),
+        model_json(4).replace("\"seed\": 4", "\"seed\": 3")
     );
 }
 
@@ -128,11 +126,7 @@ fn logistic_probability_is_for_feasible_whatever_the_label_order() {
             s.x[[0, j]] = b;
             s.x[[i, j]] = a;
         }
-        let (m, _) = LogisticParams::default()
-            .check()
-            .unwrap()
-            .fit(&s, &s, &mut no_progress())
-            .unwrap();
+        let (m, _) = fit(LogisticParams::default().check(), &s, &s);
         let probe = Array2::from_shape_vec(
             (2, 5),
             vec![0.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.0, 0.0, -0.9, 0.0],
@@ -151,16 +145,8 @@ fn model_files_round_trip_and_bad_files_are_rejected() {
         max_epochs: 5,
         ..MlpParams::default()
     };
-    let (net, _) = params
-        .check()
-        .unwrap()
-        .fit(&train, &valid, &mut no_progress())
-        .unwrap();
-    let (lr, _) = LogisticParams::default()
-        .check()
-        .unwrap()
-        .fit(&train, &valid, &mut no_progress())
-        .unwrap();
+    let (net, _) = fit(params.check(), &train, &valid);
+    let (lr, _) = fit(LogisticParams::default().check(), &train, &valid);
     for model in [Model::Mlp(net), Model::Logistic(lr)] {
         let text = ModelFile::new(model.clone(), serde_json::Value::Null).to_json();
         let back = ModelFile::parse(&text, None).unwrap();
@@ -171,14 +157,7 @@ fn model_files_round_trip_and_bad_files_are_rejected() {
         );
     }
     let good = ModelFile::new(
-        Model::Logistic(
-            LogisticParams::default()
-                .check()
-                .unwrap()
-                .fit(&train, &valid, &mut no_progress())
-                .unwrap()
-                .0,
-        ),
+        Model::Logistic(fit(LogisticParams::default().check(), &train, &valid).0),
         serde_json::Value::Null,
     )
     .to_json();

@@ -6,6 +6,7 @@ use std::ops::Add;
 /// A cost that can be summed along a path and compared. Costs must be non-negative for
 /// Dijkstra's algorithm to be exact.
 pub trait PathCost: Copy + PartialOrd + Add<Output = Self> + std::fmt::Debug {
+    /// The cost of the empty path.
     fn zero() -> Self;
     /// A total order (floats compared with `total_cmp`).
     fn total_cmp(&self, other: &Self) -> Ordering;

@@ -13,6 +13,7 @@ use std::collections::BinaryHeap;
 /// Shortest-path tree from one source.
 #[derive(Debug, Clone)]
 pub struct ShortestPaths<C> {
+    /// The tree's root.
     pub source: NodeId,
     /// Cost to each node, `None` if unreachable.
     pub cost: Vec<Option<C>>,

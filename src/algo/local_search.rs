@@ -10,8 +10,13 @@ use rand::{Rng, SeedableRng};
 /// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Ends {
+    /// Back at node 0.
     Cycle,
-    Path { end: usize },
+    /// At node `end` (a path from node 0).
+    Path {
+        /// The last node.
+        end: usize,
+    },
 }
 
 /// Cost of an order (node 0 first), including the closing step of a cycle.

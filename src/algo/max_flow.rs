@@ -14,6 +14,7 @@ pub struct FlowNetwork {
 }
 
 impl FlowNetwork {
+    /// A network of `n` nodes and no arcs.
     pub fn new(n: usize) -> Self {
         Self {
             n,

@@ -16,8 +16,11 @@ use std::collections::BinaryHeap;
 /// A kept label: the costs of one Pareto-optimal path, and the label it extends.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Label {
+    /// Distance of the path to `node`.
     pub distance: f64,
+    /// Preference of the path to `node`.
     pub preference: f64,
+    /// Where the path ends.
     pub node: NodeId,
     /// Index of the previous label on the path, `u32::MAX` at the source.
     pub parent: u32,
@@ -26,7 +29,9 @@ pub struct Label {
 /// All Pareto-optimal labels from one source.
 #[derive(Debug, Clone)]
 pub struct ParetoPaths {
+    /// The searches' root.
     pub source: NodeId,
+    /// Every non-dominated label, at every node.
     pub labels: Vec<Label>,
     /// Kept labels of each node, by increasing distance (so decreasing preference).
     pub at: Vec<Vec<u32>>,

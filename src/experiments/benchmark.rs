@@ -10,25 +10,34 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The `format` field of a benchmark file.
 pub const FORMAT_NAME: &str = "agvplan-benchmarks";
+/// The `version` field this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
 
 /// One instance: a mission, a weather, and the seed of its simulations.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Instance {
+    /// Position in the benchmark, from 0.
     pub id: u32,
     /// `fine`, `moderate`, `difficult` (weather drawn in that class) or `mixed` (each
     /// component uniform in 0..=10).
     pub group: String,
+    /// The weather of the mission.
     pub weather: Weather,
+    /// Start node label.
     pub start: String,
+    /// End node label.
     pub end: String,
+    /// Mandatory node labels.
     pub mandatory: Vec<String>,
+    /// Seed of the simulations that count the walk's interventions.
     pub simulation_seed: u64,
 }
 
 impl Instance {
+    /// The mission on `graph` (labels resolved).
     pub fn mission(&self, graph: &Graph) -> Result<Mission> {
         Mission::from_labels(
             graph,
@@ -43,11 +52,15 @@ impl Instance {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Benchmark {
+    /// Always [`FORMAT_NAME`].
     pub format: String,
+    /// Always [`FORMAT_VERSION`].
     pub version: u32,
     /// The graph the instances refer to.
     pub graph: String,
+    /// The seed the instances were drawn with.
     pub seed: u64,
+    /// The instances, group by group.
     pub instances: Vec<Instance>,
 }
 
@@ -94,6 +107,7 @@ pub fn generate(graph: &Graph, graph_name: &str, per_group: usize, seed: u64) ->
 }
 
 impl Benchmark {
+    /// The file's JSON text (pretty, with a final newline).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("benchmarks serialise") + "\n"
     }

@@ -19,7 +19,9 @@ use std::path::Path;
 pub enum Source {
     /// No preferences (distance only).
     None,
+    /// The network's predictions.
     Network,
+    /// Logistic regression's predictions.
     Logistic,
     /// The simulator's true failure probabilities.
     Oracle,
@@ -28,8 +30,11 @@ pub enum Source {
 /// A compared method: a preference source and an objective.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Method {
+    /// The name in the tables.
     pub name: &'static str,
+    /// Where its preferences come from.
     pub source: Source,
+    /// What it optimises.
     pub objective: Objective,
 }
 
@@ -85,15 +90,25 @@ pub const SIMULATIONS: u64 = 100;
 /// the rest does not.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRow {
+    /// The instance's id.
     pub instance: u32,
+    /// Its group (weather class or `mixed`).
     pub group: String,
+    /// Rain, 0..10.
     pub rain: u8,
+    /// Fog, 0..10.
     pub fog: u8,
+    /// Wind, 0..10.
     pub wind: u8,
+    /// Mandatory nodes of the mission.
     pub mandatory: usize,
+    /// The method's name.
     pub method: String,
+    /// The solve's status.
     pub status: String,
+    /// The engine that ran.
     pub engine: String,
+    /// Distance of the walk, metres.
     pub distance: f64,
     /// One seeded simulation of the walk (the instance's seed, the same for every method).
     pub interventions: u32,
@@ -101,20 +116,26 @@ pub struct RunRow {
     pub interventions_mean100: f64,
     /// Sum of the true failure probabilities along the walk.
     pub interventions_expected: f64,
+    /// Steps of the walk.
     pub steps: usize,
 }
 
 /// Solve time of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunTime {
+    /// The instance's id.
     pub instance: u32,
+    /// The method's name.
     pub method: String,
+    /// Wall-clock seconds of the solve.
     pub solve_seconds: f64,
 }
 
 /// The learners the methods use.
 pub struct Learners<'a> {
+    /// The paper's network.
     pub network: &'a (dyn Predict + Sync),
+    /// The logistic-regression baseline.
     pub logistic: &'a (dyn Predict + Sync),
 }
 
@@ -216,7 +237,9 @@ fn run_instance(
 /// `index` modulo `count`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// Which shard, from 0.
     pub index: usize,
+    /// How many shards.
     pub count: usize,
 }
 

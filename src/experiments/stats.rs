@@ -7,9 +7,13 @@ use statrs::distribution::{ChiSquared, ContinuousCDF, StudentsT};
 /// A paired t-test of `a - b`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PairedT {
+    /// Pairs.
     pub n: usize,
+    /// Mean of `a - b`.
     pub mean_difference: f64,
+    /// The t statistic.
     pub t: f64,
+    /// Degrees of freedom.
     pub df: f64,
     /// Two-sided p-value.
     pub p: f64,
@@ -57,8 +61,11 @@ pub fn paired_t(a: &[f64], b: &[f64]) -> Option<PairedT> {
 /// A chi-square test of homogeneity on a contingency table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ChiSquare {
+    /// The chi-square statistic.
     pub statistic: f64,
+    /// Degrees of freedom.
     pub df: f64,
+    /// Upper-tail p-value.
     pub p: f64,
 }
 

@@ -19,6 +19,7 @@ pub struct GraphBuilder {
 }
 
 impl GraphBuilder {
+    /// An empty builder.
     pub fn new() -> Self {
         Self::default()
     }
@@ -52,6 +53,7 @@ impl GraphBuilder {
         }
     }
 
+    /// The node with `label`, if added.
     pub fn find(&self, label: &str) -> Option<NodeId> {
         self.graph.find(label)
     }
@@ -102,6 +104,7 @@ impl GraphBuilder {
         self.graph.node_count()
     }
 
+    /// The graph, with its adjacency built.
     pub fn build(self) -> Graph {
         self.graph
     }

@@ -44,8 +44,11 @@ pub struct Edge {
 /// A directed use of an edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Arc {
+    /// The edge the arc traverses.
     pub edge: EdgeId,
+    /// Its tail.
     pub from: NodeId,
+    /// Its head.
     pub to: NodeId,
 }
 
@@ -65,24 +68,31 @@ pub struct Graph {
 }
 
 impl Graph {
+    /// Nodes of the graph.
     pub fn node_count(&self) -> usize {
         self.inner.node_count()
     }
+    /// Edges of the graph.
     pub fn edge_count(&self) -> usize {
         self.inner.edge_count()
     }
+    /// Arcs (two per edge).
     pub fn arc_count(&self) -> usize {
         2 * self.inner.edge_count()
     }
+    /// Node `id`.
     pub fn node(&self, id: NodeId) -> &Node {
         &self.inner[id]
     }
+    /// Edge `id`.
     pub fn edge(&self, id: EdgeId) -> &Edge {
         &self.inner[id]
     }
+    /// Edge `id`, to change its attributes.
     pub fn edge_mut(&mut self, id: EdgeId) -> &mut Edge {
         &mut self.inner[id]
     }
+    /// The label of node `id`.
     pub fn label(&self, id: NodeId) -> &str {
         &self.inner[id].label
     }
@@ -96,9 +106,11 @@ impl Graph {
             .edge_endpoints(id)
             .expect("edge id belongs to this graph")
     }
+    /// Every node id, in order.
     pub fn node_ids(&self) -> impl Iterator<Item = NodeId> + '_ {
         self.inner.node_indices()
     }
+    /// Every edge id, in order.
     pub fn edge_ids(&self) -> impl Iterator<Item = EdgeId> + '_ {
         self.inner.edge_indices()
     }
@@ -157,6 +169,7 @@ impl Graph {
     pub fn preference(&self, id: EdgeId) -> f64 {
         self.inner[id].preference.unwrap_or(0.0)
     }
+    /// The distance of edge `id`.
     pub fn distance(&self, id: EdgeId) -> f64 {
         self.inner[id].distance
     }

@@ -57,8 +57,11 @@ struct GraphRecord {
 /// A graph with the free-form metadata its JSON file carried (e.g. provenance).
 #[derive(Debug, Clone, Default)]
 pub struct GraphDocument {
+    /// The graph's name, if given.
     pub name: Option<String>,
+    /// Free-form metadata (provenance, parameters), kept as read.
     pub metadata: BTreeMap<String, serde_json::Value>,
+    /// The graph.
     pub graph: Graph,
 }
 

@@ -13,20 +13,30 @@ use std::path::PathBuf;
 /// Edge weight types supported.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WeightType {
+    /// Euclidean, rounded to the nearest integer.
     Euc2d,
+    /// Euclidean, rounded up.
     Ceil2d,
+    /// Pseudo-Euclidean (att48, att532).
     Att,
+    /// Geographical, on the idealised sphere of TSPLIB.
     Geo,
+    /// An explicit matrix in one of the layouts.
     Explicit(MatrixFormat),
 }
 
 /// Layouts of an `EXPLICIT` matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MatrixFormat {
+    /// The whole matrix, row by row.
     FullMatrix,
+    /// The strict upper triangle, row by row.
     UpperRow,
+    /// The strict lower triangle, row by row.
     LowerRow,
+    /// The upper triangle with the diagonal, row by row.
     UpperDiagRow,
+    /// The lower triangle with the diagonal, row by row.
     LowerDiagRow,
 }
 

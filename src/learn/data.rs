@@ -10,7 +10,9 @@ pub const FEATURES: [&str; 5] = ["rain", "fog", "wind", "max_slope", "distance"]
 /// Features `x` (one row per traversal) and labels `y` (1 = feasible).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
+    /// Features, one row per sample.
     pub x: Array2<f64>,
+    /// Labels (1: feasible).
     pub y: Vec<u8>,
 }
 
@@ -27,9 +29,11 @@ impl Samples {
         }
         Self { x, y }
     }
+    /// Samples.
     pub fn len(&self) -> usize {
         self.y.len()
     }
+    /// Whether there are no samples.
     pub fn is_empty(&self) -> bool {
         self.y.is_empty()
     }
@@ -38,7 +42,9 @@ impl Samples {
 /// Per-feature mean and standard deviation of a training set, applied to every input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Standardizer {
+    /// Per-feature mean of the training set.
     pub mean: Vec<f64>,
+    /// Per-feature standard deviation (1 where it is 0).
     pub std: Vec<f64>,
 }
 
@@ -55,6 +61,7 @@ impl Standardizer {
                 .collect(),
         }
     }
+    /// `(x - mean) / std`, column by column.
     pub fn transform(&self, x: &Array2<f64>) -> Array2<f64> {
         let mean = Array1::from(self.mean.clone());
         let std = Array1::from(self.std.clone());

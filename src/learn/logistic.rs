@@ -17,8 +17,11 @@ use std::time::Instant;
 /// L-BFGS, gradient tolerance 1e-6.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LogisticParams {
+    /// L2 weight (linfa's `alpha`).
     pub alpha: f64,
+    /// Most L-BFGS iterations.
     pub max_iterations: u64,
+    /// Gradient norm at which the optimiser stops.
     pub gradient_tolerance: f64,
 }
 
@@ -37,6 +40,7 @@ impl Default for LogisticParams {
 pub struct ValidLogisticParams(LogisticParams);
 
 impl LogisticParams {
+    /// Validates the parameters.
     pub fn check(&self) -> Result<ValidLogisticParams> {
         if !(self.alpha.is_finite() && self.alpha >= 0.0) {
             return Err(Error::setting("alpha", "must be finite and >= 0"));
@@ -57,14 +61,18 @@ impl LogisticParams {
 /// `p(feasible) = sigmoid(weights . standardised(x) + intercept)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Logistic {
+    /// Input standardisation, from the training set.
     pub standardizer: Standardizer,
+    /// Weights of the standardised features (for `p(feasible)`).
     pub weights: Vec<f64>,
+    /// Intercept (for `p(feasible)`).
     pub intercept: f64,
 }
 
 /// How the fit went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LogisticHistory {
+    /// Wall-clock seconds of the fit.
     pub seconds: f64,
 }
 

@@ -7,16 +7,22 @@ use serde::{Deserialize, Serialize};
 /// One reliability bin: predictions in `[lower, upper)` (the last bin includes 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReliabilityBin {
+    /// Lower end of the bin.
     pub lower: f64,
+    /// Upper end of the bin.
     pub upper: f64,
+    /// Predictions in the bin.
     pub count: usize,
+    /// Their mean.
     pub mean_predicted: f64,
+    /// The share of them labelled feasible.
     pub observed_rate: f64,
 }
 
 /// All scores of a prediction set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Scores {
+    /// Rows scored.
     pub rows: usize,
     /// Fraction of rows with label 1.
     pub positive_rate: f64,
@@ -24,9 +30,13 @@ pub struct Scores {
     pub majority_rate: f64,
     /// Accuracy of thresholding `p` at 0.5.
     pub accuracy: f64,
+    /// Mean binary cross-entropy.
     pub log_loss: f64,
+    /// Mean squared error of the probability (Brier score).
     pub brier: f64,
+    /// Area under the ROC curve.
     pub auc: f64,
+    /// Reliability (calibration) bins.
     pub reliability: Vec<ReliabilityBin>,
 }
 

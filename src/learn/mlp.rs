@@ -21,13 +21,19 @@ use std::time::Instant;
 /// seed 1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MlpParams {
+    /// Widths of the hidden layers.
     pub hidden: Vec<usize>,
+    /// SGD step size.
     pub learning_rate: f64,
+    /// SGD momentum.
     pub momentum: f64,
+    /// Mini-batch size.
     pub batch_size: usize,
+    /// Most epochs.
     pub max_epochs: usize,
     /// Epochs without a better validation loss before stopping.
     pub patience: usize,
+    /// Seed of the initialisation and the shuffling.
     pub seed: u64,
 }
 
@@ -50,6 +56,7 @@ impl Default for MlpParams {
 pub struct ValidMlpParams(MlpParams);
 
 impl MlpParams {
+    /// Validates the hyper-parameters.
     pub fn check(&self) -> Result<ValidMlpParams> {
         let bad = |m: &str| Err(Error::setting("mlp", m));
         if self.hidden.is_empty() || self.hidden.contains(&0) {
@@ -71,7 +78,9 @@ impl MlpParams {
 /// One fully connected layer: `out = in . w + b`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Layer {
+    /// Weights, `inputs x outputs`.
     pub w: Array2<f64>,
+    /// Biases.
     pub b: Array1<f64>,
 }
 
@@ -81,18 +90,26 @@ pub type LayerGradient = (Array2<f64>, Array1<f64>);
 /// A trained network with the standardisation of its training set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mlp {
+    /// Input standardisation, from the training set.
     pub standardizer: Standardizer,
+    /// The layers, input to output.
     pub layers: Vec<Layer>,
 }
 
 /// How training went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrainHistory {
+    /// Epochs run.
     pub epochs: usize,
+    /// The epoch whose weights were kept (least validation loss).
     pub best_epoch: usize,
+    /// Training loss per epoch.
     pub train_loss: Vec<f64>,
+    /// Validation loss per epoch.
     pub valid_loss: Vec<f64>,
+    /// Wall-clock seconds of training.
     pub seconds: f64,
+    /// Training rows processed per second.
     pub rows_per_second: f64,
 }
 

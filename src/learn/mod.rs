@@ -22,7 +22,9 @@ pub trait Predict {
 
 /// Checked hyper-parameters that train a model.
 pub trait Fit {
+    /// The trained model.
     type Model: Predict;
+    /// What training reports (loss curves, time).
     type History;
     /// Trains on `train`, using `valid` for early stopping where the learner has it;
     /// `progress(epoch, train_loss, valid_loss)` is called after each epoch.

@@ -9,18 +9,23 @@ use crate::error::{Error, Location, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The `format` field of a model file.
 pub const FORMAT_NAME: &str = "agvplan-model";
+/// The `version` field this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
 
 /// A trained learner.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Model {
+    /// The paper's network.
     Mlp(Mlp),
+    /// Logistic regression.
     Logistic(Logistic),
 }
 
 impl Model {
+    /// `mlp` or `logistic`.
     pub fn kind(&self) -> &'static str {
         match self {
             Model::Mlp(_) => "mlp",
@@ -42,9 +47,13 @@ impl Predict for Model {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
+    /// Always [`FORMAT_NAME`].
     pub format: String,
+    /// Always [`FORMAT_VERSION`].
     pub version: u32,
+    /// The feature names, in input order.
     pub features: Vec<String>,
+    /// The model.
     pub model: Model,
     /// Free-form training record (parameters, history, data file).
     #[serde(default)]
@@ -52,6 +61,7 @@ pub struct ModelFile {
 }
 
 impl ModelFile {
+    /// A file for `model`, with how it was trained.
     pub fn new(model: Model, training: serde_json::Value) -> Self {
         Self {
             format: FORMAT_NAME.into(),
@@ -62,6 +72,7 @@ impl ModelFile {
         }
     }
 
+    /// The file's JSON text.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("models serialise") + "\n"
     }

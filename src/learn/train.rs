@@ -14,7 +14,9 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LearnerKind {
+    /// The paper's network.
     Mlp,
+    /// Logistic regression.
     Logistic,
 }
 
@@ -24,13 +26,21 @@ pub const SPLIT: [f64; 2] = [0.7, 0.15];
 /// Scores on the splits and the cost of training.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
+    /// Which learner.
     pub learner: LearnerKind,
+    /// Scores on the training split.
     pub train: Scores,
+    /// Scores on the validation split.
     pub validation: Scores,
+    /// Scores on the test split.
     pub test: Scores,
+    /// Wall-clock seconds of training.
     pub train_seconds: f64,
+    /// Training rows per second (MLP).
     pub rows_per_second: Option<f64>,
+    /// Epochs run (MLP).
     pub epochs: Option<usize>,
+    /// The epoch kept (MLP).
     pub best_epoch: Option<usize>,
 }
 

@@ -4,7 +4,7 @@
 //! A [`Replanner`] keeps the Pareto searches of the engines on pieces (`dp`, `reduced`) in a
 //! [`PieceCache`] from plan to plan: after edges are blocked or made costlier, a search is
 //! reused wherever none of its Pareto pieces to the terminals crosses a changed edge (see
-//! [`crate::planning::reduction::pieces`] for why that is exact); an edge made cheaper empties the cache.
+//! `planning/reduction/pieces.rs` for why that is exact); an edge made cheaper empties the cache.
 //! The full-graph MILP (with a pass limit) reuses nothing.
 
 use super::reduction::pieces::PieceCache;
@@ -113,6 +113,7 @@ pub struct Replanner {
 }
 
 impl Replanner {
+    /// A replanner on `graph` with `settings` (checked here).
     pub fn new(graph: Graph, settings: &SolveSettings) -> Result<Self> {
         Ok(Self {
             graph,

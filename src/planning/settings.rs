@@ -18,12 +18,18 @@ pub enum Objective {
     Distance,
     /// Minimise distance (`D*`), then preference subject to `distance <= (1 + eps) D*`, then
     /// (for `eps > 0`) distance at that preference. `eps = 0` is the exact lexicographic optimum.
-    Lex { eps: f64 },
+    Lex {
+        /// Allowed relative excess over the shortest distance.
+        eps: f64,
+    },
     /// The paper's PCMCO: a probe walk gives `P0`; minimise distance subject to
     /// `preference <= P0`, then preference at that distance.
     Probe,
     /// Minimise `distance + lambda * preference`.
-    Weighted { lambda: f64 },
+    Weighted {
+        /// Weight of preference against distance.
+        lambda: f64,
+    },
 }
 
 impl Objective {
@@ -31,6 +37,7 @@ impl Objective {
     pub fn needs_preferences(&self) -> bool {
         !matches!(self, Objective::Distance)
     }
+    /// The objective's name (`distance`, `lex`, `probe`, `weighted`).
     pub fn name(&self) -> &'static str {
         match self {
             Objective::Distance => "distance",
@@ -69,7 +76,9 @@ pub enum Engine {
 /// limit, HiGHS's default threads, LP bound on, connectivity Auto.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolveSettings {
+    /// What to optimise. Default: distance.
     pub objective: Objective,
+    /// Which engine. Default: auto.
     pub engine: Engine,
     /// At most this many passes through any node (`None`: unbounded).
     pub max_passes: Option<u32>,
@@ -79,6 +88,7 @@ pub struct SolveSettings {
     pub threads: Option<u32>,
     /// Solve each stage's LP relaxation with clarabel and report it as the lower bound.
     pub lp_bound: bool,
+    /// The full MILP's connectivity. Default: auto.
     pub connectivity: ConnectivityChoice,
 }
 
@@ -101,6 +111,7 @@ impl Default for SolveSettings {
 pub struct CheckedSettings(pub(crate) SolveSettings);
 
 impl CheckedSettings {
+    /// The settings.
     pub fn get(&self) -> &SolveSettings {
         &self.0
     }
@@ -123,30 +134,37 @@ impl SolveSettings {
         }
     }
 
+    /// Sets what to optimise.
     pub fn objective(mut self, o: Objective) -> Self {
         self.objective = o;
         self
     }
+    /// Sets the engine.
     pub fn engine(mut self, e: Engine) -> Self {
         self.engine = e;
         self
     }
+    /// Sets the pass limit.
     pub fn max_passes(mut self, n: Option<u32>) -> Self {
         self.max_passes = n;
         self
     }
+    /// Sets the time limit, seconds.
     pub fn time_limit(mut self, t: Option<f64>) -> Self {
         self.time_limit = t;
         self
     }
+    /// Sets HiGHS's threads.
     pub fn threads(mut self, t: Option<u32>) -> Self {
         self.threads = t;
         self
     }
+    /// Turns the LP relaxation bound on or off.
     pub fn lp_bound(mut self, on: bool) -> Self {
         self.lp_bound = on;
         self
     }
+    /// Sets how the full MILP's connectivity is chosen.
     pub fn connectivity(mut self, c: ConnectivityChoice) -> Self {
         self.connectivity = c;
         self

@@ -9,15 +9,20 @@ use crate::mission::Mission;
 /// What a walk must satisfy beyond being a walk of the mission.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Requirements {
+    /// At most this many passes through a node.
     pub max_passes: Option<u32>,
+    /// Largest total distance.
     pub distance_cap: Option<f64>,
+    /// Largest total preference.
     pub preference_cap: Option<f64>,
 }
 
 /// Costs recomputed from the walk.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Recomputed {
+    /// Total distance, recomputed.
     pub distance: f64,
+    /// Total preference, recomputed.
     pub preference: f64,
 }
 

@@ -27,7 +27,9 @@ pub fn hillshade(t: &Terrain) -> ndarray::Array2<f64> {
 
 /// A walk to draw, with its colour.
 pub struct WalkLayer<'a> {
+    /// The walk's nodes.
     pub walk: &'a [NodeId],
+    /// Its colour.
     pub color: RGBColor,
 }
 

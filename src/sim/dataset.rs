@@ -17,14 +17,23 @@ use std::path::Path;
 /// One traversed edge. `label` is 1 when the traversal was feasible (no human needed).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Row {
+    /// Rain, 0..10.
     pub rain: u8,
+    /// Fog, 0..10.
     pub fog: u8,
+    /// Wind, 0..10.
     pub wind: u8,
+    /// The edge's steepest slope, degrees.
     pub max_slope: f64,
+    /// The edge's 3-D distance, metres.
     pub distance: f64,
+    /// 1 if the vehicle got through without a take-over.
     pub label: u8,
+    /// The mission the row comes from (splits are by mission).
     pub mission: u32,
+    /// The edge's index in the graph.
     pub edge: u32,
+    /// The class of the mission's weather.
     pub weather_class: WeatherClass,
 }
 
@@ -45,11 +54,14 @@ impl Row {
 /// walks, seed 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DatasetParams {
+    /// Missions simulated.
     pub missions: usize,
+    /// Most mandatory nodes per mission.
     pub max_mandatory: usize,
     /// Share of missions driven on a walk planned with randomly perturbed distances, so the
     /// data are not only shortest walks.
     pub randomised_share: f64,
+    /// Seed of the missions, weather and outcomes.
     pub seed: u64,
 }
 
@@ -339,11 +351,17 @@ pub fn split_by_mission(rows: &[Row], fractions: [f64; 2], seed: u64) -> [Vec<us
 /// Interventions of distance-optimal walks on `per_class` random missions per weather class.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ClassCalibration {
+    /// The weather class.
     pub class: WeatherClass,
+    /// Missions measured.
     pub instances: usize,
+    /// Mean interventions in one simulation per walk.
     pub mean_sampled: f64,
+    /// Mean expected interventions (sum of failure probabilities).
     pub mean_expected: f64,
+    /// Mean walk length, metres.
     pub mean_distance_m: f64,
+    /// Mean steps per walk.
     pub mean_steps: f64,
 }
 

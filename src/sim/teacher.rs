@@ -31,22 +31,31 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Cause {
+    /// Slipping on a steep slope (worse in rain).
     Traction,
+    /// Stuck in mud on a wet edge after rain.
     Mud,
+    /// Lost perception in vegetation and fog.
     Perception,
+    /// Blown off course on an exposed edge.
     Wind,
+    /// Too slow: the traversal timed out.
     Timeout,
+    /// A random fault.
     Glitch,
 }
 
 /// One traversal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Outcome {
+    /// Through without a take-over.
     Feasible,
+    /// A human took over, for this cause.
     Intervention(Cause),
 }
 
 impl Outcome {
+    /// Whether the traversal needed no take-over.
     pub fn is_feasible(&self) -> bool {
         matches!(self, Outcome::Feasible)
     }
@@ -94,6 +103,7 @@ pub struct FailureModel {
     pub speed: f64,
     /// Slow-down per unit rain (default 1.0) and fog (default 1.5).
     pub slow_rain: f64,
+    /// Slow-down per unit fog (default 1.5).
     pub slow_fog: f64,
     /// Time limit of one traversal, minutes (default 11).
     pub timeout: f64,

@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 /// A weather; each component is in `0..=10`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Weather {
+    /// Rain, 0..10.
     pub rain: u8,
+    /// Fog, 0..10.
     pub fog: u8,
+    /// Wind, 0..10.
     pub wind: u8,
 }
 
@@ -65,12 +68,16 @@ impl Weather {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WeatherClass {
+    /// Every component 0-3.
     Fine,
+    /// Every component 4-6.
     Moderate,
+    /// Every component 7-10.
     Difficult,
 }
 
 impl WeatherClass {
+    /// The three classes, mildest first.
     pub const ALL: [WeatherClass; 3] = [
         WeatherClass::Fine,
         WeatherClass::Moderate,
@@ -86,6 +93,7 @@ impl WeatherClass {
         }
     }
 
+    /// `fine`, `moderate` or `difficult`.
     pub fn name(self) -> &'static str {
         match self {
             WeatherClass::Fine => "fine",
@@ -94,6 +102,7 @@ impl WeatherClass {
         }
     }
 
+    /// The class named `text`, if any.
     pub fn parse(text: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|c| c.name() == text)
     }

@@ -15,8 +15,11 @@ pub struct EdgeConditions {
     pub distance: f64,
     /// Steepest segment, degrees.
     pub max_slope: f64,
+    /// Topographic wetness, 0..1.
     pub wetness: f64,
+    /// Vegetation density, 0..1.
     pub vegetation: f64,
+    /// Exposure (topographic position), 0..1.
     pub exposure: f64,
     /// Standard deviation of segment slopes, degrees.
     pub roughness: f64,

@@ -32,9 +32,11 @@ pub fn metres_per_degree(lat: f64) -> (f64, f64) {
 }
 
 impl Terrain {
+    /// Grid rows (north to south).
     pub fn rows(&self) -> usize {
         self.elevation.nrows()
     }
+    /// Grid columns (west to east).
     pub fn cols(&self) -> usize {
         self.elevation.ncols()
     }

@@ -16,9 +16,13 @@ use ndarray::Array2;
 /// The hidden fields of a terrain.
 #[derive(Debug, Clone)]
 pub struct HiddenFields {
+    /// Slope, degrees, per cell.
     pub slope: Array2<f64>,
+    /// Topographic wetness, 0..1, per cell.
     pub wetness: Array2<f64>,
+    /// Exposure, 0..1, per cell.
     pub exposure: Array2<f64>,
+    /// Vegetation density, 0..1, per cell.
     pub vegetation: Array2<f64>,
 }
 

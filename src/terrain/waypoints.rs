@@ -17,11 +17,13 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 /// waypoint spacing, slope limit 25 degrees, seed 1.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WaypointParams {
+    /// Waypoints sampled.
     pub waypoints: usize,
     /// Longest edge, as a multiple of the waypoint spacing.
     pub max_edge_factor: f64,
     /// Edges whose profile is steeper than this (degrees) are impassable and dropped.
     pub max_slope: f64,
+    /// Seed of the sampling and of the hidden fields.
     pub seed: u64,
 }
 

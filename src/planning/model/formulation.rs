@@ -67,7 +67,9 @@ pub fn with_slack(v: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StageObjective {
+    /// Minimise distance.
     Distance,
+    /// Minimise preference.
     Preference,
     /// `distance + lambda * preference`.
     Weighted(f64),
@@ -76,7 +78,9 @@ pub enum StageObjective {
 /// An upper bound on one criterion (the epsilon-constraint of a stage).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Cap {
+    /// Which criterion is capped.
     pub criterion: Criterion,
+    /// Its largest value.
     pub value: f64,
 }
 
@@ -84,17 +88,22 @@ pub struct Cap {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Criterion {
+    /// Distance.
     Distance,
+    /// Preference.
     Preference,
 }
 
 /// A compiled model with handles to its arc columns and criteria.
 #[derive(Debug, Clone)]
 pub struct CompiledModel {
+    /// The linear model.
     pub model: LinearModel,
     /// Column of arc `a` (dense arc index, see [`crate::graph::Arc::index`]).
     pub arc_cols: Vec<Col>,
+    /// Total distance of the arcs used.
     pub distance: LinExpr,
+    /// Total preference of the arcs used.
     pub preference: LinExpr,
 }
 
@@ -118,6 +127,7 @@ pub struct FlowFormulation<'a> {
 }
 
 impl<'a> FlowFormulation<'a> {
+    /// A builder for `mission` on `graph`: no pass limit, multi-commodity connectivity, no caps.
     pub fn new(graph: &'a Graph, mission: &'a Mission) -> Self {
         Self {
             graph,
@@ -133,6 +143,7 @@ impl<'a> FlowFormulation<'a> {
         self.max_passes = n;
         self
     }
+    /// How connectivity is enforced.
     pub fn connectivity(mut self, c: Connectivity) -> Self {
         self.connectivity = c;
         self
@@ -142,6 +153,7 @@ impl<'a> FlowFormulation<'a> {
         self.caps.push(Cap { criterion, value });
         self
     }
+    /// Adds caps.
     pub fn caps(mut self, caps: &[Cap]) -> Self {
         self.caps.extend_from_slice(caps);
         self

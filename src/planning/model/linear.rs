@@ -9,39 +9,53 @@ pub struct Col(pub usize);
 /// A column (variable).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// Readable name (for LP/MPS export).
     pub name: String,
+    /// Lower bound.
     pub lower: f64,
+    /// Upper bound (`f64::INFINITY`: none).
     pub upper: f64,
+    /// Whether the column is integer.
     pub integer: bool,
 }
 
 /// Sense of a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sense {
+    /// `<=`.
     Le,
+    /// `>=`.
     Ge,
+    /// `=`.
     Eq,
 }
 
 /// A row `sum coef * col (sense) rhs`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// Readable name (for LP/MPS export).
     pub name: String,
+    /// Coefficients by column.
     pub terms: Vec<(Col, f64)>,
+    /// The row's sense.
     pub sense: Sense,
+    /// Right-hand side.
     pub rhs: f64,
 }
 
 /// A linear expression: terms summed, no constant.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LinExpr {
+    /// Coefficients by column.
     pub terms: Vec<(Col, f64)>,
 }
 
 impl LinExpr {
+    /// The zero expression.
     pub fn new() -> Self {
         Self::default()
     }
+    /// Adds `coef * col`.
     pub fn add(&mut self, col: Col, coef: f64) -> &mut Self {
         if coef != 0.0 {
             self.terms.push((col, coef));
@@ -78,13 +92,18 @@ impl LinExpr {
 /// A minimisation problem.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LinearModel {
+    /// The model's name.
     pub name: String,
+    /// Columns, by index.
     pub columns: Vec<Column>,
+    /// Rows.
     pub rows: Vec<Row>,
+    /// The expression minimised.
     pub objective: LinExpr,
 }
 
 impl LinearModel {
+    /// An empty model called `name`.
     pub fn new(name: impl Into<String>) -> Self {
         Self {
             name: name.into(),
@@ -110,6 +129,7 @@ impl LinearModel {
             rhs,
         });
     }
+    /// Sets the expression minimised.
     pub fn set_objective(&mut self, expr: LinExpr) {
         self.objective = expr.normalized();
     }
@@ -129,9 +149,11 @@ impl LinearModel {
         }
         m
     }
+    /// Integer columns.
     pub fn integer_count(&self) -> usize {
         self.columns.iter().filter(|c| c.integer).count()
     }
+    /// Non-zero coefficients of the rows.
     pub fn nonzero_count(&self) -> usize {
         self.rows.iter().map(|r| r.terms.len()).sum()
     }

@@ -1,5 +1,5 @@
 //! The model layer, solver-neutral: a linear model ([`linear`]), the paper's flow formulation
-//! on the whole graph ([`formulation`]), the tour model on the terminal multigraph ([`tour`]),
+//! on the whole graph ([`formulation`]), the tour model on the terminal multigraph (`tour.rs`, internal),
 //! walks from arc values ([`walk`]) and LP/MPS export ([`export`]).
 
 pub mod export;

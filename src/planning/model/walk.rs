@@ -10,6 +10,7 @@ use crate::graph::{Arc, Graph, NodeId};
 /// A walk built from arcs, with what had to be dropped.
 #[derive(Debug, Clone)]
 pub struct ExtractedWalk {
+    /// The walk's nodes, start to end.
     pub nodes: Vec<NodeId>,
     /// The arcs kept, in walk order.
     pub arcs: Vec<Arc>,

@@ -116,6 +116,7 @@ pub struct PieceCache {
 }
 
 impl PieceCache {
+    /// An empty cache.
     pub fn new() -> Self {
         Self::default()
     }
@@ -125,6 +126,7 @@ impl PieceCache {
         self.trees.len()
     }
 
+    /// Whether no search is kept.
     pub fn is_empty(&self) -> bool {
         self.trees.is_empty()
     }

@@ -18,20 +18,25 @@ pub struct LpBound {
     pub value: f64,
     /// Primal objective value at clarabel's solution.
     pub primal: f64,
+    /// Interior-point iterations.
     pub iterations: u32,
+    /// Wall-clock seconds.
     pub seconds: f64,
 }
 
 /// How the LP relaxation ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LpOutcome {
+    /// Solved: the bound.
     Solved(LpBound),
+    /// The relaxation is infeasible (so is the MILP).
     Infeasible,
     /// Stopped early (time or iteration limit, numerical trouble): no bound.
     NotSolved(String),
 }
 
 impl LpOutcome {
+    /// The bound, if solved.
     pub fn bound(&self) -> Option<LpBound> {
         match self {
             LpOutcome::Solved(b) => Some(*b),

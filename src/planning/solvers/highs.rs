@@ -31,14 +31,17 @@ pub enum MilpStatus {
 /// The result of one MILP solve.
 #[derive(Debug, Clone)]
 pub struct MilpOutcome {
+    /// How the solve ended.
     pub status: MilpStatus,
     /// Column values of the best solution found, if any.
     pub values: Option<Vec<f64>>,
+    /// Objective value of the best solution found.
     pub objective: Option<f64>,
     /// HiGHS's proven lower bound on the objective.
     pub dual_bound: Option<f64>,
     /// HiGHS's relative MIP gap.
     pub mip_gap: Option<f64>,
+    /// Wall-clock seconds.
     pub seconds: f64,
 }
 
