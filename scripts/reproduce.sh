@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Rebuilds every experiment result from the shipped DEM: terrain graph, dataset, both learners,
-# benchmark instances, runs, tables and pictures. The timing benchmarks (bench engines, bench pareto)
-# are separate: they take longer and their figures vary between machines.
+# Rebuilds every experiment result from the shipped DEM: terrain graph, the world's calibration,
+# dataset, the learners (paper and extended features), benchmark instances, runs, tables,
+# trade-off curves and pictures. The timing benchmarks (agvplan bench ...) are separate: they
+# take longer and their figures vary between machines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -11,10 +12,15 @@ log=results/reproduce-log.txt
 : > "$log"
 run() { echo "+ $*" | tee -a "$log"; "$@" 2>&1 | tee -a "$log"; }
 run $A terrain --out instances/jacksboro.json --map results/jacksboro-map.png --force
+# Exits 1 (and stops this script) if the world misses one of its design targets.
+run $A calibrate --out results/calibration.md --json results/calibration.json
 run $A simulate --graph instances/jacksboro.json --out target/default-dataset.csv --force
 for learner in mlp logistic; do
-  run $A train --quiet --model $learner --data target/default-dataset.csv \
-    --out results/model-$learner.json --metrics results/metrics-$learner.json --force
+  for features in paper extended; do
+    suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
+    run $A train --quiet --model $learner --features $features --data target/default-dataset.csv \
+      --out results/model-$learner$suffix.json --metrics results/metrics-$learner$suffix.json --force
+  done
 done
 run $A bench predict --model results/model-mlp.json --out results/bench-predict.md
 run $A benchmark-instances --force

@@ -454,7 +454,7 @@ fn pareto_and_replan_on_the_default_graph() {
             .args(extra)
             .args(["--current", "w3", "--end", "w12"])
             .args(["--mandatory", "w3,w7,w30,w93", "--visited", "w3"])
-            .args(["--block", "w3:w179", "--add-mandatory", "w50"])
+            .args(["--block", "w3:w34", "--add-mandatory", "w50"])
             .args(ORACLE)
             .args(["--objective", "lex", "--json"]);
         success_json(&mut cmd)
@@ -474,7 +474,7 @@ fn pareto_and_replan_on_the_default_graph() {
     }
     assert!(!walk
         .windows(2)
-        .any(|s| (s[0], s[1]) == ("w3", "w179") || (s[0], s[1]) == ("w179", "w3")));
+        .any(|s| (s[0], s[1]) == ("w3", "w34") || (s[0], s[1]) == ("w34", "w3")));
     let k = replan(&["--start", "w0"]);
     assert_eq!(k["status"], "optimal");
     for key in ["distance", "preference"] {
@@ -496,10 +496,10 @@ fn pareto_and_replan_on_the_default_graph() {
     agvplan()
         .args(["replan", "--graph"])
         .arg(repo(JACKSBORO))
-        .args(["--current", "w3", "--end", "w12", "--recost", "w3:w179=x"])
+        .args(["--current", "w3", "--end", "w12", "--recost", "w3:w34=x"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("--recost 'w3:w179=x'"));
+        .stderr(predicate::str::contains("--recost 'w3:w34=x'"));
 }
 
 /// The benchmarks are one command group; each writes its Markdown where asked.

@@ -2,8 +2,12 @@
 //! into the single run byte for byte, and the tables come out.
 
 use agvplan::experiments::benchmark::generate;
-use agvplan::experiments::runs::{merge, read_rows, run, write_rows, Learners, Shard, METHODS};
+use agvplan::experiments::runs::{
+    merge, methods, read_rows, run, write_rows, Learner, Learners, Shard,
+};
 use agvplan::experiments::tables::{table1_csv, table2};
+use agvplan::experiments::tradeoff;
+use agvplan::learn::data::FeatureSet;
 use agvplan::learn::logistic::LogisticParams;
 use agvplan::learn::mlp::MlpParams;
 use agvplan::learn::{Fit, Samples};
@@ -34,8 +38,8 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
     .unwrap();
     let [tr, va, _] = split_by_mission(&rows, [0.7, 0.15], 1);
     let (train, valid) = (
-        Samples::from_rows(&rows, &tr),
-        Samples::from_rows(&rows, &va),
+        Samples::from_rows(&rows, &tr, FeatureSet::Paper).unwrap(),
+        Samples::from_rows(&rows, &va, FeatureSet::Paper).unwrap(),
     );
     let mlp = MlpParams {
         max_epochs: 10,
@@ -51,16 +55,21 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
         .unwrap()
         .fit(&train, &valid, &mut |_, _, _| {})
         .unwrap();
-    let learners = Learners {
-        network: &nn,
-        logistic: &lr,
+    let learner = |name: &str, model| Learner {
+        name: name.into(),
+        model,
+        features: FeatureSet::Paper,
     };
+    let learners = Learners {
+        list: vec![learner("NN", &nn), learner("LR", &lr)],
+    };
+    let methods = methods(&learners);
     let bench = generate(&graph, "procedural", 2, 5);
     assert_eq!(bench.instances.len(), 8);
 
     let dir = tempfile::tempdir().unwrap();
     let (single, _) = run(&graph, &bench, &learners, Shard::ALL, &|| {}).unwrap();
-    assert_eq!(single.len(), 8 * METHODS.len());
+    assert_eq!(single.len(), 8 * methods.len());
     assert!(single.iter().all(|r| r.status == "optimal"));
     let single_path = dir.path().join("single.csv");
     write_rows(&single_path, &single).unwrap();
@@ -89,6 +98,34 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
         std::fs::read(&merged_path).unwrap(),
         std::fs::read(&single_path).unwrap()
     );
+    // The trade-off curves merge the same way.
+    let single_curves = tradeoff::run(&graph, &bench, &learners, Shard::ALL).unwrap();
+    assert_eq!(
+        single_curves.len(),
+        8 * 3 * tradeoff::BUDGETS.len(),
+        "NN, LR and the oracle"
+    );
+    let curve_parts = (1..=3)
+        .map(|i| {
+            tradeoff::run(
+                &graph,
+                &bench,
+                &learners,
+                Shard::parse(&format!("{i}/3")).unwrap(),
+            )
+            .unwrap()
+        })
+        .collect();
+    assert_eq!(tradeoff::merge(curve_parts), single_curves);
+    // More budget never costs the oracle interventions (expected counts, exact fronts).
+    for w in single_curves.windows(2) {
+        if w[0].learner == "Oracle" && w[1].learner == "Oracle" && w[0].instance == w[1].instance {
+            assert!(w[1].interventions_expected <= w[0].interventions_expected + 1e-9);
+            assert!(w[1].distance >= w[0].distance - 1e-9);
+        }
+    }
+    let (md, _) = tradeoff::tables(&single_curves);
+    assert!(md.contains("| Oracle | +50 % |"), "{md}");
     // A shard given twice is refused.
     let mut twice = parts.clone();
     twice.push(parts[0].clone());
@@ -99,9 +136,14 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
 
     let t1 = table1_csv(&merged);
     assert!(t1.starts_with("weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std"));
-    assert_eq!(t1.lines().count(), 1 + 5 * METHODS.len());
+    assert_eq!(t1.lines().count(), 1 + 5 * methods.len());
     let (t2, _) = table2(&merged);
     assert!(t2.contains("| all | NN + PCMCO | 8 |"));
+    let probes = agvplan::experiments::tables::probes_md(&merged);
+    assert!(
+        probes.contains("| all | NN + PCMCO (greedy probe) | 8 |"),
+        "{probes}"
+    );
     assert!(
         Shard::parse("0/3").is_err() && Shard::parse("4/3").is_err() && Shard::parse("x").is_err()
     );

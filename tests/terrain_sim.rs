@@ -139,9 +139,10 @@ proptest! {
     fn failure_probability_is_monotone_in_weather(
         distance in 10.0f64..2000.0, max_slope in 0.0f64..25.0, wetness in 0.0f64..1.0,
         vegetation in 0.0f64..1.0, exposure in 0.0f64..1.0, roughness in 0.0f64..15.0,
+        loose in 0.0f64..1.0, stream in 0.0f64..50.0,
         r in 0i64..10, f in 0i64..10, w in 0i64..10, which in 0usize..3,
     ) {
-        let c = EdgeConditions { distance, max_slope, wetness, vegetation, exposure, roughness };
+        let c = EdgeConditions { distance, max_slope, wetness, vegetation, exposure, roughness, loose, stream };
         let m = FailureModel::default();
         let base = Weather::new(r, f, w).unwrap();
         let more = match which {

@@ -6,7 +6,10 @@
 //! Reference: M. Held and R. M. Karp, "A dynamic programming approach to sequencing problems",
 //! J. SIAM 10 (1962).
 
+use super::dijkstra::{dijkstra_with_adjacency, ShortestPaths};
 use super::PathCost;
+use crate::graph::{EdgeId, Graph, NodeId};
+use crate::mission::Mission;
 use std::cmp::Ordering;
 
 /// Largest number of targets accepted (2^20 subsets).
@@ -88,4 +91,42 @@ pub fn held_karp<C: PathCost>(
     }
     order.reverse();
     Some((total, order))
+}
+/// The cheapest walk of a mission under the additive edge cost `cost`, without a pass limit:
+/// shortest paths from the start and from each target (Dijkstra), then [`held_karp`] over the
+/// targets, the legs expanded. Exact: cut a walk at the first visit of each target and replace
+/// each piece by a cheapest path between its ends. `None` when a terminal is unreachable.
+/// Complexity `O(k (V + E) log V + 2^k k^2)` for `k` targets (at most [`MAX_TARGETS`]).
+pub fn terminal_walk<C: PathCost>(
+    graph: &Graph,
+    mission: &Mission,
+    cost: impl Fn(EdgeId) -> C + Copy,
+) -> Option<(C, Vec<NodeId>)> {
+    let targets: Vec<NodeId> = mission.targets().collect();
+    let adjacency = graph.adjacency();
+    let from_start = dijkstra_with_adjacency(&adjacency, mission.start, cost);
+    let from_target: Vec<ShortestPaths<C>> = targets
+        .iter()
+        .map(|&t| dijkstra_with_adjacency(&adjacency, t, cost))
+        .collect();
+    let (total, order) = held_karp(
+        targets.len(),
+        |j| from_start.cost[targets[j].index()],
+        |i, j| from_target[i].cost[targets[j].index()],
+        |j| from_target[j].cost[mission.end.index()],
+        from_start.cost[mission.end.index()],
+    )?;
+    let mut walk = vec![mission.start];
+    let mut legs: Vec<(&ShortestPaths<C>, NodeId)> = Vec::new();
+    let mut tree = &from_start;
+    for &j in &order {
+        legs.push((tree, targets[j]));
+        tree = &from_target[j];
+    }
+    legs.push((tree, mission.end));
+    for (tree, to) in legs {
+        let path = tree.path_to(to)?;
+        walk.extend_from_slice(&path[1..]);
+    }
+    Some((total, walk))
 }

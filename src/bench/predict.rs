@@ -13,6 +13,7 @@ pub const DEFAULT_REPEATS: usize = 50;
 /// `edges` edges: the median and maximum of `repeats` runs (features, prediction, costs).
 pub fn bench_prediction(
     model: &dyn crate::learn::Predict,
+    features: crate::learn::data::FeatureSet,
     model_name: &str,
     edges: usize,
     repeats: usize,
@@ -20,9 +21,10 @@ pub fn bench_prediction(
     use crate::learn::costs::{apply_model, CostKind};
     use crate::terrain::waypoints::WaypointParams;
     use crate::terrain::{build, TerrainSource};
-    // A Delaunay graph has about 2.9 edges per waypoint once steep and long edges are dropped.
+    // The waypoint graph has about 9 edges per waypoint (Delaunay edges and links within 2.6
+    // spacings) once steep edges are dropped.
     let params = WaypointParams {
-        waypoints: (edges as f64 / 2.9) as usize,
+        waypoints: (edges as f64 / 9.0) as usize,
         seed: 1,
         ..WaypointParams::default()
     };
@@ -32,7 +34,7 @@ pub fn bench_prediction(
     let mut times = Vec::with_capacity(repeats);
     for _ in 0..repeats.max(1) {
         let started = std::time::Instant::now();
-        apply_model(&mut graph, model, weather, CostKind::Expected)?;
+        apply_model(&mut graph, model, features, weather, CostKind::Expected)?;
         times.push(started.elapsed().as_secs_f64());
     }
     let max = times.iter().cloned().fold(0.0, f64::max);

@@ -6,7 +6,7 @@ use agvplan::learn::costs::{CostKind, PreferenceSource};
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};
-use agvplan::planning::{ConnectivityChoice, Engine, Objective, SolveSettings};
+use agvplan::planning::{ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
 use agvplan::sim::Weather;
 use anyhow::bail;
 use clap::{Args, ValueEnum};
@@ -131,6 +131,28 @@ impl From<EngineArg> for Engine {
     }
 }
 
+/// `--probe`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ProbeArg {
+    /// Repeatedly the unvisited mandatory node cheapest by preference.
+    Greedy,
+    /// The shortest walk's visiting order, each leg by least preference (never worse by
+    /// preference than PCO).
+    Ordered,
+    /// The least-preference walk.
+    Exact,
+}
+
+impl From<ProbeArg> for Probe {
+    fn from(arg: ProbeArg) -> Self {
+        match arg {
+            ProbeArg::Greedy => Probe::Greedy,
+            ProbeArg::Ordered => Probe::Ordered,
+            ProbeArg::Exact => Probe::Exact,
+        }
+    }
+}
+
 /// How to plan, shared by `solve` and `replan`.
 #[derive(Args)]
 pub struct PlanArgs {
@@ -142,6 +164,9 @@ pub struct PlanArgs {
     /// weighted: weight of preference against distance.
     #[arg(long, default_value_t = DEFAULT_LAMBDA)]
     pub lambda: f64,
+    /// probe: how the probe walk's preference cap P0 is found.
+    #[arg(long, value_enum, default_value_t = ProbeArg::Greedy)]
+    pub probe: ProbeArg,
     #[arg(long, value_enum, default_value_t = EngineArg::Auto)]
     pub engine: EngineArg,
     /// Wall-clock budget in seconds for all stages.
@@ -177,6 +202,7 @@ impl PlanArgs {
             .threads(self.threads)
             .lp_bound(!self.no_lp_bound)
             .connectivity(conn.into())
+            .probe(self.probe.into())
     }
 }
 

@@ -67,7 +67,13 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         }
         BenchCommand::Predict(a) => {
             let file = ModelFile::load(&a.model)?;
-            let table = bench_prediction(&file.model, file.model.kind(), a.edges, a.repeats)?;
+            let table = bench_prediction(
+                &file.model,
+                file.feature_set(),
+                file.model.kind(),
+                a.edges,
+                a.repeats,
+            )?;
             (table, a.out)
         }
     };

@@ -3,6 +3,7 @@
 use super::progress::Bar;
 use agvplan::io::files::{check_writable, write_bytes};
 use agvplan::io::read_graph;
+use agvplan::learn::data::FeatureSet;
 use agvplan::learn::logistic::LogisticParams;
 use agvplan::learn::metrics::Scores;
 use agvplan::learn::mlp::MlpParams;
@@ -155,6 +156,15 @@ pub enum LearnerArg {
     Logistic,
 }
 
+/// `--features` of `train`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum FeaturesArg {
+    /// rain, fog, wind, max slope, distance.
+    Paper,
+    /// The paper's five, then wetness, vegetation, exposure, roughness and stream.
+    Extended,
+}
+
 /// `agvplan train`.
 #[derive(Args)]
 pub struct TrainArgs {
@@ -186,6 +196,10 @@ pub struct TrainArgs {
     max_epochs: usize,
     #[arg(long, default_value_t = MlpParams::default().patience)]
     patience: usize,
+    /// The features the learner reads: the paper's five, or those and the measurable hidden
+    /// attributes.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Paper)]
+    features: FeaturesArg,
     /// Logistic regression: L2 weight.
     #[arg(long, default_value_t = LogisticParams::default().alpha)]
     alpha: f64,
@@ -229,7 +243,11 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     let mut progress = |epoch: usize, tl: f64, vl: f64| {
         bar.set(epoch, format!("train loss {tl:.4} validation loss {vl:.4}"));
     };
-    let (file, metrics) = fit(&rows, kind, args.seed, &mlp, &logistic, &mut progress)?;
+    let set = match args.features {
+        FeaturesArg::Paper => FeatureSet::Paper,
+        FeaturesArg::Extended => FeatureSet::Extended,
+    };
+    let (file, metrics) = fit(&rows, kind, set, args.seed, &mlp, &logistic, &mut progress)?;
     bar.finish();
     write_bytes(&args.out, file.to_json().as_bytes())?;
     if let Some(m) = &args.metrics {
@@ -281,7 +299,7 @@ pub struct EvaluateArgs {
 pub fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
     let file = ModelFile::load(&args.model)?;
     let rows = read_csv(&args.data)?;
-    let scores = agvplan::learn::metrics::evaluate(&file.model, &rows);
+    let scores = agvplan::learn::metrics::evaluate(&file.model, file.feature_set(), &rows)?;
     println!("{}", serde_json::to_string_pretty(&scores)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -53,12 +53,10 @@ pub struct ExperimentArgs {
     graph: PathBuf,
     #[arg(long, default_value_os_t = ExperimentConfig::default().instances)]
     instances: PathBuf,
-    /// The network's model file.
-    #[arg(long, default_value_os_t = ExperimentConfig::default().network)]
-    nn: PathBuf,
-    /// Logistic regression's model file.
-    #[arg(long, default_value_os_t = ExperimentConfig::default().logistic)]
-    lr: PathBuf,
+    /// A learner, `NAME=MODEL`; repeat for more (the first is the paper's network). Default:
+    /// NN, LR, NN-ext and LR-ext from results/.
+    #[arg(long = "learner")]
+    learners: Vec<String>,
     /// Learners' metrics (for the calibration plot); skipped when absent.
     #[arg(long, default_value_os_t = ExperimentConfig::default().metrics[0].clone())]
     nn_metrics: PathBuf,
@@ -92,8 +90,19 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     let config = ExperimentConfig {
         graph: args.graph,
         instances: args.instances,
-        network: args.nn,
-        logistic: args.lr,
+        learners: if args.learners.is_empty() {
+            ExperimentConfig::default().learners
+        } else {
+            args.learners
+                .iter()
+                .map(|l| match l.split_once('=') {
+                    Some((n, p)) if !n.is_empty() && !p.is_empty() => {
+                        Ok((n.to_string(), PathBuf::from(p)))
+                    }
+                    _ => anyhow::bail!("--learner '{l}' must be NAME=MODEL"),
+                })
+                .collect::<anyhow::Result<_>>()?
+        },
         metrics: [args.nn_metrics, args.lr_metrics],
         out_dir: args.out_dir,
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
@@ -134,4 +143,50 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
         println!("wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan calibrate`.
+#[derive(Args)]
+pub struct CalibrateArgs {
+    #[arg(long, default_value_os_t = ExperimentConfig::default().graph)]
+    graph: PathBuf,
+    /// Failure-model parameters (JSON; missing ones keep their defaults) instead of the default.
+    #[arg(long)]
+    teacher: Option<PathBuf>,
+    /// Skip the learners (dataset and training, a few seconds).
+    #[arg(long)]
+    no_learners: bool,
+    /// Markdown report to write (`-`: standard output).
+    #[arg(long, default_value = "results/calibration.md")]
+    out: PathBuf,
+    /// JSON of every figure.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// Measures the world against its design targets; exits 1 when one is missed.
+pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::calibration::calibrate;
+    use agvplan::io::files::write_bytes;
+    use agvplan::sim::FailureModel;
+    let graph = read_graph(&args.graph, None)?;
+    let teacher = match &args.teacher {
+        Some(p) => FailureModel::load(p)?,
+        None => FailureModel::default(),
+    };
+    let c = calibrate(&graph, &teacher, !args.no_learners)?;
+    let text = c.to_markdown();
+    write_bytes(&args.out, text.as_bytes())?;
+    if let Some(j) = &args.json {
+        write_bytes(j, (serde_json::to_string_pretty(&c)? + "\n").as_bytes())?;
+    }
+    if !agvplan::io::files::is_stdio(&args.out) {
+        print!("{text}");
+    }
+    Ok(if c.all_met() {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("calibration: some targets are missed");
+        ExitCode::from(1)
+    })
 }

@@ -54,6 +54,9 @@ enum Command {
     Experiment(experiments::ExperimentArgs),
     /// Join the runs of `experiment --shard` and write the tables.
     Merge(experiments::MergeArgs),
+    /// Measure the simulated world against its design targets (PCO interventions, headroom,
+    /// learnability); writes results/calibration.md.
+    Calibrate(experiments::CalibrateArgs),
     /// Benchmarks: engines, pareto, tsplib, predict (each writes Markdown to results/).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -73,6 +76,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::BenchmarkInstances(a) => experiments::benchmark_instances(a),
         Command::Experiment(a) => experiments::experiment(a),
         Command::Merge(a) => experiments::merge(a),
+        Command::Calibrate(a) => experiments::calibrate(a),
         Command::Bench(c) => bench::bench(c),
     }
 }

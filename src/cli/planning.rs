@@ -1,6 +1,6 @@
 //! Planning commands: `solve`, `export-lp`, `pareto`, `replan`.
 
-use super::args::{ConnectivityArg, MissionArgs, PlanArgs, PreferenceArgs};
+use super::args::{ConnectivityArg, MissionArgs, PlanArgs, PreferenceArgs, ProbeArg};
 use agvplan::io::files::{check_writable, is_stdio, write_bytes};
 use agvplan::io::read_graph;
 use agvplan::mission::{MandatorySpec, Mission};
@@ -94,6 +94,9 @@ pub struct ParetoArgs {
     /// The lex point to mark: within (1 + eps) of the shortest distance.
     #[arg(long, default_value_t = DEFAULT_EPS)]
     eps: f64,
+    /// The probe of the marked PCMCO point.
+    #[arg(long, value_enum, default_value_t = ProbeArg::Greedy)]
+    probe: ProbeArg,
     /// Front as JSON (points with walks, and the marked points; `-`: standard output).
     #[arg(long)]
     out: PathBuf,
@@ -122,7 +125,7 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     let (mut graph, mission) = args.mission.load()?;
     args.preferences.apply(&mut graph)?;
     let front = pareto_front(&graph, &mission)?;
-    let marked = MarkedFront::new(&graph, &mission, front, args.eps)?;
+    let marked = MarkedFront::new(&graph, &mission, front, args.eps, args.probe.into())?;
     let json = serde_json::to_string_pretty(&marked.to_json(&graph))? + "\n";
     write_bytes(&args.out, json.as_bytes())?;
     if let Some(csv) = &args.csv {

@@ -2,20 +2,30 @@
 //! calibration curves. Each is written as SVG and PNG.
 
 use super::benchmark::Instance;
-use super::runs::Learners;
+use super::runs::{graph_for, Learners, Source, TABLE_PROBE};
 use crate::error::{Error, Result};
 use crate::graph::Graph;
-use crate::learn::costs::{apply_model, apply_oracle, CostKind};
 use crate::learn::metrics::ReliabilityBin;
 use crate::planning::{pareto_front, solve, Objective, SolveSettings};
 use crate::plot::chart::{write_chart, Chart, Series};
 use crate::plot::map::{write_map, WalkLayer};
-use crate::sim::FailureModel;
 use crate::terrain::Terrain;
 use plotters::style::RGBColor;
 use std::path::{Path, PathBuf};
 
 const FORMATS: [&str; 2] = ["svg", "png"];
+
+/// Curve colours, one per learner, then the oracle's.
+pub(crate) const PALETTE: [RGBColor; 8] = [
+    RGBColor(40, 100, 200),
+    RGBColor(230, 140, 20),
+    RGBColor(120, 60, 170),
+    RGBColor(200, 60, 120),
+    RGBColor(30, 150, 60),
+    RGBColor(90, 90, 90),
+    RGBColor(20, 170, 190),
+    RGBColor(160, 120, 40),
+];
 
 fn both(dir: &Path, stem: &str) -> Vec<PathBuf> {
     FORMATS
@@ -35,18 +45,18 @@ pub fn pareto_fronts(
     let mission = instance.mission(graph)?;
     let w = instance.weather;
     let mut series = Vec::new();
-    let sources: [(&str, RGBColor); 3] = [
-        ("network (MLP)", RGBColor(40, 100, 200)),
-        ("logistic regression", RGBColor(230, 140, 20)),
-        ("oracle (true probabilities)", RGBColor(30, 150, 60)),
-    ];
-    for (k, (name, color)) in sources.into_iter().enumerate() {
-        let mut g = graph.clone();
-        match k {
-            0 => apply_model(&mut g, learners.network, w, CostKind::Expected)?,
-            1 => apply_model(&mut g, learners.logistic, w, CostKind::Expected)?,
-            _ => apply_oracle(&mut g, &FailureModel::default(), w, CostKind::Expected)?,
-        }
+    let names: Vec<String> = learners
+        .list
+        .iter()
+        .map(|l| format!("{} (as it predicts)", l.name))
+        .chain(["oracle (true probabilities)".to_string()])
+        .collect();
+    let sources: Vec<Source> = (0..learners.list.len())
+        .map(Source::Learner)
+        .chain([Source::Oracle])
+        .collect();
+    for (k, (name, source)) in names.iter().zip(sources).enumerate() {
+        let g = graph_for(graph, source, learners, w)?;
         let front = pareto_front(&g, &mission)?;
         series.push(Series {
             name,
@@ -55,7 +65,7 @@ pub fn pareto_fronts(
                 .iter()
                 .map(|p| (p.distance / 1000.0, p.preference))
                 .collect(),
-            color,
+            color: PALETTE[k % PALETTE.len()],
             line: true,
         });
     }
@@ -92,18 +102,13 @@ pub fn walk_map(
 ) -> Result<Vec<PathBuf>> {
     let mission = instance.mission(graph)?;
     let pco = solve(graph, &mission, &SolveSettings::default().lp_bound(false))?;
-    let mut g = graph.clone();
-    apply_model(
-        &mut g,
-        learners.network,
-        instance.weather,
-        CostKind::Expected,
-    )?;
+    let g = graph_for(graph, Source::Learner(0), learners, instance.weather)?;
     let nn = solve(
         &g,
         &mission,
         &SolveSettings::default()
             .objective(Objective::Probe)
+            .probe(TABLE_PROBE)
             .lp_bound(false),
     )?;
     let (Some(a), Some(b)) = (pco.plan, nn.plan) else {
@@ -161,7 +166,7 @@ pub fn calibration(
         ],
         diagonal: true,
     };
-    let paths = both(dir, "calibration");
+    let paths = both(dir, "reliability");
     for p in &paths {
         write_chart(p, &chart)?;
     }

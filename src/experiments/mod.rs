@@ -1,8 +1,10 @@
 //! The paper's experiments: benchmark instances, methods, runs, tables and pictures.
 
 pub mod benchmark;
+pub mod calibration;
 pub mod figures;
 pub mod pipeline;
 pub mod runs;
 pub mod stats;
 pub mod tables;
+pub mod tradeoff;

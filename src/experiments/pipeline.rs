@@ -3,8 +3,8 @@
 //! the tables, the solve times and the pictures.
 
 use super::benchmark::Benchmark;
-use super::runs::{self, Learners, RunRow, Shard};
-use super::{figures, tables};
+use super::runs::{self, Learner, Learners, RunRow, Shard};
+use super::{figures, tables, tradeoff};
 use crate::error::{Error, Result};
 use crate::io::files::{check_writable, write_bytes, write_new};
 use crate::io::read_graph;
@@ -20,10 +20,11 @@ pub struct ExperimentConfig {
     pub graph: PathBuf,
     /// The benchmark instances. Default `instances/benchmarks/instances.json`.
     pub instances: PathBuf,
-    /// The network's model file. Default `results/model-mlp.json`.
-    pub network: PathBuf,
-    /// Logistic regression's model file. Default `results/model-logistic.json`.
-    pub logistic: PathBuf,
+    /// The learners by name and model file, in table order; the first is the paper's network.
+    /// Default: `NN` and `LR` on the paper's features (`results/model-mlp.json`,
+    /// `results/model-logistic.json`), then `NN-ext` and `LR-ext` on the extended features
+    /// (`results/model-mlp-extended.json`, `results/model-logistic-extended.json`).
+    pub learners: Vec<(String, PathBuf)>,
     /// The learners' metrics, for the calibration picture (skipped when either is absent).
     /// Defaults `results/metrics-mlp.json` and `results/metrics-logistic.json`.
     pub metrics: [PathBuf; 2],
@@ -40,8 +41,15 @@ impl Default for ExperimentConfig {
         Self {
             graph: "instances/jacksboro.json".into(),
             instances: "instances/benchmarks/instances.json".into(),
-            network: "results/model-mlp.json".into(),
-            logistic: "results/model-logistic.json".into(),
+            learners: vec![
+                ("NN".into(), "results/model-mlp.json".into()),
+                ("LR".into(), "results/model-logistic.json".into()),
+                ("NN-ext".into(), "results/model-mlp-extended.json".into()),
+                (
+                    "LR-ext".into(),
+                    "results/model-logistic-extended.json".into(),
+                ),
+            ],
             metrics: [
                 "results/metrics-mlp.json".into(),
                 "results/metrics-logistic.json".into(),
@@ -91,13 +99,25 @@ pub fn run_experiment(
 ) -> Result<ExperimentOutcome> {
     let graph = read_graph(&config.graph, None)?;
     let bench = Benchmark::load(&config.instances)?;
-    let (nn, lr) = (
-        ModelFile::load(&config.network)?,
-        ModelFile::load(&config.logistic)?,
-    );
+    if config.learners.is_empty() {
+        return Err(Error::setting("learners", "name at least one learner"));
+    }
+    let files = config
+        .learners
+        .iter()
+        .map(|(_, p)| ModelFile::load(p))
+        .collect::<Result<Vec<_>>>()?;
     let learners = Learners {
-        network: &nn.model,
-        logistic: &lr.model,
+        list: config
+            .learners
+            .iter()
+            .zip(&files)
+            .map(|((name, _), f)| Learner {
+                name: name.clone(),
+                model: &f.model,
+                features: f.feature_set(),
+            })
+            .collect(),
     };
     let shard = config.shard.unwrap_or(Shard::ALL);
     let dir = &config.out_dir;
@@ -116,22 +136,25 @@ pub fn run_experiment(
     progress.start(instances);
     let started = Instant::now();
     let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| progress.advance())?;
+    let curves = tradeoff::run(&graph, &bench, &learners, shard)?;
     let seconds = started.elapsed().as_secs_f64();
+    let curves_file = tradeoff_file_of(&runs_file);
     runs::write_rows(&runs_file, &rows)?;
     runs::write_rows(&times_file, &times)?;
+    runs::write_rows(&curves_file, &curves)?;
     let mut outcome = ExperimentOutcome {
         runs: rows.len(),
         instances,
         seconds,
         runs_file,
-        written: vec![times_file],
+        written: vec![times_file, curves_file],
     };
     if config.shard.is_some() {
         return Ok(outcome);
     }
     outcome
         .written
-        .extend(write_tables(dir, &rows, config.force)?);
+        .extend(write_tables(dir, &rows, &curves, config.force)?);
     let times_md = dir.join("solve-times.md");
     write_bytes(&times_md, tables::solve_times_md(&rows, &times).as_bytes())?;
     outcome.written.push(times_md);
@@ -177,22 +200,54 @@ pub fn merge_shards(
         .map(|p| runs::read_rows(p))
         .collect::<Result<Vec<_>>>()?;
     let rows = runs::merge(parts)?;
+    let curves = tradeoff::merge(
+        shards
+            .iter()
+            .map(|p| tradeoff::read_rows(&tradeoff_file_of(p)))
+            .collect::<Result<Vec<_>>>()?,
+    );
     let out = out_dir.join("experiment-runs.csv");
     check_writable(&out, force)?;
     runs::write_rows(&out, &rows)?;
-    let mut written = vec![out];
-    written.extend(write_tables(out_dir, &rows, force)?);
+    let curves_out = tradeoff_file_of(&out);
+    runs::write_rows(&curves_out, &curves)?;
+    let mut written = vec![out, curves_out];
+    written.extend(write_tables(out_dir, &rows, &curves, force)?);
     Ok((rows.len(), written))
 }
 
-/// Writes Table 1 and Table 2 (Markdown and CSV) of `rows` into `dir`; returns the paths.
-pub fn write_tables(dir: &Path, rows: &[RunRow], force: bool) -> Result<Vec<PathBuf>> {
+/// The trade-off rows' file beside a runs file: `experiment-runs.csv` ->
+/// `tradeoff-runs.csv`, `runs-shard-I-of-N.csv` -> `tradeoff-shard-I-of-N.csv`.
+pub fn tradeoff_file_of(runs_file: &Path) -> PathBuf {
+    let name = runs_file
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = match name.strip_prefix("experiment-") {
+        Some(rest) => format!("tradeoff-{rest}"),
+        None => name.replacen("runs-", "tradeoff-", 1),
+    };
+    runs_file.with_file_name(name)
+}
+
+/// Writes Table 1, Table 2, the PCMCO probe table and the trade-off table (Markdown and CSV) of
+/// `rows` and `curves` into `dir`, and the trade-off pictures; returns the paths.
+pub fn write_tables(
+    dir: &Path,
+    rows: &[RunRow],
+    curves: &[tradeoff::TradeoffRow],
+    force: bool,
+) -> Result<Vec<PathBuf>> {
     let (t2md, t2csv) = tables::table2(rows);
+    let (tmd, tcsv) = tradeoff::tables(curves);
     let files = [
         ("table1.md", tables::table1_md(rows)),
         ("table1.csv", tables::table1_csv(rows)),
         ("table2.md", t2md),
         ("table2.csv", t2csv),
+        ("probes.md", tables::probes_md(rows)),
+        ("tradeoff.md", tmd),
+        ("tradeoff.csv", tcsv),
     ];
     let mut out = Vec::new();
     for (name, text) in files {
@@ -200,6 +255,7 @@ pub fn write_tables(dir: &Path, rows: &[RunRow], force: bool) -> Result<Vec<Path
         write_new(&p, text.as_bytes(), force)?;
         out.push(p);
     }
+    out.extend(tradeoff::plots(dir, curves)?);
     Ok(out)
 }
 

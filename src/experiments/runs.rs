@@ -4,8 +4,9 @@ use super::benchmark::{Benchmark, Instance};
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::learn::costs::{apply_model, apply_oracle, CostKind};
+use crate::learn::data::FeatureSet;
 use crate::learn::Predict;
-use crate::planning::{solve, Engine, Objective, SolveSettings, SolveStatus};
+use crate::planning::{solve, Engine, Objective, Probe, SolveSettings, SolveStatus};
 use crate::sim::dataset::interventions;
 use crate::sim::{FailureModel, Teacher};
 use rand::SeedableRng;
@@ -19,69 +20,96 @@ use std::path::Path;
 pub enum Source {
     /// No preferences (distance only).
     None,
-    /// The network's predictions.
-    Network,
-    /// Logistic regression's predictions.
-    Logistic,
+    /// The learner at this position of [`Learners::list`].
+    Learner(usize),
     /// The simulator's true failure probabilities.
     Oracle,
 }
 
-/// A compared method: a preference source and an objective.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A compared method: a preference source and an objective (with its PCMCO probe).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Method {
     /// The name in the tables.
-    pub name: &'static str,
+    pub name: String,
     /// Where its preferences come from.
     pub source: Source,
     /// What it optimises.
     pub objective: Objective,
+    /// The probe, for [`Objective::Probe`].
+    pub probe: Probe,
 }
 
 /// Weight of expected interventions against metres in the weighted method: one intervention is
 /// worth 500 m.
 pub const WEIGHTED_LAMBDA: f64 = 500.0;
 
-/// The methods, in table order (PCO first: the others are tested against it).
-pub const METHODS: [Method; 7] = [
-    Method {
-        name: "PCO",
+/// The probe of the PCMCO rows of Table 1: the ordered reading, never worse by preference than
+/// PCO (`formulations/README.md`, "PCMCO").
+pub const TABLE_PROBE: Probe = Probe::Ordered;
+
+/// A learner in the experiment: a name for the tables, a model and the features it reads.
+pub struct Learner<'a> {
+    /// Its name in the tables (`NN`, `LR`, `NN-ext`, ...).
+    pub name: String,
+    /// The model.
+    pub model: &'a (dyn Predict + Sync),
+    /// Its features.
+    pub features: FeatureSet,
+}
+
+/// The learners the methods use; the first is the paper's network.
+pub struct Learners<'a> {
+    /// In table order.
+    pub list: Vec<Learner<'a>>,
+}
+
+/// The methods, in table order: PCO; the first learner (the paper's network) with each PCMCO
+/// probe, lex and weighted; every other learner with PCMCO; the oracle with PCMCO.
+pub fn methods(learners: &Learners) -> Vec<Method> {
+    let pcmco = |name: String, source: Source, probe: Probe| Method {
+        name,
+        source,
+        objective: Objective::Probe,
+        probe,
+    };
+    let mut out = vec![Method {
+        name: "PCO".into(),
         source: Source::None,
         objective: Objective::Distance,
-    },
-    Method {
-        name: "NN + PCMCO",
-        source: Source::Network,
-        objective: Objective::Probe,
-    },
-    Method {
-        name: "NN + lex eps=0.1",
-        source: Source::Network,
-        objective: Objective::Lex { eps: 0.1 },
-    },
-    Method {
-        name: "NN + lex eps=0.3",
-        source: Source::Network,
-        objective: Objective::Lex { eps: 0.3 },
-    },
-    Method {
-        name: "NN + weighted lambda=500",
-        source: Source::Network,
-        objective: Objective::Weighted {
-            lambda: WEIGHTED_LAMBDA,
-        },
-    },
-    Method {
-        name: "LR + PCMCO",
-        source: Source::Logistic,
-        objective: Objective::Probe,
-    },
-    Method {
-        name: "Oracle + PCMCO",
-        source: Source::Oracle,
-        objective: Objective::Probe,
-    },
-];
+        probe: TABLE_PROBE,
+    }];
+    for (k, l) in learners.list.iter().enumerate() {
+        let source = Source::Learner(k);
+        out.push(pcmco(format!("{} + PCMCO", l.name), source, TABLE_PROBE));
+        if k == 0 {
+            for probe in [Probe::Greedy, Probe::Exact] {
+                out.push(pcmco(
+                    format!("{} + PCMCO ({} probe)", l.name, probe.name()),
+                    source,
+                    probe,
+                ));
+            }
+            for eps in [0.1, 0.3] {
+                out.push(Method {
+                    name: format!("{} + lex eps={eps}", l.name),
+                    source,
+                    objective: Objective::Lex { eps },
+                    probe: TABLE_PROBE,
+                });
+            }
+            out.push(Method {
+                name: format!("{} + weighted lambda={WEIGHTED_LAMBDA}", l.name),
+                source,
+                objective: Objective::Weighted {
+                    lambda: WEIGHTED_LAMBDA,
+                },
+                probe: TABLE_PROBE,
+            });
+        }
+    }
+    out.push(pcmco("Oracle + PCMCO".into(), Source::Oracle, TABLE_PROBE));
+    out
+}
 
 /// Simulations per walk for the mean interventions.
 pub const SIMULATIONS: u64 = 100;
@@ -131,51 +159,89 @@ pub struct RunTime {
     pub solve_seconds: f64,
 }
 
-/// The learners the methods use.
-pub struct Learners<'a> {
-    /// The paper's network.
-    pub network: &'a (dyn Predict + Sync),
-    /// The logistic-regression baseline.
-    pub logistic: &'a (dyn Predict + Sync),
+/// The graph with `source`'s preferences for `instance`'s weather.
+pub(crate) fn graph_for(
+    graph: &Graph,
+    source: Source,
+    learners: &Learners,
+    weather: crate::sim::Weather,
+) -> Result<Graph> {
+    let mut g = graph.clone();
+    match source {
+        Source::None => {}
+        Source::Learner(k) => {
+            let l = &learners.list[k];
+            apply_model(&mut g, l.model, l.features, weather, CostKind::Expected)?
+        }
+        Source::Oracle => apply_oracle(
+            &mut g,
+            &FailureModel::default(),
+            weather,
+            CostKind::Expected,
+        )?,
+    }
+    Ok(g)
+}
+
+/// The sources of `methods`, each once, in order of first use.
+pub(crate) fn sources_of(methods: &[Method]) -> Vec<Source> {
+    let mut out: Vec<Source> = Vec::new();
+    for m in methods {
+        if !out.contains(&m.source) {
+            out.push(m.source);
+        }
+    }
+    out
+}
+
+/// Interventions of `walk` on `instance`: one seeded simulation, the mean of [`SIMULATIONS`]
+/// more, and the expected count.
+pub(crate) fn evaluate_walk(
+    graph: &Graph,
+    instance: &Instance,
+    walk: &[crate::graph::NodeId],
+) -> Result<(u32, f64, f64)> {
+    let teacher = FailureModel::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed);
+    let (sampled, expected) = interventions(graph, &teacher, walk, instance.weather, &mut rng)?;
+    let mut total = 0u64;
+    for k in 1..=SIMULATIONS {
+        let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed.wrapping_add(k));
+        total += u64::from(
+            interventions(
+                graph,
+                &teacher as &dyn Teacher,
+                walk,
+                instance.weather,
+                &mut rng,
+            )?
+            .0,
+        );
+    }
+    Ok((sampled, total as f64 / SIMULATIONS as f64, expected))
 }
 
 fn run_instance(
     graph: &Graph,
     instance: &Instance,
     learners: &Learners,
+    methods: &[Method],
 ) -> Result<Vec<(RunRow, RunTime)>> {
-    let teacher = FailureModel::default();
     let mission = instance.mission(graph)?;
     let weather = instance.weather;
-    let with_source = |source: Source| -> Result<Graph> {
-        let mut g = graph.clone();
-        match source {
-            Source::None => {}
-            Source::Network => apply_model(&mut g, learners.network, weather, CostKind::Expected)?,
-            Source::Logistic => {
-                apply_model(&mut g, learners.logistic, weather, CostKind::Expected)?
-            }
-            Source::Oracle => apply_oracle(&mut g, &teacher, weather, CostKind::Expected)?,
-        }
-        Ok(g)
-    };
-    let graphs = [
-        Source::None,
-        Source::Network,
-        Source::Logistic,
-        Source::Oracle,
-    ]
-    .into_iter()
-    .map(|s| with_source(s).map(|g| (s, g)))
-    .collect::<Result<Vec<_>>>()?;
+    let graphs = sources_of(methods)
+        .into_iter()
+        .map(|s| graph_for(graph, s, learners, weather).map(|g| (s, g)))
+        .collect::<Result<Vec<_>>>()?;
     let mut out = Vec::new();
-    for method in METHODS {
+    for method in methods {
         let (_, g) = graphs
             .iter()
             .find(|(s, _)| *s == method.source)
             .expect("a graph for every source");
         let settings = SolveSettings::default()
             .objective(method.objective)
+            .probe(method.probe)
             .engine(Engine::Auto)
             .lp_bound(false);
         let report = solve(g, &mission, &settings)?;
@@ -185,22 +251,7 @@ fn run_instance(
                 instance.id, method.name
             ))
         })?;
-        let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed);
-        let (sampled, expected) = interventions(graph, &teacher, &plan.walk, weather, &mut rng)?;
-        let mut total = 0u64;
-        for k in 1..=SIMULATIONS {
-            let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed.wrapping_add(k));
-            total += u64::from(
-                interventions(
-                    graph,
-                    &teacher as &dyn Teacher,
-                    &plan.walk,
-                    weather,
-                    &mut rng,
-                )?
-                .0,
-            );
-        }
+        let (sampled, mean100, expected) = evaluate_walk(graph, instance, &plan.walk)?;
         out.push((
             RunRow {
                 instance: instance.id,
@@ -209,7 +260,7 @@ fn run_instance(
                 fog: weather.fog,
                 wind: weather.wind,
                 mandatory: mission.mandatory.len(),
-                method: method.name.to_string(),
+                method: method.name.clone(),
                 status: match report.status {
                     SolveStatus::Optimal => "optimal",
                     SolveStatus::TimeLimit => "time-limit",
@@ -219,13 +270,13 @@ fn run_instance(
                 engine: format!("{:?}", report.engine).to_lowercase(),
                 distance: plan.distance,
                 interventions: sampled,
-                interventions_mean100: total as f64 / SIMULATIONS as f64,
+                interventions_mean100: mean100,
                 interventions_expected: expected,
                 steps: plan.walk.len() - 1,
             },
             RunTime {
                 instance: instance.id,
-                method: method.name.to_string(),
+                method: method.name.clone(),
                 solve_seconds: report.solve_seconds,
             },
         ));
@@ -294,6 +345,7 @@ pub fn run(
     shard: Shard,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<RunRow>, Vec<RunTime>)> {
+    let methods = methods(learners);
     let chosen: Vec<&Instance> = benchmark
         .instances
         .iter()
@@ -304,7 +356,7 @@ pub fn run(
     let results: Vec<Result<Vec<(RunRow, RunTime)>>> = chosen
         .par_iter()
         .map(|i| {
-            let r = run_instance(graph, i, learners);
+            let r = run_instance(graph, i, learners, &methods);
             progress();
             r
         })
@@ -342,10 +394,23 @@ pub fn read_rows(path: &Path) -> Result<Vec<RunRow>> {
         .collect()
 }
 
+/// The method names of `rows`, in the order they first appear (every instance runs them in
+/// the same order).
+pub fn method_names(rows: &[RunRow]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for r in rows {
+        if !out.contains(&r.method) {
+            out.push(r.method.clone());
+        }
+    }
+    out
+}
+
 /// Joins shard outputs into the single-run order (instance, then method order); a duplicate or
-/// an unknown method is an error.
+/// a method that the first shard does not have is an error.
 pub fn merge(parts: Vec<Vec<RunRow>>) -> Result<Vec<RunRow>> {
-    let order = |name: &str| METHODS.iter().position(|m| m.name == name);
+    let names = parts.first().map(|p| method_names(p)).unwrap_or_default();
+    let order = |name: &str| names.iter().position(|m| m == name);
     let mut rows: Vec<RunRow> = parts.into_iter().flatten().collect();
     if let Some(r) = rows.iter().find(|r| order(&r.method).is_none()) {
         return Err(Error::InvalidMission(format!(

@@ -1,5 +1,6 @@
 //! From predictions to per-edge preference costs for the planner.
 
+use super::data::FeatureSet;
 use super::Predict;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
@@ -32,9 +33,9 @@ impl CostKind {
     }
 }
 
-/// The learner's features of every edge under a weather, one row per edge (edge order).
-pub fn edge_features(graph: &Graph, weather: Weather) -> Result<Array2<f64>> {
-    let mut x = Array2::zeros((graph.edge_count(), 5));
+/// The features `set` of every edge under a weather, one row per edge (edge order).
+pub fn edge_features(graph: &Graph, weather: Weather, set: FeatureSet) -> Result<Array2<f64>> {
+    let mut x = Array2::zeros((graph.edge_count(), set.names().len()));
     for e in graph.edge_ids() {
         let edge = graph.edge(e);
         let slope = edge.max_slope.ok_or_else(|| {
@@ -55,18 +56,29 @@ pub fn edge_features(graph: &Graph, weather: Weather) -> Result<Array2<f64>> {
         for (j, v) in row.iter().enumerate() {
             x[[e.index(), j]] = *v;
         }
+        if set == FeatureSet::Extended {
+            let c = EdgeConditions::of(edge)?;
+            for (j, v) in [c.wetness, c.vegetation, c.exposure, c.roughness, c.stream]
+                .iter()
+                .enumerate()
+            {
+                x[[e.index(), 5 + j]] = *v;
+            }
+        }
     }
     Ok(x)
 }
 
-/// Sets every edge's preference from a model's predictions under `weather`.
+/// Sets every edge's preference from the predictions under `weather` of a model reading the
+/// features `set`.
 pub fn apply_model(
     graph: &mut Graph,
     model: &dyn Predict,
+    set: FeatureSet,
     weather: Weather,
     kind: CostKind,
 ) -> Result<()> {
-    let p = model.predict_feasible(&edge_features(graph, weather)?);
+    let p = model.predict_feasible(&edge_features(graph, weather, set)?);
     let ids: Vec<_> = graph.edge_ids().collect();
     for (e, p) in ids.into_iter().zip(p) {
         graph.edge_mut(e).preference = Some(kind.cost(p));
@@ -117,7 +129,7 @@ impl PreferenceSource {
             PreferenceSource::Graph => Ok(()),
             PreferenceSource::Model { path, weather } => {
                 let file = super::model_file::ModelFile::load(path)?;
-                apply_model(graph, &file.model, *weather, kind)
+                apply_model(graph, &file.model, file.feature_set(), *weather, kind)
             }
             PreferenceSource::Oracle { weather } => {
                 apply_oracle(graph, &crate::sim::FailureModel::default(), *weather, kind)

@@ -7,6 +7,63 @@ use serde::{Deserialize, Serialize};
 /// Names of the features, in column order (the paper's `[rain, fog, wind, max slope, distance]`).
 pub const FEATURES: [&str; 5] = ["rain", "fog", "wind", "max_slope", "distance"];
 
+/// The extended features: the paper's five, then the hidden attributes a real vehicle could
+/// measure or read off a map (soil wetness, vegetation density, exposure, roughness, the
+/// streams it crosses). Loose ground stays hidden.
+pub const EXTENDED_FEATURES: [&str; 10] = [
+    "rain",
+    "fog",
+    "wind",
+    "max_slope",
+    "distance",
+    "wetness",
+    "vegetation",
+    "exposure",
+    "roughness",
+    "stream",
+];
+
+/// Which features a learner reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FeatureSet {
+    /// The paper's five ([`FEATURES`]).
+    #[default]
+    Paper,
+    /// [`EXTENDED_FEATURES`].
+    Extended,
+}
+
+impl FeatureSet {
+    /// The feature names, in column order.
+    pub fn names(self) -> &'static [&'static str] {
+        match self {
+            FeatureSet::Paper => &FEATURES,
+            FeatureSet::Extended => &EXTENDED_FEATURES,
+        }
+    }
+
+    /// The set whose names are `names`, if any.
+    pub fn from_names(names: &[String]) -> Option<Self> {
+        [FeatureSet::Paper, FeatureSet::Extended]
+            .into_iter()
+            .find(|s| {
+                s.names()
+                    .iter()
+                    .copied()
+                    .eq(names.iter().map(String::as_str))
+            })
+    }
+
+    /// `paper` or `extended`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeatureSet::Paper => "paper",
+            FeatureSet::Extended => "extended",
+        }
+    }
+}
+
 /// Features `x` (one row per traversal) and labels `y` (1 = feasible).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
@@ -17,17 +74,18 @@ pub struct Samples {
 }
 
 impl Samples {
-    /// The rows at `indices` of a dataset.
-    pub fn from_rows(rows: &[Row], indices: &[usize]) -> Self {
-        let mut x = Array2::zeros((indices.len(), FEATURES.len()));
+    /// The rows at `indices` of a dataset, with the features of `set`; an error when a row
+    /// lacks one (a dataset without the extended columns).
+    pub fn from_rows(rows: &[Row], indices: &[usize], set: FeatureSet) -> crate::Result<Self> {
+        let mut x = Array2::zeros((indices.len(), set.names().len()));
         let mut y = Vec::with_capacity(indices.len());
         for (k, &i) in indices.iter().enumerate() {
-            for (j, v) in rows[i].features().iter().enumerate() {
+            for (j, v) in rows[i].features(set)?.iter().enumerate() {
                 x[[k, j]] = *v;
             }
             y.push(rows[i].label);
         }
-        Self { x, y }
+        Ok(Self { x, y })
     }
     /// Samples.
     pub fn len(&self) -> usize {

@@ -132,11 +132,16 @@ pub fn reliability(p: &[f64], labels: &[u8], bins: usize) -> Vec<ReliabilityBin>
         .collect()
 }
 
-/// Scores `model` on every row of a dataset (10 reliability bins).
-pub fn evaluate(model: &dyn crate::learn::Predict, rows: &[crate::sim::dataset::Row]) -> Scores {
+/// Scores `model`, which reads the features `set`, on every row of a dataset (10 reliability
+/// bins).
+pub fn evaluate(
+    model: &dyn crate::learn::Predict,
+    set: crate::learn::data::FeatureSet,
+    rows: &[crate::sim::dataset::Row],
+) -> crate::Result<Scores> {
     let all: Vec<usize> = (0..rows.len()).collect();
-    let samples = crate::learn::Samples::from_rows(rows, &all);
-    score(&model.predict_feasible(&samples.x), &samples.y, 10)
+    let samples = crate::learn::Samples::from_rows(rows, &all, set)?;
+    Ok(score(&model.predict_feasible(&samples.x), &samples.y, 10))
 }
 
 #[cfg(test)]

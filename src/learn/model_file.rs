@@ -1,7 +1,7 @@
 //! Versioned JSON model files. Loading checks the format, the version, the features and every
 //! shape, so a wrong or corrupt file is a clear error, never a wrong prediction.
 
-use super::data::{Standardizer, FEATURES};
+use super::data::{FeatureSet, Standardizer, EXTENDED_FEATURES, FEATURES};
 use super::logistic::Logistic;
 use super::mlp::Mlp;
 use super::Predict;
@@ -61,15 +61,25 @@ pub struct ModelFile {
 }
 
 impl ModelFile {
-    /// A file for `model`, with how it was trained.
+    /// A file for `model` reading the paper's features, with how it was trained.
     pub fn new(model: Model, training: serde_json::Value) -> Self {
+        Self::with_features(model, FeatureSet::Paper, training)
+    }
+
+    /// A file for `model` reading the features of `set`.
+    pub fn with_features(model: Model, set: FeatureSet, training: serde_json::Value) -> Self {
         Self {
             format: FORMAT_NAME.into(),
             version: FORMAT_VERSION,
-            features: FEATURES.iter().map(|s| s.to_string()).collect(),
+            features: set.names().iter().map(|s| s.to_string()).collect(),
             model,
             training,
         }
+    }
+
+    /// The feature set the model reads (checked on load).
+    pub fn feature_set(&self) -> FeatureSet {
+        FeatureSet::from_names(&self.features).unwrap_or_default()
     }
 
     /// The file's JSON text.
@@ -96,15 +106,16 @@ impl ModelFile {
                 mf.version
             ));
         }
-        if mf.features != FEATURES {
+        let Some(set) = FeatureSet::from_names(&mf.features) else {
             return bad(format!(
-                "the model reads features {:?}, expected {FEATURES:?}",
+                "the model reads features {:?}, expected {FEATURES:?} or {EXTENDED_FEATURES:?}",
                 mf.features
             ));
-        }
+        };
+        let n = set.names().len();
         let check_std = |s: &Standardizer| {
-            s.mean.len() == FEATURES.len()
-                && s.std.len() == FEATURES.len()
+            s.mean.len() == n
+                && s.std.len() == n
                 && s.mean.iter().chain(&s.std).all(|v| v.is_finite())
                 && s.std.iter().all(|&v| v > 0.0)
         };
@@ -113,7 +124,7 @@ impl ModelFile {
                 if !check_std(&m.standardizer) {
                     return bad("the standardisation has the wrong length or a bad value".into());
                 }
-                let mut width = FEATURES.len();
+                let mut width = n;
                 for (i, l) in m.layers.iter().enumerate() {
                     if l.w.nrows() != width || l.b.len() != l.w.ncols() {
                         return bad(format!(
@@ -131,7 +142,7 @@ impl ModelFile {
                 }
             }
             Model::Logistic(m) => {
-                if !check_std(&m.standardizer) || m.weights.len() != FEATURES.len() {
+                if !check_std(&m.standardizer) || m.weights.len() != n {
                     return bad("the logistic model has the wrong number of weights".into());
                 }
                 if m.weights.iter().any(|v| !v.is_finite()) || !m.intercept.is_finite() {

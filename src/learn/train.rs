@@ -1,6 +1,6 @@
 //! The training pipeline: split a dataset by mission, fit a learner, score it.
 
-use super::data::Samples;
+use super::data::{FeatureSet, Samples};
 use super::logistic::LogisticParams;
 use super::metrics::{score, Scores};
 use super::mlp::MlpParams;
@@ -28,6 +28,8 @@ pub const SPLIT: [f64; 2] = [0.7, 0.15];
 pub struct Metrics {
     /// Which learner.
     pub learner: LearnerKind,
+    /// The features it reads.
+    pub features: FeatureSet,
     /// Scores on the training split.
     pub train: Scores,
     /// Scores on the validation split.
@@ -47,10 +49,12 @@ pub struct Metrics {
 /// Reliability bins in the metrics.
 const BINS: usize = 10;
 
-/// Trains a learner on `rows`, split by mission with `seed`. `mlp.seed` is replaced by `seed`.
+/// Trains a learner on the features `set` of `rows`, split by mission with `seed`. `mlp.seed`
+/// is replaced by `seed`.
 pub fn train(
     rows: &[Row],
     kind: LearnerKind,
+    set: FeatureSet,
     seed: u64,
     mlp: &MlpParams,
     logistic: &LogisticParams,
@@ -58,9 +62,9 @@ pub fn train(
 ) -> Result<(ModelFile, Metrics)> {
     let [tr, va, te] = split_by_mission(rows, SPLIT, seed);
     let (train, valid, test) = (
-        Samples::from_rows(rows, &tr),
-        Samples::from_rows(rows, &va),
-        Samples::from_rows(rows, &te),
+        Samples::from_rows(rows, &tr, set)?,
+        Samples::from_rows(rows, &va, set)?,
+        Samples::from_rows(rows, &te, set)?,
     );
     let (model, seconds, rows_per_second, epochs, best_epoch, record) = match kind {
         LearnerKind::Mlp => {
@@ -95,6 +99,7 @@ pub fn train(
     let scores = |s: &Samples| score(&model.predict_feasible(&s.x), &s.y, BINS);
     let metrics = Metrics {
         learner: kind,
+        features: set,
         train: scores(&train),
         validation: scores(&valid),
         test: scores(&test),
@@ -107,5 +112,5 @@ pub fn train(
     record["split_seed"] = serde_json::json!(seed);
     record["rows"] =
         serde_json::json!({ "train": train.len(), "validation": valid.len(), "test": test.len() });
-    Ok((ModelFile::new(model, record), metrics))
+    Ok((ModelFile::with_features(model, set, record), metrics))
 }

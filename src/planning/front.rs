@@ -9,9 +9,9 @@ use crate::display::number;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
-use crate::planning::engines::probe::probe_walk;
+use crate::planning::engines::probe::probe_stage;
 use crate::planning::model::formulation::with_slack;
-use crate::planning::validation::{validate, Requirements};
+use crate::planning::settings::Probe;
 
 /// One non-dominated point with a walk that attains it.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,16 +92,25 @@ pub struct MarkedFront {
     pub front: Front,
     /// The lexicographic point's distance slack.
     pub eps: f64,
-    /// The preference `P0` of the paper's greedy probe walk.
+    /// The probe used for the PCMCO point.
+    pub probe: Probe,
+    /// The preference `P0` of its probe walk.
     pub probe_preference: f64,
     shortest: usize,
     lex: usize,
-    probe: usize,
+    pcmco: usize,
 }
 
 impl MarkedFront {
-    /// Marks the points of `front`, the exact front of `mission` on `graph`.
-    pub fn new(graph: &Graph, mission: &Mission, front: Front, eps: f64) -> Result<Self> {
+    /// Marks the points of `front`, the exact front of `mission` on `graph`; the PCMCO point
+    /// with `probe` (the ordered probe follows the front's shortest walk).
+    pub fn new(
+        graph: &Graph,
+        mission: &Mission,
+        front: Front,
+        eps: f64,
+        probe: Probe,
+    ) -> Result<Self> {
         if !(eps.is_finite() && eps >= 0.0) {
             return Err(Error::setting(
                 "eps",
@@ -114,21 +123,20 @@ impl MarkedFront {
                 .and_then(|p| front.points.iter().position(|q| std::ptr::eq(q, p)))
                 .ok_or_else(|| missing(what))
         };
-        let walk = probe_walk(graph, mission)
-            .ok_or_else(|| Error::Internal("the probe walk found no path".into()))?;
-        let probe_preference = validate(graph, mission, &walk, None, &Requirements::default())
-            .map_err(Error::Validation)?
-            .preference;
         let shortest = index(front.shortest(), "shortest")?;
+        let reference = front.points[shortest].walk.clone();
+        let (costs, _) = probe_stage(graph, mission, probe, Some(&reference))?;
+        let probe_preference = costs.preference;
         let lex = index(front.lex(eps), "lexicographic")?;
-        let probe = index(front.within_preference(probe_preference), "probe-capped")?;
+        let pcmco = index(front.within_preference(probe_preference), "probe-capped")?;
         Ok(Self {
             front,
             eps,
+            probe,
             probe_preference,
             shortest,
             lex,
-            probe,
+            pcmco,
         })
     }
 
@@ -144,7 +152,7 @@ impl MarkedFront {
 
     /// The probe-capped point (PCMCO).
     pub fn probe(&self) -> &FrontPoint {
-        &self.front.points[self.probe]
+        &self.front.points[self.pcmco]
     }
 
     /// The JSON document of `agvplan pareto`: every point with its walk (labels), the marked
@@ -161,7 +169,7 @@ impl MarkedFront {
             "points": self.front.points.iter().map(point).collect::<Vec<_>>(),
             "distance_only": point(self.shortest()),
             "lex": { "eps": self.eps, "point": point(self.lex()) },
-            "probe": { "probe_preference": self.probe_preference, "point": point(self.probe()) },
+            "probe": { "kind": self.probe, "probe_preference": self.probe_preference, "point": point(self.probe()) },
             "pieces": self.front.pieces,
             "reduction_seconds": self.front.reduction_seconds,
             "dp_seconds": self.front.dp_seconds,

@@ -28,5 +28,5 @@ pub use front::{Bounds, Front, FrontPoint};
 pub use reduction::pieces::PieceCache;
 pub use replan::{Changes, ReplanRequest, Replanned, Replanner};
 pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
-pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, SolveSettings};
+pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
 pub use solve::{pareto_front, pareto_front_by, solve, solve_cached, solve_checked, FrontMethod};

@@ -48,6 +48,33 @@ impl Objective {
     }
 }
 
+/// How the paper's PCMCO ([`Objective::Probe`]) gets the preference cap `P0` of its search:
+/// see `formulations/README.md`, "PCMCO".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Probe {
+    /// Repeatedly the unvisited mandatory node cheapest by preference (the default).
+    #[default]
+    Greedy,
+    /// The distance-optimal walk's visiting order, each leg by its least-preference path:
+    /// `P0` is at most the shortest walk's preference, so PCMCO is never worse by preference
+    /// than PCO.
+    Ordered,
+    /// The least-preference walk (an exact solve): PCMCO returns the shortest of those.
+    Exact,
+}
+
+impl Probe {
+    /// The probe's name (`greedy`, `ordered`, `exact`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Probe::Greedy => "greedy",
+            Probe::Ordered => "ordered",
+            Probe::Exact => "exact",
+        }
+    }
+}
+
 /// Which exact method solves the mission.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -73,7 +100,7 @@ pub enum Engine {
 }
 
 /// Settings of a solve. Defaults: `objective` Distance, `engine` Auto, no pass limit, no time
-/// limit, HiGHS's default threads, LP bound on, connectivity Auto.
+/// limit, HiGHS's default threads, LP bound on, connectivity Auto, probe Greedy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// What to optimise. Default: distance.
@@ -90,6 +117,8 @@ pub struct SolveSettings {
     pub lp_bound: bool,
     /// The full MILP's connectivity. Default: auto.
     pub connectivity: ConnectivityChoice,
+    /// The probe of [`Objective::Probe`]. Default: greedy.
+    pub probe: Probe,
 }
 
 impl Default for SolveSettings {
@@ -102,6 +131,7 @@ impl Default for SolveSettings {
             threads: None,
             lp_bound: true,
             connectivity: ConnectivityChoice::Auto,
+            probe: Probe::Greedy,
         }
     }
 }
@@ -167,6 +197,12 @@ impl SolveSettings {
     /// Sets how the full MILP's connectivity is chosen.
     pub fn connectivity(mut self, c: ConnectivityChoice) -> Self {
         self.connectivity = c;
+        self
+    }
+
+    /// Sets the probe of [`Objective::Probe`].
+    pub fn probe(mut self, p: Probe) -> Self {
+        self.probe = p;
         self
     }
 

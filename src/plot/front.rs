@@ -11,6 +11,7 @@ use std::path::Path;
 pub fn write_front_chart(path: &Path, marked: &MarkedFront) -> Result<()> {
     let km = |p: &FrontPoint| (p.distance / 1000.0, p.preference);
     let lex_name = format!("lex, eps = {}", marked.eps);
+    let probe_name = format!("PCMCO, {} probe", marked.probe.name());
     let marker = |name, p: &FrontPoint, color| Series {
         name,
         points: vec![km(p)],
@@ -34,7 +35,7 @@ pub fn write_front_chart(path: &Path, marked: &MarkedFront) -> Result<()> {
                 RGBColor(200, 40, 40),
             ),
             marker(&lex_name, marked.lex(), RGBColor(40, 100, 200)),
-            marker("probe (PCMCO)", marked.probe(), RGBColor(30, 150, 60)),
+            marker(&probe_name, marked.probe(), RGBColor(30, 150, 60)),
         ],
         diagonal: false,
     };

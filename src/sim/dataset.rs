@@ -6,6 +6,7 @@ use super::weather::{Weather, WeatherClass};
 use crate::error::{Error, Location, Result};
 use crate::graph::generate::random_nodes;
 use crate::graph::{Graph, NodeId};
+use crate::learn::data::FeatureSet;
 use crate::mission::Mission;
 use crate::planning::engines::scalar_dp::scalar_dp;
 use crate::planning::Objective;
@@ -35,18 +36,50 @@ pub struct Row {
     pub edge: u32,
     /// The class of the mission's weather.
     pub weather_class: WeatherClass,
+    /// The edge's measurable hidden attributes, for the extended feature set (absent from
+    /// datasets that do not have them): wetness, vegetation, exposure, roughness, stream.
+    pub wetness: Option<f64>,
+    /// See [`Row::wetness`].
+    pub vegetation: Option<f64>,
+    /// See [`Row::wetness`].
+    pub exposure: Option<f64>,
+    /// See [`Row::wetness`].
+    pub roughness: Option<f64>,
+    /// See [`Row::wetness`].
+    pub stream: Option<f64>,
 }
 
+/// The extended columns of a dataset, in [`crate::learn::data::EXTENDED_FEATURES`] order.
+const EXTENDED_COLUMNS: [&str; 5] = ["wetness", "vegetation", "exposure", "roughness", "stream"];
+
 impl Row {
-    /// The five features the learner sees, in the paper's order.
-    pub fn features(&self) -> [f64; 5] {
-        [
+    /// The features of `set`, in its column order.
+    pub fn features(&self, set: FeatureSet) -> Result<Vec<f64>> {
+        let mut v = vec![
             f64::from(self.rain),
             f64::from(self.fog),
             f64::from(self.wind),
             self.max_slope,
             self.distance,
-        ]
+        ];
+        if set == FeatureSet::Extended {
+            let extra = [
+                self.wetness,
+                self.vegetation,
+                self.exposure,
+                self.roughness,
+                self.stream,
+            ];
+            for (name, x) in EXTENDED_COLUMNS.iter().zip(extra) {
+                v.push(x.ok_or_else(|| {
+                    Error::setting(
+                        "features",
+                        format!("the extended features need the dataset column '{name}'"),
+                    )
+                })?);
+            }
+        }
+        Ok(v)
     }
 }
 
@@ -78,7 +111,7 @@ impl Default for DatasetParams {
 
 /// Radius, metres, around the start within which a mission's other nodes are drawn: missions
 /// of a few kilometres, as in the paper.
-pub const MISSION_RADIUS: f64 = 1500.0;
+pub const MISSION_RADIUS: f64 = 1200.0;
 
 /// A random mission with `1..=max_mandatory` mandatory nodes: a uniform start, then the end and
 /// the mandatory nodes uniformly among the nodes within [`MISSION_RADIUS`] of it (all nodes if
@@ -170,6 +203,11 @@ pub fn simulate(graph: &Graph, teacher: &dyn Teacher, params: &DatasetParams) ->
                 mission: m as u32,
                 edge: e.index() as u32,
                 weather_class: class,
+                wetness: Some(c.wetness),
+                vegetation: Some(c.vegetation),
+                exposure: Some(c.exposure),
+                roughness: Some(c.roughness),
+                stream: Some(c.stream),
             });
         }
     }
@@ -237,6 +275,11 @@ pub fn parse_csv(text: &str, file: Option<&Path>) -> Result<Vec<Row>> {
         "weather_class",
     ];
     let idx: Vec<usize> = names.iter().map(|n| col(n)).collect::<Result<_>>()?;
+    // The extended columns are optional, but all or none.
+    let extended: Vec<Option<usize>> = EXTENDED_COLUMNS
+        .iter()
+        .map(|n| headers.iter().position(|h| h == *n))
+        .collect();
     let mut rows = Vec::new();
     let mut errors = Vec::new();
     for (i, rec) in reader.records().enumerate() {
@@ -267,6 +310,17 @@ pub fn parse_csv(text: &str, file: Option<&Path>) -> Result<Vec<Row>> {
                     .filter(|x| x.is_finite())
                     .ok_or_else(|| format!("{} '{}' is not a number", names[k], get(k)))
             };
+            let optional = |k: usize| -> std::result::Result<Option<f64>, String> {
+                match extended[k].map(|c| rec.get(c).unwrap_or("")) {
+                    None | Some("") => Ok(None),
+                    Some(text) => text
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite())
+                        .map(Some)
+                        .ok_or_else(|| format!("{} '{text}' is not a number", EXTENDED_COLUMNS[k])),
+                }
+            };
             let label = match get(5) {
                 "0" => 0,
                 "1" => 1,
@@ -292,6 +346,11 @@ pub fn parse_csv(text: &str, file: Option<&Path>) -> Result<Vec<Row>> {
                         get(8)
                     )
                 })?,
+                wetness: optional(0)?,
+                vegetation: optional(1)?,
+                exposure: optional(2)?,
+                roughness: optional(3)?,
+                stream: optional(4)?,
             })
         })();
         match row {

@@ -1,38 +1,49 @@
 //! The teacher: the probability that one traversal of an edge needs a human, and seeded
 //! traversals. A trait, so that a real simulator's logs can replace the default model.
 //!
-//! The default [`FailureModel`] combines independent mechanisms; an edge is feasible when none
-//! fires: `p = 1 - prod(1 - p_i)`. With `r, f, w` the rain, fog and wind divided by 10:
+//! The default [`FailureModel`] puts the risk where it sits off road: on identifiable edges,
+//! triggered by the weather. Independent mechanisms combine; an edge is feasible when none
+//! fires: `p = 1 - prod(1 - p_i)`. With `r, f, w` the rain, fog and wind divided by 10 and
+//! `s(x) = 1 / (1 + e^-x)`:
 //!
-//! - **traction**: the vehicle slips above a critical slope that falls with rain, more on wet
-//!   soil: `theta_c = theta_0 (1 - traction_rain r^2 (0.4 + wetness))`,
-//!   `p = sigmoid((max_slope - theta_c) / traction_width)`;
-//! - **mud**: the vehicle bogs down once rain has soaked wet ground:
-//!   `p = mud_max sigmoid((r (0.5 + wetness) - mud_threshold) / 0.05) min(1, d / 0.5 km)`,
-//!   with `d` the distance;
-//! - **perception**: fog blinds the LIDAR once it is thicker than what the vegetation allows:
-//!   `p = fog_max sigmoid((f - (fog_clear - 0.3 vegetation)) / fog_width) min(1, d / 0.8 km)`;
-//! - **wind**: corrections on exposed ridges: `p = wind_max sigmoid((w exposure - wind_threshold) / wind_width)`;
-//! - **timeout**: speed `v = v_0 / (1 + slow_rain r + slow_fog f + roughness / 10)`; the
-//!   traversal times out when `d / v` exceeds `timeout` minutes: `p = sigmoid((t - timeout) / timeout_width)`;
+//! - **traction** on steep slopes of loose ground, worse in rain on wet soil: the critical
+//!   slope `theta_c = theta_0 - traction_loose l - traction_rain s((r - rain_soak) / 0.06)
+//!   (0.5 + wetness)` (the soil soaks through above a rain threshold), with
+//!   `l = (loose - loose_from) / (1 - loose_from)` clamped to `[0, 1]`, `p = s((max_slope - theta_c) / traction_width)`;
+//! - **ford**: a stream crossing is deeper the larger its catchment and after rain:
+//!   `p = ford_max s((ln stream - ln(ford_catchment) + ford_rain r) / ford_width)`;
+//! - **mud** on wet valley bottoms after rain:
+//!   `p = mud_max s((r wetness - mud_threshold) / mud_width) min(1, d / 0.5 km)`;
+//! - **perception**: fog blinds the LIDAR in dense vegetation:
+//!   `p = fog_max vegetation (thicket + (1 - thicket) s((f - fog_clear) / fog_width))`, with
+//!   `vegetation` the share of the edge through dense stands (in clear air the vehicle still
+//!   mistakes some brush for obstacles);
+//! - **wind** on exposed ridges: `p = wind_max s((w exposure - wind_threshold) / wind_width)`;
+//! - **timeout** on long rough edges: speed `v = v_0 / (1 + slow_rain r + slow_fog f +
+//!   roughness / 10)`, `p = s((d / v - timeout) / timeout_width)`;
 //! - **glitch**: a small rate of random faults, `p = 1 - exp(-glitch_rate d)`.
 //!
-//! Every mechanism is non-decreasing in rain, fog and wind, so more of any never makes an edge
-//! easier. Most are sharp thresholds, each driven mainly by one weather variable: the failure
-//! region is an OR of thresholds, which a linear model of the features cannot follow. The hidden attributes (wetness, vegetation, exposure, roughness) matter, so the five
-//! visible features cannot explain the outcome fully.
+//! Every mechanism is non-decreasing in rain, fog and wind (a property test checks it). Most
+//! are sharp thresholds in one weather variable and one terrain attribute, so the risk of an
+//! edge is mostly zero or large, and routing can avoid it. Four of the attributes are hidden
+//! from the paper's five features (wetness, vegetation, exposure, stream; roughness too), so
+//! those features cannot explain everything. The defaults are calibrated to the design targets
+//! that `agvplan calibrate` prints (PCO interventions, headroom, learnability), not to any
+//! planner's or learner's result.
 
 use super::Weather;
 pub use crate::terrain::conditions::EdgeConditions;
 use rand::Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Why a traversal needed a human.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Cause {
-    /// Slipping on a steep slope (worse in rain).
+    /// Slipping on a steep or loose slope (worse in rain).
     Traction,
+    /// Swept or stalled in a stream crossing.
+    Ford,
     /// Stuck in mud on a wet edge after rain.
     Mud,
     /// Lost perception in vegetation and fog.
@@ -74,65 +85,97 @@ pub trait Teacher {
     ) -> Outcome;
 }
 
-/// The default failure model; parameters and their defaults are documented on each field.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The default failure model; parameters and their defaults are documented on each field. A
+/// file may give any subset of them (`--teacher FILE`, JSON): the rest keep their defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FailureModel {
-    /// Critical slope in dry weather, degrees (default 29).
+    /// Critical slope in dry weather on firm ground, degrees (default 28.5).
     pub theta_0: f64,
-    /// Fraction of the critical slope lost at full rain on soil of wetness 0.6 (default 0.45).
+    /// Degrees of critical slope lost on the loosest ground (default 40).
+    pub traction_loose: f64,
+    /// Loose-ground percentile from which the ground starts to give (default 0.89).
+    pub loose_from: f64,
+    /// Degrees of critical slope lost on soaked soil of wetness 0.5 (default 7).
     pub traction_rain: f64,
-    /// Width of the traction transition, degrees (default 1.5).
+    /// Rain (0..1) above which the soil is soaked (default 0.53).
+    pub rain_soak: f64,
+    /// Width of the traction transition, degrees (default 0.8).
     pub traction_width: f64,
-    /// Largest mud failure probability of an edge of 0.5 km or more (default 0.7).
+    /// Largest ford failure probability (default 0: off in the calibrated world, see the
+    /// README).
+    pub ford_max: f64,
+    /// Catchment, km², of a stream whose ford fails half the time in dry weather (default 1.8).
+    pub ford_catchment: f64,
+    /// How much full rain raises a ford's depth, in `ln` km² of catchment (default 4).
+    pub ford_rain: f64,
+    /// Width of the ford transition, `ln` km² (default 0.4).
+    pub ford_width: f64,
+    /// Largest mud failure probability of an edge of 0.5 km or more (default 0.51).
     pub mud_max: f64,
-    /// Rain times (0.5 + wetness) above which the ground is mud (default 0.85).
+    /// Rain times wetness above which the ground is mud (default 0.6).
     pub mud_threshold: f64,
-    /// Largest perception failure probability of an edge of 0.8 km or more (default 0.8).
+    /// Width of the mud transition (default 0.03).
+    pub mud_width: f64,
+    /// Largest perception failure probability, on an edge all through dense vegetation
+    /// (default 0.9).
     pub fog_max: f64,
-    /// Fog (0..1) that blinds the LIDAR in open terrain (default 0.85).
+    /// Share of [`FailureModel::fog_max`] that dense vegetation costs in clear air: the
+    /// vehicle cannot tell brush from obstacles (default 0).
+    pub thicket: f64,
+    /// Fog (0..1) that blinds the LIDAR in dense vegetation (default 0.54).
     pub fog_clear: f64,
     /// Width of the perception transition (default 0.04).
     pub fog_width: f64,
-    /// Largest wind failure probability (default 0.5).
+    /// Largest wind failure probability (default 0.3).
     pub wind_max: f64,
-    /// Wind times exposure above which corrections fail (default 0.7).
+    /// Wind times exposure above which corrections fail (default 0.85).
     pub wind_threshold: f64,
-    /// Width of the wind transition (default 0.06).
+    /// Width of the wind transition (default 0.03).
     pub wind_width: f64,
     /// Speed in dry, clear weather on smooth ground, km per minute (default 0.2, 12 km/h).
     pub speed: f64,
-    /// Slow-down per unit rain (default 1.0) and fog (default 1.5).
+    /// Slow-down per unit rain (default 1.0).
     pub slow_rain: f64,
     /// Slow-down per unit fog (default 1.5).
     pub slow_fog: f64,
-    /// Time limit of one traversal, minutes (default 11).
+    /// Time limit of one traversal, minutes (default 21).
     pub timeout: f64,
     /// Width of the timeout transition, minutes (default 0.5).
     pub timeout_width: f64,
-    /// Random faults per km (default 0.2).
+    /// Random faults per km (default 0.005).
     pub glitch_rate: f64,
 }
 
 impl Default for FailureModel {
     fn default() -> Self {
         Self {
-            theta_0: 29.0,
-            traction_rain: 0.45,
-            traction_width: 1.5,
-            mud_max: 0.7,
-            mud_threshold: 0.85,
-            fog_max: 0.8,
-            fog_clear: 0.85,
+            theta_0: 28.5,
+            traction_loose: 40.0,
+            loose_from: 0.89,
+            traction_rain: 7.0,
+            rain_soak: 0.53,
+            traction_width: 0.8,
+            ford_max: 0.0,
+            ford_catchment: 1.8,
+            ford_rain: 4.0,
+            ford_width: 0.4,
+            mud_max: 0.51,
+            mud_threshold: 0.6,
+            mud_width: 0.03,
+            fog_max: 0.9,
+            thicket: 0.0,
+            fog_clear: 0.54,
             fog_width: 0.04,
-            wind_max: 0.5,
-            wind_threshold: 0.7,
-            wind_width: 0.06,
+            wind_max: 0.3,
+            wind_threshold: 0.85,
+            wind_width: 0.03,
             speed: 0.2,
             slow_rain: 1.0,
             slow_fog: 1.5,
-            timeout: 11.0,
+            timeout: 21.0,
             timeout_width: 0.5,
-            glitch_rate: 0.2,
+            glitch_rate: 0.005,
         }
     }
 }
@@ -142,34 +185,52 @@ fn sigmoid(x: f64) -> f64 {
 }
 
 impl FailureModel {
+    /// Reads a model from a JSON file of parameters (missing ones keep their defaults).
+    pub fn load(path: &std::path::Path) -> crate::Result<Self> {
+        let text = crate::io::files::read_text(path)?;
+        serde_json::from_str(&text).map_err(|e| crate::Error::Parse {
+            location: crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
+            message: format!("not a failure model: {e}"),
+        })
+    }
+
     /// Probability of each mechanism, in [`Cause`] order.
-    pub fn mechanisms(&self, e: &EdgeConditions, weather: Weather) -> [f64; 6] {
+    pub fn mechanisms(&self, e: &EdgeConditions, weather: Weather) -> [f64; 7] {
         let (r, f, w) = (
             f64::from(weather.rain) / 10.0,
             f64::from(weather.fog) / 10.0,
             f64::from(weather.wind) / 10.0,
         );
         let km = e.distance / 1000.0;
-        let theta_c = self.theta_0 * (1.0 - self.traction_rain * r * r * (0.4 + e.wetness));
+        let looseness = ((e.loose - self.loose_from) / (1.0 - self.loose_from)).clamp(0.0, 1.0);
+        let theta_c = self.theta_0
+            - self.traction_loose * looseness
+            - self.traction_rain * sigmoid((r - self.rain_soak) / 0.06) * (0.5 + e.wetness);
         let traction = sigmoid((e.max_slope - theta_c) / self.traction_width);
+        let ford = self.ford_max
+            * sigmoid(
+                (e.stream.max(1e-6).ln() - self.ford_catchment.ln() + self.ford_rain * r)
+                    / self.ford_width,
+            );
         let mud = self.mud_max
-            * sigmoid((r * (0.5 + e.wetness) - self.mud_threshold) / 0.05)
+            * sigmoid((r * e.wetness - self.mud_threshold) / self.mud_width)
             * (km / 0.5).min(1.0);
-        let perception = self.fog_max
-            * sigmoid((f - (self.fog_clear - 0.3 * e.vegetation)) / self.fog_width)
-            * (km / 0.8).min(1.0);
+        let fogged = sigmoid((f - self.fog_clear) / self.fog_width);
+        let perception =
+            self.fog_max * e.vegetation * (self.thicket + (1.0 - self.thicket) * fogged);
         let wind =
             self.wind_max * sigmoid((w * e.exposure - self.wind_threshold) / self.wind_width);
         let speed =
             self.speed / (1.0 + self.slow_rain * r + self.slow_fog * f + e.roughness / 10.0);
         let timeout = sigmoid((km / speed - self.timeout) / self.timeout_width);
         let glitch = 1.0 - (-self.glitch_rate * km).exp();
-        [traction, mud, perception, wind, timeout, glitch]
+        [traction, ford, mud, perception, wind, timeout, glitch]
     }
 }
 
-const CAUSES: [Cause; 6] = [
+const CAUSES: [Cause; 7] = [
     Cause::Traction,
+    Cause::Ford,
     Cause::Mud,
     Cause::Perception,
     Cause::Wind,

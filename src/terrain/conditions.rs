@@ -5,7 +5,14 @@ use crate::graph::Edge;
 use serde::Serialize;
 
 /// Names of the hidden attributes written on each edge.
-pub const HIDDEN_ATTRIBUTES: [&str; 4] = ["wetness", "vegetation", "exposure", "roughness"];
+pub const HIDDEN_ATTRIBUTES: [&str; 6] = [
+    "wetness",
+    "vegetation",
+    "exposure",
+    "roughness",
+    "loose",
+    "stream",
+];
 
 /// What an edge crosses: its visible features (`distance`, `max_slope`) and hidden attributes.
 /// The waypoint builder writes them on each edge; the teacher reads them back.
@@ -17,12 +24,19 @@ pub struct EdgeConditions {
     pub max_slope: f64,
     /// Topographic wetness, 0..1.
     pub wetness: f64,
-    /// Vegetation density, 0..1.
+    /// Share of the edge's length through dense vegetation (density at least
+    /// [`crate::terrain::waypoints::DENSE_VEGETATION`]), 0..1.
     pub vegetation: f64,
     /// Exposure (topographic position), 0..1.
     pub exposure: f64,
     /// Standard deviation of segment slopes, degrees.
     pub roughness: f64,
+    /// The loosest ground the edge crosses: the largest loose-ground percentile along it, 0..1
+    /// (loose spots from [`crate::terrain::waypoints::LOOSE_GROUND`]).
+    pub loose: f64,
+    /// Largest upslope area of a stream the edge crosses, km² (0.007 km², one cell, where it
+    /// crosses none).
+    pub stream: f64,
 }
 
 impl EdgeConditions {
@@ -44,6 +58,8 @@ impl EdgeConditions {
             vegetation: attr("vegetation")?,
             exposure: attr("exposure")?,
             roughness: attr("roughness")?,
+            loose: attr("loose")?,
+            stream: attr("stream")?,
         })
     }
 
@@ -56,6 +72,8 @@ impl EdgeConditions {
             self.vegetation,
             self.exposure,
             self.roughness,
+            self.loose,
+            self.stream,
         ]) {
             edge.attributes.insert((*k).to_string(), v);
         }

@@ -130,6 +130,22 @@ impl Terrain {
         top * (1.0 - fr) + bottom * fr
     }
 
+    /// The largest value of `field` among the four cells around `(x, y)`: a line sampled every
+    /// half cell meets every 8-connected chain of cells it crosses (a stream channel).
+    pub fn sample_max(&self, field: &Array2<f64>, x: f64, y: f64) -> f64 {
+        let (r, c) = self.grid_position(x, y);
+        let (r0, c0) = (r.floor() as usize, c.floor() as usize);
+        let (r1, c1) = ((r0 + 1).min(self.rows() - 1), (c0 + 1).min(self.cols() - 1));
+        [
+            field[[r0, c0]],
+            field[[r0, c1]],
+            field[[r1, c0]],
+            field[[r1, c1]],
+        ]
+        .into_iter()
+        .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// Elevation at `(x, y)` in metres.
     pub fn elevation_at(&self, x: f64, y: f64) -> f64 {
         self.sample(&self.elevation, x, y)

@@ -5,11 +5,15 @@
 //!   to its percentile. Valleys and flats are wet.
 //! - `exposure` in `[0, 1]`: the topographic position index (elevation minus the mean within
 //!   about 400 m), ranked to its percentile. Ridges and summits are exposed to wind.
-//! - `vegetation` in `[0, 1]`: seeded fractal noise, denser where it is wet and sparser on
+//! - `vegetation` in `[0, 1]`: seeded fractal noise (stands of a few hundred metres), denser where it is wet and sparser on
 //!   exposed ridges.
 //! - `slope` in degrees (central differences), used for roughness along edges.
+//! - `loose` in `[0, 1]`: seeded fine-grained noise (spots of a few tens of metres), ranked to
+//!   its percentile: loose soil and scree, where a slope gives way sooner.
+//! - `catchment` in km²: the D8 upslope area draining through each cell. Stream channels are
+//!   the cells of large catchment; a ford is deeper the larger the stream it crosses.
 
-use super::procedural::fractal_noise;
+use super::procedural::fractal_noise_from;
 use super::Terrain;
 use ndarray::Array2;
 
@@ -24,6 +28,10 @@ pub struct HiddenFields {
     pub exposure: Array2<f64>,
     /// Vegetation density, 0..1, per cell.
     pub vegetation: Array2<f64>,
+    /// Loose ground, 0..1 (percentile), per cell.
+    pub loose: Array2<f64>,
+    /// Upslope area draining through each cell, km².
+    pub catchment: Array2<f64>,
 }
 
 /// Slope in degrees at each cell (central differences, one-sided at the border).
@@ -112,15 +120,20 @@ pub fn hidden_fields(t: &Terrain, seed: u64) -> HiddenFields {
         t.elevation[[r, c]] - w.mean().expect("non-empty window")
     });
     let exposure = percentile(&tpi);
-    let noise = percentile(&fractal_noise(rows, cols, 5, seed ^ 0x7665_6765));
+    let noise = percentile(&fractal_noise_from(rows, cols, 16, 3, seed ^ 0x7665_6765));
     let vegetation = Array2::from_shape_fn((rows, cols), |(r, c)| {
         (0.6 * noise[[r, c]] + 0.3 * wetness[[r, c]] + 0.1 * (1.0 - exposure[[r, c]]))
             .clamp(0.0, 1.0)
     });
+    let loose = percentile(&fractal_noise_from(rows, cols, 64, 3, seed ^ 0x6c6f_6f73));
+    let cell_km2 = t.cell_x * t.cell_y / 1e6;
+    let catchment = acc.mapv(|a| a * cell_km2);
     HiddenFields {
         slope,
         wetness,
         exposure,
         vegetation,
+        loose,
+        catchment,
     }
 }

@@ -25,12 +25,24 @@ pub fn fractal_terrain(size: usize, cell: f64, relief: f64, seed: u64) -> Terrai
 }
 
 /// Fractal value noise in roughly `[-1, 1]`: `octaves` lattices, each twice as fine and half
-/// as strong as the previous.
+/// as strong as the previous, the first of 4 x 4 cells over the grid.
 pub fn fractal_noise(rows: usize, cols: usize, octaves: u32, seed: u64) -> Array2<f64> {
+    fractal_noise_from(rows, cols, 4, octaves, seed)
+}
+
+/// As [`fractal_noise`], the first lattice of `lattice x lattice` cells (finer patches for a
+/// larger `lattice`).
+pub fn fractal_noise_from(
+    rows: usize,
+    cols: usize,
+    lattice: usize,
+    octaves: u32,
+    seed: u64,
+) -> Array2<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Array2::<f64>::zeros((rows, cols));
     let mut amplitude = 1.0;
-    let mut lattice = 4usize;
+    let mut lattice = lattice.max(1);
     for _ in 0..octaves {
         let (lr, lc) = (lattice + 2, lattice + 2);
         let values: Vec<f64> = (0..lr * lc)

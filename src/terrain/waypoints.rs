@@ -13,14 +13,17 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
-/// Parameters of the waypoint graph. Defaults: 300 waypoints, edges at most 2.5 times the
-/// waypoint spacing, slope limit 25 degrees, seed 1.
+/// Parameters of the waypoint graph. Defaults: 300 waypoints, Delaunay edges at most 2.5 times
+/// the waypoint spacing and every pair within 2.6 spacings, slope limit 25 degrees, seed 1.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WaypointParams {
     /// Waypoints sampled.
     pub waypoints: usize,
-    /// Longest edge, as a multiple of the waypoint spacing.
+    /// Longest Delaunay edge, as a multiple of the waypoint spacing.
     pub max_edge_factor: f64,
+    /// Every pair of waypoints closer than this multiple of the spacing is joined too, besides
+    /// the Delaunay edges: alternative routes around a hazard.
+    pub link_factor: f64,
     /// Edges whose profile is steeper than this (degrees) are impassable and dropped.
     pub max_slope: f64,
     /// Seed of the sampling and of the hidden fields.
@@ -32,20 +35,55 @@ impl Default for WaypointParams {
         Self {
             waypoints: 300,
             max_edge_factor: 2.5,
+            link_factor: 2.6,
             max_slope: 25.0,
             seed: 1,
         }
     }
 }
 
-/// Poisson-disc sampling by dart throwing: uniform candidates, kept when at least `radius`
-/// from every kept point, until `count` points or 20,000 consecutive rejections.
+/// Every pair `(i, j)`, `i < j`, of points closer than `radius` (a bucket grid of `radius`
+/// cells: `O(n)` for points spread as a Poisson disc sample).
+fn pairs_within(pts: &[[f64; 2]], radius: f64) -> Vec<(usize, usize)> {
+    if radius <= 0.0 || pts.is_empty() {
+        return Vec::new();
+    }
+    let key = |p: &[f64; 2]| {
+        (
+            (p[0] / radius).floor() as i64,
+            (p[1] / radius).floor() as i64,
+        )
+    };
+    let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, p) in pts.iter().enumerate() {
+        buckets.entry(key(p)).or_default().push(i);
+    }
+    let mut out = Vec::new();
+    for (i, p) in pts.iter().enumerate() {
+        let (kx, ky) = key(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for &j in buckets.get(&(kx + dx, ky + dy)).into_iter().flatten() {
+                    if j > i && (pts[j][0] - p[0]).hypot(pts[j][1] - p[1]) < radius {
+                        out.push((i, j));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Poisson-disc sampling by dart throwing: uniform candidates, kept when `allowed` and at
+/// least `radius` from every kept point, until `count` points or 20,000 consecutive
+/// rejections.
 pub fn poisson_disc(
     width: f64,
     height: f64,
     radius: f64,
     count: usize,
     seed: u64,
+    allowed: impl Fn([f64; 2]) -> bool,
 ) -> Vec<[f64; 2]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let cell = radius / std::f64::consts::SQRT_2;
@@ -59,7 +97,7 @@ pub fn poisson_disc(
     while pts.len() < count && misses < 20_000 {
         let p = [rng.random::<f64>() * width, rng.random::<f64>() * height];
         let (gx, gy) = ((p[0] / cell) as usize, (p[1] / cell) as usize);
-        let mut ok = true;
+        let mut ok = allowed(p);
         'scan: for y in gy.saturating_sub(2)..=(gy + 2).min(gh - 1) {
             for x in gx.saturating_sub(2)..=(gx + 2).min(gw - 1) {
                 if let Some(i) = grid[y * gw + x] {
@@ -81,7 +119,21 @@ pub fn poisson_disc(
     pts
 }
 
-/// Samples the terrain along `a -> b` every half cell (bilinear interpolation).
+/// Vegetation density (0..1) from which a stand counts as dense: it blocks the LIDAR in fog.
+pub const DENSE_VEGETATION: f64 = 0.7;
+
+/// Largest catchment, km², at a waypoint: none sits in a stream channel.
+pub const FIRM_CATCHMENT: f64 = 0.3;
+
+/// Largest exposure (percentile) at a waypoint: none sits on a crest.
+pub const OPEN_EXPOSURE: f64 = 0.9;
+
+/// Percentile of the loose-ground field from which the ground counts as loose (a tenth of the
+/// area, in spots of a few tens of metres): no waypoint sits there.
+pub const LOOSE_GROUND: f64 = 0.9;
+
+/// Samples the terrain along `a -> b` every half cell (bilinear interpolation; the largest
+/// stream crossed from the cells around each sample).
 pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> EdgeConditions {
     let flat = (b[0] - a[0]).hypot(b[1] - a[1]);
     let step = 0.5 * t.cell_x.min(t.cell_y);
@@ -92,13 +144,18 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
     };
     let (mut distance, mut max_slope) = (0.0, 0.0f64);
     let mut slopes = Vec::with_capacity(n);
-    let (mut wet, mut veg, mut exposure) = (0.0, 0.0, 0.0f64);
+    let (mut wet, mut dense, mut loose, mut exposure, mut stream) =
+        (0.0, 0usize, 0.0f64, 0.0f64, 0.0f64);
     let mut prev = at(0);
     let mut prev_z = t.elevation_at(prev[0], prev[1]);
     for i in 0..=n {
         let p = at(i);
         wet += t.sample(&fields.wetness, p[0], p[1]);
-        veg += t.sample(&fields.vegetation, p[0], p[1]);
+        if t.sample(&fields.vegetation, p[0], p[1]) >= DENSE_VEGETATION {
+            dense += 1;
+        }
+        loose = loose.max(t.sample(&fields.loose, p[0], p[1]));
+        stream = stream.max(t.sample_max(&fields.catchment, p[0], p[1]));
         exposure = exposure.max(t.sample(&fields.exposure, p[0], p[1]));
         if i > 0 {
             let z = t.elevation_at(p[0], p[1]);
@@ -118,9 +175,11 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
         distance,
         max_slope,
         wetness: wet / (n + 1) as f64,
-        vegetation: veg / (n + 1) as f64,
+        vegetation: dense as f64 / (n + 1) as f64,
         exposure,
         roughness: var.sqrt(),
+        loose,
+        stream,
     }
 }
 
@@ -145,7 +204,15 @@ pub fn waypoint_graph(
     }
     let (w, h) = t.extent();
     let spacing = (w * h / params.waypoints as f64).sqrt();
-    let pts = poisson_disc(w, h, 0.75 * spacing, params.waypoints, params.seed);
+    // Waypoints on firm, open ground, as a mission planner places them: not on loose ground,
+    // in a dense stand, in a stream channel or on a crest. Edges still cross such ground.
+    let firm = |p: [f64; 2]| {
+        t.sample(&fields.loose, p[0], p[1]) < LOOSE_GROUND
+            && t.sample(&fields.vegetation, p[0], p[1]) < DENSE_VEGETATION
+            && t.sample_max(&fields.catchment, p[0], p[1]) < FIRM_CATCHMENT
+            && t.sample(&fields.exposure, p[0], p[1]) < OPEN_EXPOSURE
+    };
+    let pts = poisson_disc(w, h, 0.75 * spacing, params.waypoints, params.seed, firm);
     let mut tri: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
     let mut index_of_vertex = Vec::new();
     for (i, p) in pts.iter().enumerate() {
@@ -158,15 +225,23 @@ pub fn waypoint_graph(
         index_of_vertex[handle.index()] = i;
     }
     let max_len = params.max_edge_factor * spacing;
+    let mut candidates: Vec<(usize, usize)> = tri
+        .undirected_edges()
+        .map(|e| {
+            let [va, vb] = e.vertices();
+            let (i, j) = (
+                index_of_vertex[va.fix().index()],
+                index_of_vertex[vb.fix().index()],
+            );
+            (i.min(j), i.max(j))
+        })
+        .collect();
+    candidates.extend(pairs_within(&pts, params.link_factor * spacing));
+    candidates.sort_unstable();
+    candidates.dedup();
     let mut pairs: Vec<(usize, usize, EdgeConditions)> = Vec::new();
     let (mut too_long, mut too_steep) = (0usize, 0usize);
-    for e in tri.undirected_edges() {
-        let [va, vb] = e.vertices();
-        let (i, j) = (
-            index_of_vertex[va.fix().index()],
-            index_of_vertex[vb.fix().index()],
-        );
-        let (i, j) = (i.min(j), i.max(j));
+    for (i, j) in candidates {
         let (a, b) = (pts[i], pts[j]);
         if (b[0] - a[0]).hypot(b[1] - a[1]) > max_len {
             too_long += 1;

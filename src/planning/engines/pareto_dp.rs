@@ -27,7 +27,7 @@ use crate::planning::front::{Bounds, Front, FrontPoint};
 use crate::planning::model::formulation::with_slack;
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::report::{SolveReport, SolveStatus};
-use crate::planning::settings::{Objective, SolveSettings};
+use crate::planning::settings::{Objective, Probe, SolveSettings};
 use crate::planning::validation::Requirements;
 use std::time::Instant;
 
@@ -322,7 +322,15 @@ pub(crate) fn solve_pareto(
             (p, Requirements::default())
         }
         Objective::Probe => {
-            let (probe, r) = probe_stage(graph, mission)?;
+            let reference = match settings.probe {
+                Probe::Ordered => Some(
+                    scalar_dp(graph, mission, Objective::Distance)?
+                        .ok_or_else(unreachable)?
+                        .walk,
+                ),
+                _ => None,
+            };
+            let (probe, r) = probe_stage(graph, mission, settings.probe, reference.as_deref())?;
             stages.push(r);
             // The probe walk itself has preference P0: the answer is no longer than it.
             let front = front_within(bounds(probe.distance, probe.preference))?;

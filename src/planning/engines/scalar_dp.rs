@@ -7,11 +7,10 @@
 //! preference); for `weighted`, the scalar `distance + lambda * preference`.
 
 use super::stages::{exact_stage, validated_plan};
-use crate::algo::dijkstra::{dijkstra_with_adjacency, ShortestPaths};
-use crate::algo::held_karp::{held_karp, MAX_TARGETS};
-use crate::algo::{Lex, PathCost};
+use crate::algo::held_karp::{terminal_walk, MAX_TARGETS};
+use crate::algo::Lex;
 use crate::error::{Error, Result};
-use crate::graph::{EdgeId, Graph, NodeId};
+use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use crate::planning::report::{SolveReport, SolveStatus, StageReport};
 use crate::planning::settings::Objective;
@@ -25,40 +24,6 @@ pub(crate) struct DpAnswer {
     pub(crate) distance: f64,
     pub(crate) preference: f64,
     pub(crate) stages: Vec<StageReport>,
-}
-
-fn best_walk<C: PathCost>(
-    graph: &Graph,
-    mission: &Mission,
-    cost: impl Fn(EdgeId) -> C + Copy,
-) -> Option<(C, Vec<NodeId>)> {
-    let targets: Vec<NodeId> = mission.targets().collect();
-    let adjacency = graph.adjacency();
-    let from_start = dijkstra_with_adjacency(&adjacency, mission.start, cost);
-    let from_target: Vec<ShortestPaths<C>> = targets
-        .iter()
-        .map(|&t| dijkstra_with_adjacency(&adjacency, t, cost))
-        .collect();
-    let (total, order) = held_karp(
-        targets.len(),
-        |j| from_start.cost[targets[j].index()],
-        |i, j| from_target[i].cost[targets[j].index()],
-        |j| from_target[j].cost[mission.end.index()],
-        from_start.cost[mission.end.index()],
-    )?;
-    let mut walk = vec![mission.start];
-    let mut legs: Vec<(&ShortestPaths<C>, NodeId)> = Vec::new();
-    let mut tree = &from_start;
-    for &j in &order {
-        legs.push((tree, targets[j]));
-        tree = &from_target[j];
-    }
-    legs.push((tree, mission.end));
-    for (tree, to) in legs {
-        let path = tree.path_to(to)?;
-        walk.extend_from_slice(&path[1..]);
-    }
-    Some((total, walk))
 }
 
 /// Solves with the DP engine; `Ok(None)` when some terminal is unreachable.
@@ -84,7 +49,7 @@ pub(crate) fn scalar_dp(
     let finish = |name: &str, value: f64| exact_stage(name, value, started.elapsed().as_secs_f64());
     let answer = match objective {
         Objective::Distance | Objective::Lex { .. } => {
-            let Some((cost, walk)) = best_walk(graph, mission, |e| {
+            let Some((cost, walk)) = terminal_walk(graph, mission, |e| {
                 Lex(graph.distance(e), graph.preference(e))
             }) else {
                 return Ok(None);
@@ -101,7 +66,7 @@ pub(crate) fn scalar_dp(
             }
         }
         Objective::Weighted { lambda } => {
-            let Some((cost, walk)) = best_walk(graph, mission, |e| {
+            let Some((cost, walk)) = terminal_walk(graph, mission, |e| {
                 graph.distance(e) + lambda * graph.preference(e)
             }) else {
                 return Ok(None);

@@ -9,8 +9,8 @@ use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use crate::planning::model::formulation::{with_slack, Cap, Criterion, StageObjective};
 use crate::planning::report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
-use crate::planning::settings::{Objective, SolveSettings};
-use crate::planning::validation::{validate, Requirements};
+use crate::planning::settings::{Objective, Probe, SolveSettings};
+use crate::planning::validation::{validate, Recomputed, Requirements};
 
 /// The best solution of a MILP stage, as a walk with the model's costs for it.
 pub(crate) struct StageSolution {
@@ -76,11 +76,50 @@ pub(crate) fn run_stages(
             }
         }
         Objective::Probe => {
-            let (probe, r) = probe_stage(graph, mission)?;
-            push(StageResult {
-                report: r,
-                solution: None,
-            });
+            // The probe's costs (P0 and its walk's distance), from a probe walk (a stage report
+            // of its own) or from an exact stage of the solver (already pushed).
+            let exact_by_dp = settings.max_passes.is_none()
+                && mission.targets().count() <= crate::algo::held_karp::MAX_TARGETS;
+            let probe: Option<(Recomputed, Option<StageReport>)> = match settings.probe {
+                Probe::Greedy => {
+                    let (c, r) = probe_stage(graph, mission, Probe::Greedy, None)?;
+                    Some((c, Some(r)))
+                }
+                Probe::Exact if exact_by_dp => {
+                    let (c, r) = probe_stage(graph, mission, Probe::Exact, None)?;
+                    Some((c, Some(r)))
+                }
+                Probe::Ordered => {
+                    let s0 = solver.stage("pco-order", StageObjective::Distance, vec![])?;
+                    let reference = s0.solution.as_ref().map(|s| s.walk.clone());
+                    push(s0);
+                    match reference {
+                        Some(w) => {
+                            let (c, r) = probe_stage(graph, mission, Probe::Ordered, Some(&w))?;
+                            Some((c, Some(r)))
+                        }
+                        None => None,
+                    }
+                }
+                Probe::Exact => {
+                    let s0 = solver.stage("probe-exact", StageObjective::Preference, vec![])?;
+                    let costs = s0.solution.as_ref().map(|s| Recomputed {
+                        distance: s.distance,
+                        preference: s.preference,
+                    });
+                    push(s0);
+                    costs.map(|c| (c, None))
+                }
+            };
+            let Some((probe, probe_report)) = probe else {
+                return finish_stages(graph, mission, settings, stages, report);
+            };
+            if let Some(r) = probe_report {
+                push(StageResult {
+                    report: r,
+                    solution: None,
+                });
+            }
             let mut caps = cap(Criterion::Preference, probe.preference);
             if settings.max_passes.is_none() {
                 // The probe walk meets the preference cap, so the optimum is no longer than it

@@ -1,0 +1,324 @@
+//! Learners compared where it matters: the trade-off curve. For each instance and learner (and
+//! the oracle), the least-preference walk within distance budgets of +0, 5, 10, 20, 30 and
+//! 50 % of the PCO distance (lex with that eps, read off one exact Pareto front per source),
+//! evaluated under the simulator; per weather class, the mean interventions at each budget, the
+//! share of the oracle's cut each learner captures, and paired t-tests against PCO.
+
+use super::benchmark::{Benchmark, Instance};
+use super::figures::PALETTE;
+use super::runs::{evaluate_walk, graph_for, Learners, Shard, Source};
+use super::stats::paired_t;
+use crate::error::{Error, Result};
+use crate::graph::Graph;
+use crate::planning::engines::pareto_dp::front_within;
+use crate::planning::engines::scalar_dp::scalar_dp;
+use crate::planning::front::Bounds;
+use crate::planning::model::formulation::with_slack;
+use crate::planning::validation::{validate, Requirements};
+use crate::planning::Objective;
+use crate::plot::chart::{write_chart, Chart, Series};
+use crate::sim::WeatherClass;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// The distance budgets, as the lex slack over the PCO distance.
+pub const BUDGETS: [f64; 6] = [0.0, 0.05, 0.1, 0.2, 0.3, 0.5];
+
+/// The curve name of the oracle (the simulator's true probabilities).
+pub const ORACLE: &str = "Oracle";
+
+/// One point of one curve on one instance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TradeoffRow {
+    /// The instance's id.
+    pub instance: u32,
+    /// Its group.
+    pub group: String,
+    /// The learner (or `Oracle`).
+    pub learner: String,
+    /// The budget (lex eps).
+    pub budget: f64,
+    /// Distance of the walk, metres.
+    pub distance: f64,
+    /// One seeded simulation.
+    pub interventions: u32,
+    /// Mean of 100 further simulations.
+    pub interventions_mean100: f64,
+    /// Expected interventions (true probabilities).
+    pub interventions_expected: f64,
+}
+
+fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result<Vec<TradeoffRow>> {
+    let mission = instance.mission(graph)?;
+    let sources: Vec<(String, Source)> = learners
+        .list
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (l.name.clone(), Source::Learner(k)))
+        .chain([(ORACLE.to_string(), Source::Oracle)])
+        .collect();
+    let mut out = Vec::new();
+    for (name, source) in sources {
+        let g = graph_for(graph, source, learners, instance.weather)?;
+        // The front within the largest budget is all any budget needs.
+        let d_star = scalar_dp(&g, &mission, Objective::Distance)?
+            .map(|a| a.distance)
+            .ok_or_else(|| Error::Internal(format!("instance {}: no walk", instance.id)))?;
+        let front = front_within(
+            &g,
+            &mission,
+            Bounds {
+                distance: with_slack((1.0 + BUDGETS[BUDGETS.len() - 1]) * d_star),
+                preference: f64::INFINITY,
+            },
+        )?;
+        for budget in BUDGETS {
+            let p = front
+                .lex(budget)
+                .ok_or_else(|| Error::Internal("the front has a point in every budget".into()))?;
+            validate(
+                &g,
+                &mission,
+                &p.walk,
+                Some((p.distance, p.preference)),
+                &Requirements {
+                    distance_cap: Some(with_slack((1.0 + budget) * d_star)),
+                    ..Requirements::default()
+                },
+            )
+            .map_err(Error::Validation)?;
+            let (sampled, mean100, expected) = evaluate_walk(graph, instance, &p.walk)?;
+            out.push(TradeoffRow {
+                instance: instance.id,
+                group: instance.group.clone(),
+                learner: name.clone(),
+                budget,
+                distance: p.distance,
+                interventions: sampled,
+                interventions_mean100: mean100,
+                interventions_expected: expected,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The curves of the shard's instances, in parallel; rows in instance, learner, budget order.
+pub fn run(
+    graph: &Graph,
+    benchmark: &Benchmark,
+    learners: &Learners,
+    shard: Shard,
+) -> Result<Vec<TradeoffRow>> {
+    let chosen: Vec<&Instance> = benchmark
+        .instances
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| shard.selects(*k))
+        .map(|(_, i)| i)
+        .collect();
+    let parts: Vec<Result<Vec<TradeoffRow>>> = chosen
+        .par_iter()
+        .map(|i| curve_rows(graph, i, learners))
+        .collect();
+    let mut rows = Vec::new();
+    for p in parts {
+        rows.extend(p?);
+    }
+    Ok(rows)
+}
+
+/// Joins shards' curve rows into the single-run order (instance, then the first shard's learner
+/// order, then budget).
+pub fn merge(parts: Vec<Vec<TradeoffRow>>) -> Vec<TradeoffRow> {
+    let mut names: Vec<String> = Vec::new();
+    for r in parts.iter().flatten() {
+        if !names.contains(&r.learner) {
+            names.push(r.learner.clone());
+        }
+    }
+    let mut rows: Vec<TradeoffRow> = parts.into_iter().flatten().collect();
+    rows.sort_by(|a, b| {
+        let pos = |r: &TradeoffRow| names.iter().position(|n| *n == r.learner);
+        (a.instance, pos(a))
+            .cmp(&(b.instance, pos(b)))
+            .then(a.budget.total_cmp(&b.budget))
+    });
+    rows
+}
+
+/// Reads curve rows back.
+pub fn read_rows(path: &Path) -> Result<Vec<TradeoffRow>> {
+    let text = crate::io::files::read_text(path)?;
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                Error::parse(
+                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
+                    format!("bad trade-off row: {e}"),
+                )
+            })
+        })
+        .collect()
+}
+
+/// One cell of the trade-off table.
+struct Cell {
+    expected: f64,
+    distance: f64,
+    captured: Option<f64>,
+    p_vs_pco: Option<f64>,
+    n: usize,
+}
+
+fn learner_names(rows: &[TradeoffRow]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for r in rows {
+        if !names.contains(&r.learner) {
+            names.push(r.learner.clone());
+        }
+    }
+    names
+}
+
+fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
+    let pick = |learner: &str, budget: f64| -> Vec<&TradeoffRow> {
+        rows.iter()
+            .filter(|r| r.group == class && r.learner == learner && r.budget == budget)
+            .collect()
+    };
+    let mean = |v: &[&TradeoffRow], f: &dyn Fn(&TradeoffRow) -> f64| {
+        v.iter().map(|r| f(r)).sum::<f64>() / v.len().max(1) as f64
+    };
+    // PCO is the budget-0 walk of any source (every source's shortest walk is distance-optimal;
+    // its interventions differ by ties only): the oracle's, the same walk for every learner's
+    // comparison.
+    let pco = pick(ORACLE, 0.0);
+    let e_pco = mean(&pco, &|r| r.interventions_expected);
+    let mut out = Vec::new();
+    for budget in BUDGETS {
+        let oracle = pick(ORACLE, budget);
+        let e_oracle = mean(&oracle, &|r| r.interventions_expected);
+        for name in learner_names(rows) {
+            let sel = pick(&name, budget);
+            if sel.is_empty() {
+                continue;
+            }
+            let e = mean(&sel, &|r| r.interventions_expected);
+            let a: Vec<f64> = sel.iter().map(|r| r.interventions_expected).collect();
+            let b: Vec<f64> = pco.iter().map(|r| r.interventions_expected).collect();
+            out.push((
+                name.clone(),
+                budget,
+                Cell {
+                    expected: e,
+                    distance: mean(&sel, &|r| r.distance),
+                    captured: (e_pco - e_oracle > 1e-9).then(|| (e_pco - e) / (e_pco - e_oracle)),
+                    p_vs_pco: (a.len() == b.len())
+                        .then(|| paired_t(&a, &b))
+                        .flatten()
+                        .map(|t| t.p),
+                    n: sel.len(),
+                },
+            ));
+        }
+    }
+    out
+}
+
+/// The trade-off table (Markdown and CSV) per weather class.
+pub fn tables(rows: &[TradeoffRow]) -> (String, String) {
+    let mut md = String::from("# Trade-off curves: interventions against the distance budget\n\n");
+    md.push_str(
+        "For each instance and learner, the least-preference walk (the learner's predicted \
+         expected interventions) within +0 .. 50 % of the PCO distance, evaluated under the \
+         simulator: mean expected interventions (true probabilities), mean distance, the share \
+         of the oracle's cut (PCO minus learner over PCO minus oracle, at the same budget) the \
+         learner captures, and the p-value of a paired t-test of the learner's expected \
+         interventions against PCO's. Generated by `agvplan experiment`.\n",
+    );
+    let mut csv = String::from(
+        "weather,learner,budget,n,interventions_expected_mean,distance_mean,oracle_cut_captured,p_vs_pco\n",
+    );
+    for class in WeatherClass::ALL
+        .map(|c| c.name())
+        .into_iter()
+        .chain(["mixed"])
+    {
+        let cs = cells(rows, class);
+        if cs.is_empty() {
+            continue;
+        }
+        let _ = writeln!(md, "\n## {class}\n");
+        md.push_str("| learner | budget | n | expected interventions | distance (m) | oracle's cut captured | p vs PCO |\n|---|---|---|---|---|---|---|\n");
+        for (name, budget, c) in &cs {
+            let captured = c
+                .captured
+                .map_or("-".to_string(), |x| format!("{:.0} %", 100.0 * x));
+            let p = c.p_vs_pco.map_or("-".to_string(), |x| format!("{x:.2e}"));
+            let _ = writeln!(
+                md,
+                "| {name} | +{:.0} % | {} | {:.3} | {:.0} | {captured} | {p} |",
+                100.0 * budget,
+                c.n,
+                c.expected,
+                c.distance
+            );
+            let _ = writeln!(
+                csv,
+                "{class},{name},{budget},{},{:.5},{:.3},{},{}",
+                c.n,
+                c.expected,
+                c.distance,
+                c.captured.map_or(String::new(), |x| format!("{x:.4}")),
+                c.p_vs_pco.map_or(String::new(), |x| format!("{x:.4e}"))
+            );
+        }
+    }
+    (md, csv)
+}
+
+/// One chart per weather class: mean expected interventions against the budget, a curve per
+/// learner and the oracle; written as `tradeoff-CLASS.svg` and `.png` in `dir`.
+pub fn plots(dir: &Path, rows: &[TradeoffRow]) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    for class in WeatherClass::ALL.map(|c| c.name()) {
+        let cs = cells(rows, class);
+        if cs.is_empty() {
+            continue;
+        }
+        let names = learner_names(rows);
+        let series: Vec<Series> = names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| Series {
+                name,
+                points: cs
+                    .iter()
+                    .filter(|(n, _, _)| n == name)
+                    .map(|(_, b, c)| (100.0 * b, c.expected))
+                    .collect(),
+                color: PALETTE[k % PALETTE.len()],
+                line: true,
+            })
+            .collect();
+        let title = format!("{class} weather: interventions within a distance budget");
+        let chart = Chart {
+            title: &title,
+            x_label: "distance budget over PCO (%)",
+            y_label: "mean expected interventions",
+            series,
+            diagonal: false,
+        };
+        for ext in ["svg", "png"] {
+            let p = dir.join(format!("tradeoff-{class}.{ext}"));
+            write_chart(&p, &chart)?;
+            written.push(p);
+        }
+    }
+    Ok(written)
+}
