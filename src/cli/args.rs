@@ -230,9 +230,15 @@ impl From<CostArg> for CostKind {
 /// Where edge preferences come from.
 #[derive(Args)]
 pub struct PreferenceArgs {
-    /// Fill edge preferences from this model file's predictions (needs --weather).
-    #[arg(long, conflicts_with = "oracle")]
+    /// Fill edge preferences from this model's predictions (needs --weather): an agvplan model
+    /// file, or an ONNX model (`.onnx`; input [N, 5] or [N, 10] features in the documented
+    /// order; output a probability [N] / [N, 1] or class probabilities [N, 2]).
+    #[arg(long, conflicts_with_all = ["oracle", "preferences"])]
     pub model: Option<PathBuf>,
+    /// Read per-edge probabilities (`p_feasible`) or costs (`preference`) from this CSV, by
+    /// edge index or endpoints (see `agvplan features`).
+    #[arg(long, conflicts_with = "oracle")]
+    pub preferences: Option<PathBuf>,
     /// Fill edge preferences from the simulator's true failure probabilities (needs --weather).
     #[arg(long)]
     pub oracle: bool,
@@ -247,6 +253,14 @@ pub struct PreferenceArgs {
 impl PreferenceArgs {
     /// Sets the graph's preferences from a model or the oracle, if asked.
     pub fn apply(&self, graph: &mut agvplan::graph::Graph) -> anyhow::Result<()> {
+        if let Some(path) = &self.preferences {
+            if self.weather.is_some() {
+                bail!("--weather is used with --model or --oracle, not --preferences");
+            }
+            let source = PreferenceSource::File { path: path.clone() };
+            source.apply(graph, self.cost.into())?;
+            return Ok(());
+        }
         let source = match (&self.model, self.oracle, &self.weather) {
             (None, false, None) => PreferenceSource::Graph,
             (None, false, Some(_)) => bail!("--weather is used with --model or --oracle"),

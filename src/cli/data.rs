@@ -7,7 +7,7 @@ use agvplan::learn::data::FeatureSet;
 use agvplan::learn::logistic::LogisticParams;
 use agvplan::learn::metrics::Scores;
 use agvplan::learn::mlp::MlpParams;
-use agvplan::learn::model_file::ModelFile;
+use agvplan::learn::model_file::AnyModel;
 use agvplan::learn::train::{train as fit, LearnerKind};
 use agvplan::sim::dataset::{
     intervention_calibration, read_csv, simulate as run_missions, write_csv, DatasetParams,
@@ -79,6 +79,34 @@ pub fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
         agvplan::plot::map::write_map(m, &terrain, &doc.graph, &[])?;
         eprintln!("wrote {}", m.display());
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agvplan features`.
+#[derive(Args)]
+pub struct FeaturesArgs {
+    /// Terrain graph JSON.
+    #[arg(long)]
+    graph: PathBuf,
+    /// Weather RAIN,FOG,WIND (integers 0..10).
+    #[arg(long)]
+    weather: String,
+    /// CSV to write (`-`: standard output): edge, u, v and every feature column.
+    #[arg(long)]
+    out: PathBuf,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Writes every edge's features under a weather, for an outside learner to predict.
+pub fn features(args: FeaturesArgs) -> anyhow::Result<ExitCode> {
+    check_writable(&args.out, args.force)?;
+    let graph = read_graph(&args.graph, None)?;
+    let weather = agvplan::sim::Weather::parse(&args.weather)?;
+    let text = agvplan::learn::exchange::features_csv(&graph, weather)?;
+    write_bytes(&args.out, text.as_bytes())?;
+    eprintln!("wrote {}: {} edges", args.out.display(), graph.edge_count());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -287,7 +315,7 @@ fn scores_line(name: &str, s: &Scores) -> String {
 /// `agvplan evaluate`.
 #[derive(Args)]
 pub struct EvaluateArgs {
-    /// Model file.
+    /// Model file (agvplan JSON, or ONNX by the `.onnx` extension).
     #[arg(long)]
     model: PathBuf,
     /// Dataset CSV (`-`: standard input).
@@ -297,9 +325,9 @@ pub struct EvaluateArgs {
 
 /// Scores a model on every row of a dataset; prints the scores as JSON.
 pub fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
-    let file = ModelFile::load(&args.model)?;
+    let model = AnyModel::load(&args.model, Default::default())?;
     let rows = read_csv(&args.data)?;
-    let scores = agvplan::learn::metrics::evaluate(&file.model, file.feature_set(), &rows)?;
+    let scores = agvplan::learn::metrics::evaluate(&model, model.feature_set(), &rows)?;
     println!("{}", serde_json::to_string_pretty(&scores)?);
     Ok(ExitCode::SUCCESS)
 }

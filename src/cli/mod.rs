@@ -48,6 +48,9 @@ enum Command {
     Train(data::TrainArgs),
     /// Score a trained model on a dataset (every row).
     Evaluate(data::EvaluateArgs),
+    /// Write every edge's features under a weather (CSV), for an outside learner; read its
+    /// predictions back with --preferences.
+    Features(data::FeaturesArgs),
     /// Draw the seeded benchmark instances (missions with a weather each).
     BenchmarkInstances(experiments::BenchmarkInstancesArgs),
     /// Run every method on the benchmark instances; write runs, tables and pictures.
@@ -73,6 +76,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Simulate(a) => data::simulate(a),
         Command::Train(a) => data::train(a),
         Command::Evaluate(a) => data::evaluate(a),
+        Command::Features(a) => data::features(a),
         Command::BenchmarkInstances(a) => experiments::benchmark_instances(a),
         Command::Experiment(a) => experiments::experiment(a),
         Command::Merge(a) => experiments::merge(a),

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::io::files::{check_writable, write_bytes, write_new};
 use crate::io::read_graph;
 use crate::learn::metrics::ReliabilityBin;
-use crate::learn::model_file::ModelFile;
+use crate::learn::model_file::AnyModel;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -105,7 +105,7 @@ pub fn run_experiment(
     let files = config
         .learners
         .iter()
-        .map(|(_, p)| ModelFile::load(p))
+        .map(|(_, p)| AnyModel::load(p, Default::default()))
         .collect::<Result<Vec<_>>>()?;
     let learners = Learners {
         list: config
@@ -114,7 +114,7 @@ pub fn run_experiment(
             .zip(&files)
             .map(|((name, _), f)| Learner {
                 name: name.clone(),
-                model: &f.model,
+                model: f,
                 features: f.feature_set(),
             })
             .collect(),

@@ -79,6 +79,11 @@ pub fn apply_model(
     kind: CostKind,
 ) -> Result<()> {
     let p = model.predict_feasible(&edge_features(graph, weather, set)?);
+    if let Some(bad) = p.iter().find(|p| !(0.0..=1.0).contains(*p)) {
+        return Err(Error::Solver(format!(
+            "the model predicted {bad}, not a probability in [0, 1]"
+        )));
+    }
     let ids: Vec<_> = graph.edge_ids().collect();
     for (e, p) in ids.into_iter().zip(p) {
         graph.edge_mut(e).preference = Some(kind.cost(p));
@@ -115,6 +120,11 @@ pub enum PreferenceSource {
         /// The weather the predictions are made for.
         weather: Weather,
     },
+    /// A file of per-edge probabilities or costs ([`super::exchange`]).
+    File {
+        /// The preferences file (CSV).
+        path: std::path::PathBuf,
+    },
     /// The simulator's true failure probabilities under a weather.
     Oracle {
         /// The weather.
@@ -128,8 +138,11 @@ impl PreferenceSource {
         match self {
             PreferenceSource::Graph => Ok(()),
             PreferenceSource::Model { path, weather } => {
-                let file = super::model_file::ModelFile::load(path)?;
-                apply_model(graph, &file.model, file.feature_set(), *weather, kind)
+                let model = super::model_file::AnyModel::load(path, Default::default())?;
+                apply_model(graph, &model, model.feature_set(), *weather, kind)
+            }
+            PreferenceSource::File { path } => {
+                super::exchange::apply_preferences_file(graph, path, kind)
             }
             PreferenceSource::Oracle { weather } => {
                 apply_oracle(graph, &crate::sim::FailureModel::default(), *weather, kind)

@@ -3,10 +3,12 @@
 
 pub mod costs;
 pub mod data;
+pub mod exchange;
 pub mod logistic;
 pub mod metrics;
 pub mod mlp;
 pub mod model_file;
+pub mod onnx;
 pub mod train;
 
 pub use data::Samples;

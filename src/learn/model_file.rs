@@ -159,3 +159,53 @@ impl ModelFile {
         Self::parse(&text, Some(path))
     }
 }
+
+/// A model from a file of either kind: agvplan's JSON model file, or ONNX (by the `.onnx`
+/// extension), checked on load.
+#[derive(Debug)]
+pub enum AnyModel {
+    /// An agvplan model file.
+    Native(ModelFile),
+    /// An ONNX model.
+    Onnx(super::onnx::OnnxModel),
+}
+
+impl AnyModel {
+    /// Loads `path`: ONNX when it ends in `.onnx` (its output read as `reading`), else an
+    /// agvplan model file.
+    pub fn load(path: &Path, reading: super::onnx::OnnxOutput) -> Result<Self> {
+        let onnx = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("onnx"));
+        Ok(if onnx {
+            AnyModel::Onnx(super::onnx::OnnxModel::load(path, reading)?)
+        } else {
+            AnyModel::Native(ModelFile::load(path)?)
+        })
+    }
+
+    /// The feature set the model reads.
+    pub fn feature_set(&self) -> FeatureSet {
+        match self {
+            AnyModel::Native(f) => f.feature_set(),
+            AnyModel::Onnx(m) => m.feature_set(),
+        }
+    }
+
+    /// `mlp`, `logistic` or `onnx`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            AnyModel::Native(f) => f.model.kind(),
+            AnyModel::Onnx(_) => "onnx",
+        }
+    }
+}
+
+impl super::Predict for AnyModel {
+    fn predict_feasible(&self, x: &ndarray::Array2<f64>) -> Vec<f64> {
+        match self {
+            AnyModel::Native(f) => f.model.predict_feasible(x),
+            AnyModel::Onnx(m) => m.predict_feasible(x),
+        }
+    }
+}
