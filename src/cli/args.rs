@@ -3,6 +3,7 @@
 
 use agvplan::io::{read_graph, GraphFormat};
 use agvplan::learn::costs::{CostKind, PreferenceSource};
+use agvplan::learn::onnx::OnnxOutput;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};
@@ -248,6 +249,33 @@ pub struct PreferenceArgs {
     /// How predictions become preferences.
     #[arg(long, value_enum, default_value_t = CostArg::Expected)]
     pub cost: CostArg,
+    /// How an ONNX model's output reads.
+    #[arg(long, value_enum, default_value_t = ModelOutputArg::Auto)]
+    pub model_output: ModelOutputArg,
+}
+
+/// `--model-output`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModelOutputArg {
+    /// [N, 2]: class probabilities; [N] or [N, 1]: a probability.
+    Auto,
+    /// [N] or [N, 1]: the probability of feasible.
+    Probability,
+    /// [N] or [N, 1]: the logit of feasible.
+    Logit,
+    /// [N, 2]: class probabilities, column 1 = feasible.
+    Classes,
+}
+
+impl From<ModelOutputArg> for OnnxOutput {
+    fn from(arg: ModelOutputArg) -> Self {
+        match arg {
+            ModelOutputArg::Auto => OnnxOutput::Auto,
+            ModelOutputArg::Probability => OnnxOutput::Probability,
+            ModelOutputArg::Logit => OnnxOutput::Logit,
+            ModelOutputArg::Classes => OnnxOutput::Classes,
+        }
+    }
 }
 
 impl PreferenceArgs {
@@ -267,6 +295,7 @@ impl PreferenceArgs {
             (_, _, None) => bail!("--model and --oracle need --weather RAIN,FOG,WIND"),
             (Some(path), _, Some(w)) => PreferenceSource::Model {
                 path: path.clone(),
+                reading: self.model_output.into(),
                 weather: Weather::parse(w)?,
             },
             (None, true, Some(w)) => PreferenceSource::Oracle {

@@ -321,11 +321,14 @@ pub struct EvaluateArgs {
     /// Dataset CSV (`-`: standard input).
     #[arg(long)]
     data: PathBuf,
+    /// How an ONNX model's output reads.
+    #[arg(long, value_enum, default_value_t = super::args::ModelOutputArg::Auto)]
+    model_output: super::args::ModelOutputArg,
 }
 
 /// Scores a model on every row of a dataset; prints the scores as JSON.
 pub fn evaluate(args: EvaluateArgs) -> anyhow::Result<ExitCode> {
-    let model = AnyModel::load(&args.model, Default::default())?;
+    let model = AnyModel::load(&args.model, args.model_output.into())?;
     let rows = read_csv(&args.data)?;
     let scores = agvplan::learn::metrics::evaluate(&model, model.feature_set(), &rows)?;
     println!("{}", serde_json::to_string_pretty(&scores)?);

@@ -115,8 +115,10 @@ pub enum PreferenceSource {
     Graph,
     /// A model file's predictions under a weather.
     Model {
-        /// The model file (agvplan JSON).
+        /// The model file (agvplan JSON, or ONNX by the `.onnx` extension).
         path: std::path::PathBuf,
+        /// How an ONNX model's output reads.
+        reading: super::onnx::OnnxOutput,
         /// The weather the predictions are made for.
         weather: Weather,
     },
@@ -137,8 +139,12 @@ impl PreferenceSource {
     pub fn apply(&self, graph: &mut Graph, kind: CostKind) -> Result<()> {
         match self {
             PreferenceSource::Graph => Ok(()),
-            PreferenceSource::Model { path, weather } => {
-                let model = super::model_file::AnyModel::load(path, Default::default())?;
+            PreferenceSource::Model {
+                path,
+                reading,
+                weather,
+            } => {
+                let model = super::model_file::AnyModel::load(path, *reading)?;
                 apply_model(graph, &model, model.feature_set(), *weather, kind)
             }
             PreferenceSource::File { path } => {
