@@ -379,19 +379,7 @@ pub fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
 
 /// Reads run rows back (for `merge` and the tables).
 pub fn read_rows(path: &Path) -> Result<Vec<RunRow>> {
-    let text = crate::io::files::read_text(path)?;
-    let mut r = csv::Reader::from_reader(text.as_bytes());
-    r.deserialize()
-        .enumerate()
-        .map(|(i, row)| {
-            row.map_err(|e| {
-                Error::parse(
-                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
-                    format!("bad run row: {e}"),
-                )
-            })
-        })
-        .collect()
+    crate::io::read_csv_records(path, "run row")
 }
 
 /// The method names of `rows`, in the order they first appear (every instance runs them in

@@ -151,19 +151,7 @@ pub fn merge(parts: Vec<Vec<TradeoffRow>>) -> Vec<TradeoffRow> {
 
 /// Reads curve rows back.
 pub fn read_rows(path: &Path) -> Result<Vec<TradeoffRow>> {
-    let text = crate::io::files::read_text(path)?;
-    let mut r = csv::Reader::from_reader(text.as_bytes());
-    r.deserialize()
-        .enumerate()
-        .map(|(i, row)| {
-            row.map_err(|e| {
-                Error::parse(
-                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
-                    format!("bad trade-off row: {e}"),
-                )
-            })
-        })
-        .collect()
+    crate::io::read_csv_records(path, "trade-off row")
 }
 
 /// One cell of the trade-off table.

@@ -68,6 +68,24 @@ pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
     }
 }
 
+/// Reads CSV records (a header, then one record per line) from `path` (`-`: standard input);
+/// a bad record is an error naming the file and line, with `what` the records' name.
+pub fn read_csv_records<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<Vec<T>> {
+    let text = files::read_text(path)?;
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                Error::parse(
+                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
+                    format!("bad {what}: {e}"),
+                )
+            })
+        })
+        .collect()
+}
+
 /// Writes serialisable records as CSV (a header from the field names, one line per record) to
 /// `path` (`-`: standard output).
 pub fn write_csv_records<T: serde::Serialize>(path: &Path, records: &[T]) -> Result<()> {
