@@ -11,14 +11,10 @@ import os
 import subprocess
 import sys
 
-VENV = "target/onnx-venv"
-PACKAGES = ["scikit-learn==1.5.2", "skl2onnx==1.18.0", "onnx==1.17.0", "onnxruntime==1.19.2", "numpy<2.1"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import onnx_venv  # noqa: E402
 
-if sys.prefix != os.path.abspath(VENV):
-    if not os.path.exists(os.path.join(VENV, "bin", "python")):
-        subprocess.check_call([sys.executable, "-m", "venv", VENV])
-        subprocess.check_call([os.path.join(VENV, "bin", "pip"), "install", "-q", *PACKAGES])
-    os.execv(os.path.join(VENV, "bin", "python"), [os.path.join(VENV, "bin", "python"), *sys.argv])
+onnx_venv.ensure()
 
 import numpy as np  # noqa: E402
 from skl2onnx import to_onnx  # noqa: E402

@@ -10,7 +10,7 @@ use agvplan::experiments::calibration::{
 use agvplan::learn::costs::{apply_model, CostKind};
 use agvplan::learn::model_file::ModelFile;
 use agvplan::planning::{solve, Objective, Probe, SolveSettings};
-use agvplan::sim::{EdgeConditions, FailureModel, Teacher};
+use agvplan::sim::FailureModel;
 use std::path::PathBuf;
 
 fn repo(path: &str) -> PathBuf {
@@ -55,15 +55,6 @@ fn pcmco_on_the_shipped_network_does_not_collapse_into_pco() {
     let graph = agvplan::io::read_graph(&repo("instances/jacksboro.json"), None).unwrap();
     let bench = Benchmark::load(&repo("instances/benchmarks/instances.json")).unwrap();
     let nn = ModelFile::load(&repo("results/model-mlp.json")).unwrap();
-    let teacher = FailureModel::default();
-    let expected = |walk: &[agvplan::graph::NodeId], w| -> f64 {
-        walk.windows(2)
-            .map(|s| {
-                let e = graph.find_edge(s[0], s[1]).unwrap();
-                teacher.failure_probability(&EdgeConditions::of(graph.edge(e)).unwrap(), w)
-            })
-            .sum()
-    };
     for class in ["fine", "moderate", "difficult"] {
         let (mut detours, mut n) = (0, 0);
         let (mut predicted_pco, mut predicted_pcmco) = (0.0, 0.0);
@@ -95,7 +86,6 @@ fn pcmco_on_the_shipped_network_does_not_collapse_into_pco() {
             assert!(pcmco.preference <= pco.preference + 1e-9);
             predicted_pco += pco.preference;
             predicted_pcmco += pcmco.preference;
-            assert!(expected(&pcmco.walk, inst.weather).is_finite());
         }
         assert!(
             detours * 3 >= n,

@@ -5,12 +5,12 @@ use agvplan::bench::engines::{run, run_with_targets, BenchConfig};
 use agvplan::bench::pareto::{run_pareto, ParetoBenchConfig};
 use agvplan::bench::predict::{bench_prediction, DEFAULT_EDGES, DEFAULT_REPEATS};
 use agvplan::bench::tsplib::{run_tsplib, DEFAULT_TIME_LIMIT};
-use agvplan::io::files::write_bytes;
+use agvplan::io::files::{is_stdio, write_bytes};
 use agvplan::io::read_graph;
 use agvplan::learn::model_file::ModelFile;
 use agvplan::planning::SolveSettings;
 use clap::{Args, Subcommand};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// The benchmarks.
@@ -78,7 +78,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         }
     };
     write_bytes(&out, table.as_bytes())?;
-    if out != Path::new("-") {
+    if !is_stdio(&out) {
         eprintln!("wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)

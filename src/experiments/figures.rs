@@ -45,17 +45,16 @@ pub fn pareto_fronts(
     let mission = instance.mission(graph)?;
     let w = instance.weather;
     let mut series = Vec::new();
-    let names: Vec<String> = learners
-        .list
-        .iter()
-        .map(|l| format!("{} (as it predicts)", l.name))
-        .chain(["oracle (true probabilities)".to_string()])
+    let curves: Vec<(String, Source)> = learners
+        .with_oracle("oracle (true probabilities)")
+        .into_iter()
+        .map(|(name, s)| match s {
+            Source::Learner(_) => (format!("{name} (as it predicts)"), s),
+            _ => (name, s),
+        })
         .collect();
-    let sources: Vec<Source> = (0..learners.list.len())
-        .map(Source::Learner)
-        .chain([Source::Oracle])
-        .collect();
-    for (k, (name, source)) in names.iter().zip(sources).enumerate() {
+    for (k, (name, source)) in curves.iter().enumerate() {
+        let source = *source;
         let g = graph_for(graph, source, learners, w)?;
         let front = pareto_front(&g, &mission)?;
         series.push(Series {

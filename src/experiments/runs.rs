@@ -63,6 +63,19 @@ pub struct Learners<'a> {
     pub list: Vec<Learner<'a>>,
 }
 
+impl Learners<'_> {
+    /// Each learner's name and source, then the oracle's (named `oracle`): the curves of the
+    /// trade-off plots and of the front pictures.
+    pub(crate) fn with_oracle(&self, oracle: &str) -> Vec<(String, Source)> {
+        self.list
+            .iter()
+            .enumerate()
+            .map(|(k, l)| (l.name.clone(), Source::Learner(k)))
+            .chain([(oracle.to_string(), Source::Oracle)])
+            .collect()
+    }
+}
+
 /// The methods, in table order: PCO; the first learner (the paper's network) with each PCMCO
 /// probe, lex and weighted; every other learner with PCMCO; the oracle with PCMCO.
 pub fn methods(learners: &Learners) -> Vec<Method> {
@@ -183,15 +196,20 @@ pub(crate) fn graph_for(
     Ok(g)
 }
 
-/// The sources of `methods`, each once, in order of first use.
-pub(crate) fn sources_of(methods: &[Method]) -> Vec<Source> {
-    let mut out: Vec<Source> = Vec::new();
-    for m in methods {
-        if !out.contains(&m.source) {
-            out.push(m.source);
+/// The items of `items`, each once, in the order they first appear.
+pub(crate) fn first_seen<T: PartialEq>(items: impl IntoIterator<Item = T>) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for x in items {
+        if !out.contains(&x) {
+            out.push(x);
         }
     }
     out
+}
+
+/// The sources of `methods`, each once, in order of first use.
+pub(crate) fn sources_of(methods: &[Method]) -> Vec<Source> {
+    first_seen(methods.iter().map(|m| m.source))
 }
 
 /// Interventions of `walk` on `instance`: one seeded simulation, the mean of [`SIMULATIONS`]
@@ -308,6 +326,17 @@ impl Shard {
         (0..n).filter(|&k| self.selects(k)).count()
     }
 
+    /// The instances of `benchmark` in this shard, in order.
+    pub fn pick<'a>(&self, benchmark: &'a Benchmark) -> Vec<&'a Instance> {
+        benchmark
+            .instances
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| self.selects(*k))
+            .map(|(_, i)| i)
+            .collect()
+    }
+
     /// The shard's file name tag, `I-of-N` (1-based).
     pub fn tag(&self) -> String {
         format!("{}-of-{}", self.index + 1, self.count)
@@ -346,13 +375,7 @@ pub fn run(
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<RunRow>, Vec<RunTime>)> {
     let methods = methods(learners);
-    let chosen: Vec<&Instance> = benchmark
-        .instances
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| shard.selects(*k))
-        .map(|(_, i)| i)
-        .collect();
+    let chosen = shard.pick(benchmark);
     let results: Vec<Result<Vec<(RunRow, RunTime)>>> = chosen
         .par_iter()
         .map(|i| {
@@ -385,13 +408,7 @@ pub fn read_rows(path: &Path) -> Result<Vec<RunRow>> {
 /// The method names of `rows`, in the order they first appear (every instance runs them in
 /// the same order).
 pub fn method_names(rows: &[RunRow]) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    for r in rows {
-        if !out.contains(&r.method) {
-            out.push(r.method.clone());
-        }
-    }
-    out
+    first_seen(rows.iter().map(|r| r.method.clone()))
 }
 
 /// Joins shard outputs into the single-run order (instance, then method order); a duplicate or

@@ -6,7 +6,7 @@
 
 use super::benchmark::{Benchmark, Instance};
 use super::figures::PALETTE;
-use super::runs::{evaluate_walk, graph_for, Learners, Shard, Source};
+use super::runs::{evaluate_walk, first_seen, graph_for, Learners, Shard};
 use super::stats::paired_t;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
@@ -52,20 +52,14 @@ pub struct TradeoffRow {
 
 fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result<Vec<TradeoffRow>> {
     let mission = instance.mission(graph)?;
-    let sources: Vec<(String, Source)> = learners
-        .list
-        .iter()
-        .enumerate()
-        .map(|(k, l)| (l.name.clone(), Source::Learner(k)))
-        .chain([(ORACLE.to_string(), Source::Oracle)])
-        .collect();
+    // The PCO distance does not depend on the preferences: one solve for every source.
+    let d_star = scalar_dp(graph, &mission, Objective::Distance)?
+        .map(|a| a.distance)
+        .ok_or_else(|| Error::Internal(format!("instance {}: no walk", instance.id)))?;
     let mut out = Vec::new();
-    for (name, source) in sources {
+    for (name, source) in learners.with_oracle(ORACLE) {
         let g = graph_for(graph, source, learners, instance.weather)?;
         // The front within the largest budget is all any budget needs.
-        let d_star = scalar_dp(&g, &mission, Objective::Distance)?
-            .map(|a| a.distance)
-            .ok_or_else(|| Error::Internal(format!("instance {}: no walk", instance.id)))?;
         let front = front_within(
             &g,
             &mission,
@@ -112,13 +106,7 @@ pub fn run(
     learners: &Learners,
     shard: Shard,
 ) -> Result<Vec<TradeoffRow>> {
-    let chosen: Vec<&Instance> = benchmark
-        .instances
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| shard.selects(*k))
-        .map(|(_, i)| i)
-        .collect();
+    let chosen = shard.pick(benchmark);
     let parts: Vec<Result<Vec<TradeoffRow>>> = chosen
         .par_iter()
         .map(|i| curve_rows(graph, i, learners))
@@ -133,12 +121,7 @@ pub fn run(
 /// Joins shards' curve rows into the single-run order (instance, then the first shard's learner
 /// order, then budget).
 pub fn merge(parts: Vec<Vec<TradeoffRow>>) -> Vec<TradeoffRow> {
-    let mut names: Vec<String> = Vec::new();
-    for r in parts.iter().flatten() {
-        if !names.contains(&r.learner) {
-            names.push(r.learner.clone());
-        }
-    }
+    let names = first_seen(parts.iter().flatten().map(|r| r.learner.clone()));
     let mut rows: Vec<TradeoffRow> = parts.into_iter().flatten().collect();
     rows.sort_by(|a, b| {
         let pos = |r: &TradeoffRow| names.iter().position(|n| *n == r.learner);
@@ -164,13 +147,7 @@ struct Cell {
 }
 
 fn learner_names(rows: &[TradeoffRow]) -> Vec<String> {
-    let mut names: Vec<String> = Vec::new();
-    for r in rows {
-        if !names.contains(&r.learner) {
-            names.push(r.learner.clone());
-        }
-    }
-    names
+    first_seen(rows.iter().map(|r| r.learner.clone()))
 }
 
 fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
