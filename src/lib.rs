@@ -17,7 +17,8 @@
 //! ```
 //!
 //! The modules, bottom up:
-//! - [`graph`], [`mission`], [`io`]: the graph, the mission `(s, d, M)`, file formats;
+//! - [`graph`], [`mission`], [`io`], [`geo`]: the graph, the mission `(s, d, M)`, file
+//!   formats (graphs, DEMs, OpenStreetMap, GeoJSON, Nav2 route graphs), geographic reference;
 //! - [`algo`]: one algorithm a file (Dijkstra, bi-objective label setting, Held-Karp, max
 //!   flow, local search);
 //! - [`terrain`], [`sim`], [`learn`]: waypoint graphs on DEMs, the simulator (the teacher and
@@ -34,6 +35,7 @@ pub mod bench;
 pub mod display;
 pub mod error;
 pub mod experiments;
+pub mod geo;
 pub mod graph;
 pub mod io;
 pub mod learn;

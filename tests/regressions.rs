@@ -13,6 +13,7 @@ fn graph(n: usize, edges: &[(usize, usize, f64, f64)]) -> (Graph, Vec<NodeId>) {
         .collect();
     for &(u, v, d, p) in edges {
         let edge = Edge {
+            geometry: Vec::new(),
             distance: d,
             preference: Some(p),
             ..Edge::default()

@@ -1,7 +1,8 @@
 //! Argument groups shared by several commands, and their conversion to library settings.
 //! Defaults come from the library's own.
 
-use agvplan::io::{read_graph, GraphFormat};
+use agvplan::io::json::GraphDocument;
+use agvplan::io::{read_graph_document, GraphFormat};
 use agvplan::learn::costs::{CostKind, PreferenceSource};
 use agvplan::learn::onnx::OnnxOutput;
 use agvplan::mission::{MandatorySpec, Mission};
@@ -16,10 +17,11 @@ use std::path::PathBuf;
 /// A graph file and a mission on it.
 #[derive(Args)]
 pub struct MissionArgs {
-    /// Graph file (.json, .tsp, .tsv/.txt edge list; `-`: standard input, with --format).
+    /// Graph file (.json, .tsp, .tsv/.txt edge list, .geojson Nav2 route graph; `-`: standard
+    /// input, with --format).
     #[arg(long)]
     pub graph: PathBuf,
-    /// Override the format implied by the extension: json, tsplib, edgelist.
+    /// Override the format implied by the extension: json, tsplib, edgelist, nav2.
     #[arg(long)]
     pub format: Option<String>,
     /// Start node label.
@@ -42,14 +44,20 @@ pub struct MissionArgs {
 impl MissionArgs {
     /// Reads the graph and resolves the mission's labels on it.
     pub fn load(&self) -> anyhow::Result<(agvplan::graph::Graph, Mission)> {
-        let graph = read_graph(&self.graph, graph_format(self.format.as_deref())?)?;
+        let (doc, mission) = self.load_document()?;
+        Ok((doc.graph, mission))
+    }
+
+    /// Reads the graph with its metadata (geographic reference) and resolves the mission.
+    pub fn load_document(&self) -> anyhow::Result<(GraphDocument, Mission)> {
+        let doc = read_graph_document(&self.graph, graph_format(self.format.as_deref())?)?;
         let mission = Mission::from_labels(
-            &graph,
+            &doc.graph,
             &self.start,
             &self.end,
             &MandatorySpec::parse(&self.mandatory),
         )?;
-        Ok((graph, mission))
+        Ok((doc, mission))
     }
 }
 
@@ -59,7 +67,7 @@ pub fn graph_format(name: Option<&str>) -> anyhow::Result<Option<GraphFormat>> {
         None => Ok(None),
         Some(name) => match GraphFormat::from_name(name) {
             Some(f) => Ok(Some(f)),
-            None => bail!("unknown --format '{name}' (json, tsplib, edgelist)"),
+            None => bail!("unknown --format '{name}' (json, tsplib, edgelist, nav2)"),
         },
     }
 }
@@ -303,6 +311,75 @@ impl PreferenceArgs {
             },
         };
         source.apply(graph, self.cost.into())?;
+        Ok(())
+    }
+}
+
+/// Where a planned walk is written besides the report.
+#[derive(Args)]
+pub struct WalkOutputs {
+    /// The walk as GeoJSON (longitude/latitude): its line with distance, preference and each
+    /// step's risk, the start, end and mandatory points, and the graph's edges.
+    #[arg(long)]
+    pub geojson: Option<PathBuf>,
+    /// The walk as the Nav2 route-graph node and edge ids it follows (JSON), for a ROS 2
+    /// vehicle; the ids are those of --nav2-graph (or of the Nav2 file the graph came from).
+    #[arg(long)]
+    pub nav2_route: Option<PathBuf>,
+    /// The graph as a Nav2 route-graph file (GeoJSON), with the ids --nav2-route uses.
+    #[arg(long)]
+    pub nav2_graph: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl WalkOutputs {
+    /// Fails early if an output exists (without --force).
+    pub fn check(&self) -> anyhow::Result<()> {
+        for p in [&self.geojson, &self.nav2_route, &self.nav2_graph]
+            .into_iter()
+            .flatten()
+        {
+            agvplan::io::files::check_writable(p, self.force)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the outputs asked for.
+    pub fn write(
+        &self,
+        doc: &GraphDocument,
+        graph: &agvplan::graph::Graph,
+        mission: &Mission,
+        report: &agvplan::planning::SolveReport,
+    ) -> anyhow::Result<()> {
+        use agvplan::io::files::write_bytes;
+        let wants = self.geojson.is_some() || self.nav2_route.is_some();
+        let Some(plan) = &report.plan else {
+            if wants {
+                eprintln!("no walk to write: the report has no plan");
+            }
+            return Ok(());
+        };
+        let status = serde_json::to_value(report.status)?;
+        if let Some(p) = &self.geojson {
+            let text = agvplan::plot::geojson::plan_geojson(
+                doc,
+                graph,
+                mission,
+                plan,
+                status.as_str().unwrap_or(""),
+            )?;
+            write_bytes(p, text.as_bytes())?;
+        }
+        if let Some(p) = &self.nav2_route {
+            let route = agvplan::io::nav2::route(graph, &plan.walk)?;
+            write_bytes(p, (serde_json::to_string_pretty(&route)? + "\n").as_bytes())?;
+        }
+        if let Some(p) = &self.nav2_graph {
+            write_bytes(p, agvplan::io::nav2::write(doc, graph).as_bytes())?;
+        }
         Ok(())
     }
 }

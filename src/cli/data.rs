@@ -23,7 +23,8 @@ use std::process::ExitCode;
 /// `agvplan terrain`.
 #[derive(Args)]
 pub struct TerrainArgs {
-    /// DEM file (.npz); default instances/dem/jacksboro_fault_dem.npz.
+    /// DEM file: .npz, GeoTIFF (.tif/.tiff) or ESRI ASCII grid (.asc); default
+    /// instances/dem/jacksboro_fault_dem.npz.
     #[arg(long, conflicts_with = "procedural")]
     dem: Option<PathBuf>,
     /// Use a seeded procedural terrain of SIZE x SIZE cells (30 m) instead of a DEM.
@@ -45,6 +46,12 @@ pub struct TerrainArgs {
     /// Map to write (.png or .svg).
     #[arg(long)]
     map: Option<PathBuf>,
+    /// The graph as GeoJSON (edges and waypoints in longitude/latitude).
+    #[arg(long)]
+    geojson: Option<PathBuf>,
+    /// The graph as a ROS 2 Nav2 route-graph file (GeoJSON in the graph's metres).
+    #[arg(long)]
+    nav2: Option<PathBuf>,
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
@@ -53,8 +60,8 @@ pub struct TerrainArgs {
 /// Builds a waypoint graph and writes it (and its map).
 pub fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
     check_writable(&args.out, args.force)?;
-    if let Some(m) = &args.map {
-        check_writable(m, args.force)?;
+    for p in [&args.map, &args.geojson, &args.nav2].into_iter().flatten() {
+        check_writable(p, args.force)?;
     }
     let source = match args.procedural {
         Some(size) => TerrainSource::Procedural { size },
@@ -79,6 +86,7 @@ pub fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
         agvplan::plot::map::write_map(m, &terrain, &doc.graph, &[])?;
         eprintln!("wrote {}", m.display());
     }
+    super::maps::graph_outputs(&doc, args.geojson.as_deref(), args.nav2.as_deref())?;
     Ok(ExitCode::SUCCESS)
 }
 

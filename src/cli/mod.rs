@@ -7,6 +7,7 @@ mod bench;
 mod data;
 mod errors;
 mod experiments;
+mod maps;
 mod planning;
 mod progress;
 
@@ -42,6 +43,11 @@ enum Command {
     ExportLp(planning::ExportArgs),
     /// Build a waypoint graph on a DEM (default: the shipped one) or a procedural terrain.
     Terrain(data::TerrainArgs),
+    /// Build a track graph from an OpenStreetMap extract (.osm.pbf), optionally on a DEM.
+    Osm(maps::OsmArgs),
+    /// Write the interactive HTML report of a mission: map, exact Pareto front, the selected
+    /// point's walk and numbers (one self-contained file).
+    Report(maps::ReportArgs),
     /// Simulate random missions on a terrain graph and write one CSV row per traversed edge.
     Simulate(data::SimulateArgs),
     /// Train a learner of autonomous feasibility on a dataset.
@@ -73,6 +79,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Replan(a) => planning::replan(a),
         Command::ExportLp(a) => planning::export(a),
         Command::Terrain(a) => data::terrain(a),
+        Command::Osm(a) => maps::osm(a),
+        Command::Report(a) => maps::report(a),
         Command::Simulate(a) => data::simulate(a),
         Command::Train(a) => data::train(a),
         Command::Evaluate(a) => data::evaluate(a),

@@ -1,8 +1,8 @@
 //! Planning commands: `solve`, `export-lp`, `pareto`, `replan`.
 
-use super::args::{ConnectivityArg, MissionArgs, PlanArgs, PreferenceArgs, ProbeArg};
+use super::args::{ConnectivityArg, MissionArgs, PlanArgs, PreferenceArgs, ProbeArg, WalkOutputs};
 use agvplan::io::files::{check_writable, is_stdio, write_bytes};
-use agvplan::io::read_graph;
+use agvplan::io::read_graph_document;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::front::MarkedFront;
 use agvplan::planning::model::export::{export_mission, ModelFormat};
@@ -23,16 +23,44 @@ pub struct SolveArgs {
     plan: PlanArgs,
     #[command(flatten)]
     preferences: PreferenceArgs,
+    #[command(flatten)]
+    outputs: WalkOutputs,
+    /// Also write the interactive HTML report of the mission (its exact front, with the lex
+    /// point at --eps and the probe point by --probe marked) on the DEM the graph was built on.
+    #[arg(long)]
+    report: Option<PathBuf>,
 }
 
 /// Plans a mission and prints the report.
 pub fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
-    let (mut graph, mission) = args.mission.load()?;
+    args.outputs.check()?;
+    if let Some(p) = &args.report {
+        check_writable(p, args.outputs.force)?;
+    }
+    let (doc, mission) = args.mission.load_document()?;
+    let terrain = match &args.report {
+        Some(_) => Some(super::maps::terrain_of(&doc)?),
+        None => None,
+    };
+    let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
     let settings = args
         .plan
         .settings(args.mission.max_passes, args.mission.connectivity);
     let report = agvplan::planning::solve(&graph, &mission, &settings)?;
+    args.outputs.write(&doc, &graph, &mission, &report)?;
+    if let (Some(path), Some(terrain)) = (&args.report, &terrain) {
+        let name = super::maps::file_name(&args.mission.graph);
+        super::maps::write_report(
+            path,
+            &name,
+            terrain,
+            &graph,
+            &mission,
+            args.plan.eps,
+            args.plan.probe.into(),
+        )?;
+    }
     report_out(&report, &graph, args.plan.json)
 }
 
@@ -106,6 +134,9 @@ pub struct ParetoArgs {
     /// Pictures of the front (.svg or .png); repeat for both.
     #[arg(long)]
     plot: Vec<PathBuf>,
+    /// The front as GeoJSON: one walk feature per point, with its marks.
+    #[arg(long)]
+    geojson: Option<PathBuf>,
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
@@ -116,13 +147,15 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     for p in std::iter::once(&args.out)
         .chain(&args.csv)
         .chain(&args.plot)
+        .chain(&args.geojson)
     {
         check_writable(p, args.force)?;
     }
     if args.mission.max_passes.is_some() {
         bail!("the exact Pareto front is computed without a pass limit (drop --max-passes)");
     }
-    let (mut graph, mission) = args.mission.load()?;
+    let (doc, mission) = args.mission.load_document()?;
+    let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
     let front = pareto_front(&graph, &mission)?;
     let marked = MarkedFront::new(&graph, &mission, front, args.eps, args.probe.into())?;
@@ -134,9 +167,14 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     for path in &args.plot {
         write_front_chart(path, &marked)?;
     }
+    if let Some(path) = &args.geojson {
+        let text = agvplan::plot::geojson::front_geojson(&doc, &graph, &mission, &marked)?;
+        write_bytes(path, text.as_bytes())?;
+    }
     let to_stdout = std::iter::once(&args.out)
         .chain(&args.csv)
         .chain(&args.plot)
+        .chain(&args.geojson)
         .any(|p| is_stdio(p));
     if to_stdout {
         eprintln!("{}", marked.summary());
@@ -180,11 +218,15 @@ pub struct ReplanArgs {
     plan: PlanArgs,
     #[command(flatten)]
     preferences: PreferenceArgs,
+    #[command(flatten)]
+    outputs: WalkOutputs,
 }
 
 /// Plans again after changes, from the current node.
 pub fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
-    let mut graph = read_graph(&args.graph, None)?;
+    args.outputs.check()?;
+    let doc = read_graph_document(&args.graph, None)?;
+    let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
     let labels = |text: &str| MandatorySpec::parse(text).labels(&graph);
     let changes = Changes {
@@ -218,7 +260,9 @@ pub fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
             first.status, first.solve_seconds
         );
     }
-    let (_, report) = planner.replan(&request)?;
+    let (mission, report) = planner.replan(&request)?;
+    args.outputs
+        .write(&doc, planner.graph(), &mission, &report)?;
     report_out(&report, planner.graph(), args.plan.json)
 }
 

@@ -8,7 +8,7 @@ use crate::graph::Graph;
 use crate::learn::metrics::ReliabilityBin;
 use crate::planning::{pareto_front, solve, Objective, SolveSettings};
 use crate::plot::chart::{write_chart, Chart, Series};
-use crate::plot::map::{write_map, WalkLayer};
+use crate::plot::map::{write_map_with, MapOptions, WalkLayer};
 use crate::terrain::Terrain;
 use plotters::style::RGBColor;
 use std::path::{Path, PathBuf};
@@ -120,15 +120,21 @@ pub fn walk_map(
         WalkLayer {
             walk: &a.walk,
             color: RGBColor(210, 30, 30),
+            name: "PCO (distance)".into(),
         },
         WalkLayer {
             walk: &b.walk,
             color: RGBColor(30, 80, 220),
+            name: format!("PCMCO ({})", learners.list[0].name),
         },
     ];
     let paths = both(dir, &format!("map-instance-{}", instance.id));
+    let options = MapOptions {
+        mission: Some(&mission),
+        ..MapOptions::default()
+    };
     for p in &paths {
-        write_map(p, terrain, graph, &layers)?;
+        write_map_with(p, terrain, graph, &layers, &options)?;
     }
     Ok(paths)
 }

@@ -78,6 +78,7 @@ pub fn random_geometric(n: usize, mean_degree: f64, side: f64, seed: u64) -> Gra
     for (i, j) in pairs {
         let d = dist(i, j).max(1e-3);
         let edge = Edge {
+            geometry: Vec::new(),
             distance: d,
             preference: Some(rng.random::<f64>() * d / 1000.0),
             ..Edge::default()

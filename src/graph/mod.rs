@@ -39,6 +39,10 @@ pub struct Edge {
     pub preference: Option<f64>,
     /// Further named attributes (e.g. hidden terrain attributes); kept and written back unchanged.
     pub attributes: BTreeMap<String, f64>,
+    /// The shape between the endpoints: interior points `(x, y)` in the graph's frame, from
+    /// the first endpoint towards the second (e.g. an OpenStreetMap way); empty: straight.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub geometry: Vec<[f64; 2]>,
 }
 
 /// A directed use of an edge.

@@ -42,6 +42,7 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
             .node_or_insert(fields[1])
             .map_err(|m| Error::parse(at(), m))?;
         let edge = Edge {
+            geometry: Vec::new(),
             distance,
             preference,
             ..Edge::default()

@@ -38,6 +38,8 @@ struct EdgeRecord {
     preference: Option<f64>,
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     attributes: BTreeMap<String, f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    geometry: Vec<[f64; 2]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -122,7 +124,14 @@ pub fn parse_document(text: &str, file: Option<PathBuf>) -> Result<GraphDocument
             })
         };
         let (u, v) = (find(&e.u)?, find(&e.v)?);
+        if e.geometry.iter().flatten().any(|c| !c.is_finite()) {
+            return Err(Error::parse(
+                at("edges", i),
+                format!("edge {}-{}: a geometry point is not finite", e.u, e.v),
+            ));
+        }
         let edge = Edge {
+            geometry: e.geometry.clone(),
             distance: e.distance,
             max_slope: e.max_slope,
             preference: e.preference,
@@ -182,6 +191,7 @@ pub fn write(doc: &GraphDocument) -> String {
             max_slope: edge.max_slope,
             preference: edge.preference,
             attributes: edge.attributes.clone(),
+            geometry: edge.geometry.clone(),
         };
         out.push_str(if i == 0 { "\n    " } else { ",\n    " });
         out.push_str(&to_json(&rec));

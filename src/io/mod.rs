@@ -1,8 +1,14 @@
 //! Readers and writers of graph files. Every error names the file, the line and the problem.
 
+pub mod ascii_grid;
 pub mod edgelist;
 pub mod files;
+pub mod geojson;
+pub mod geotiff;
 pub mod json;
+pub mod nav2;
+pub mod osm;
+pub mod raster;
 pub mod tsplib;
 
 use crate::error::{Error, Result};
@@ -19,6 +25,8 @@ pub enum GraphFormat {
     EdgeList,
     /// TSPLIB95 `.tsp` (symmetric TSP): a complete graph on labels `1..n`.
     Tsplib,
+    /// A ROS 2 Nav2 route graph (`.geojson`, see [`nav2`]).
+    Nav2,
 }
 
 impl GraphFormat {
@@ -29,6 +37,7 @@ impl GraphFormat {
             "json" => Some(Self::Json),
             "tsv" | "txt" | "edges" => Some(Self::EdgeList),
             "tsp" => Some(Self::Tsplib),
+            "geojson" => Some(Self::Nav2),
             _ => None,
         }
     }
@@ -39,6 +48,7 @@ impl GraphFormat {
             "json" => Some(Self::Json),
             "edgelist" | "edge-list" | "tsv" | "txt" => Some(Self::EdgeList),
             "tsplib" | "tsp" => Some(Self::Tsplib),
+            "nav2" | "geojson" => Some(Self::Nav2),
             _ => None,
         }
     }
@@ -47,13 +57,22 @@ impl GraphFormat {
 /// Reads a graph file (`-`: standard input), choosing the format from `format` or else the
 /// extension.
 pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
+    read_graph_document(path, format).map(|d| d.graph)
+}
+
+/// Reads a graph file with its name and metadata (geographic reference, provenance) where the
+/// format has them.
+pub fn read_graph_document(
+    path: &Path,
+    format: Option<GraphFormat>,
+) -> Result<json::GraphDocument> {
     let format = match format.or_else(|| GraphFormat::from_path(path)) {
         Some(f) => f,
         None => {
             return Err(Error::setting(
                 "format",
                 format!(
-                    "cannot tell the format of {} from its extension (.json, .tsp, .tsv, .txt); name the format",
+                    "cannot tell the format of {} from its extension (.json, .tsp, .tsv, .txt, .geojson); name the format",
                     path.display()
                 ),
             ))
@@ -61,10 +80,17 @@ pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
     };
     let text = files::read_text(path)?;
     let file = Some(path.to_path_buf());
+    let plain = |graph: Result<Graph>| {
+        graph.map(|graph| json::GraphDocument {
+            graph,
+            ..Default::default()
+        })
+    };
     match format {
-        GraphFormat::Json => json::parse(&text, file),
-        GraphFormat::EdgeList => edgelist::parse(&text, file),
-        GraphFormat::Tsplib => tsplib::parse(&text, file),
+        GraphFormat::Json => json::parse_document(&text, file),
+        GraphFormat::EdgeList => plain(edgelist::parse(&text, file)),
+        GraphFormat::Tsplib => plain(tsplib::parse(&text, file)),
+        GraphFormat::Nav2 => nav2::parse(&text, file),
     }
 }
 

@@ -334,6 +334,7 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
     for i in 0..n {
         for j in i + 1..n {
             let edge = Edge {
+                geometry: Vec::new(),
                 distance: dist[i][j],
                 ..Edge::default()
             };

@@ -4,8 +4,11 @@
 //! needed (plotters' `ab_glyph` backend).
 
 pub mod chart;
+pub mod frame;
 pub mod front;
+pub mod geojson;
 pub mod map;
+pub mod report;
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -1,12 +1,17 @@
-//! Elevation grids in metres, read from `.npz` DEMs, with bilinear interpolation.
+//! Elevation grids in metres, read from DEM files (`.npz`, GeoTIFF, ESRI ASCII grid), with
+//! bilinear interpolation.
 //!
-//! Coordinates: `x` metres east of the west edge (column 0), `y` metres north of the south
-//! edge (the last row); row 0 is the north edge, as in the DEM files.
+//! Coordinates: `x` metres east of the centre of column 0, `y` metres north of the centre of the
+//! last row; row 0 is the north edge, as in the DEM files.
 
 use crate::error::{Error, Result};
+use crate::geo::{Crs, Georeference};
+use crate::io::raster::ElevationRaster;
 use ndarray::{Array0, Array2};
 use ndarray_npy::NpzReader;
 use std::path::Path;
+
+pub use crate::geo::metres_per_degree;
 
 /// A regular elevation grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,16 +24,11 @@ pub struct Terrain {
     pub cell_y: f64,
     /// Where the grid came from (file and extent, or procedural seed).
     pub source: String,
-}
-
-/// Metres per degree of latitude and longitude at latitude `lat` (degrees), on the WGS84
-/// ellipsoid (the usual series expansion, accurate to centimetres).
-pub fn metres_per_degree(lat: f64) -> (f64, f64) {
-    let p = lat.to_radians();
-    let per_lat =
-        111_132.92 - 559.82 * (2.0 * p).cos() + 1.175 * (4.0 * p).cos() - 0.0023 * (6.0 * p).cos();
-    let per_lon = 111_412.84 * p.cos() - 93.5 * (3.0 * p).cos() + 0.118 * (5.0 * p).cos();
-    (per_lat, per_lon)
+    /// Where the local frame lies on Earth, if the DEM says.
+    pub georeference: Option<Georeference>,
+    /// Cells the DEM has no value for (filled from the nearest valid cell so the derived
+    /// fields stay defined; no waypoint or edge is placed on them).
+    pub missing: Option<Array2<bool>>,
 }
 
 impl Terrain {
@@ -48,9 +48,96 @@ impl Terrain {
         )
     }
 
-    /// Reads a DEM `.npz` with an `elevation` grid (any numeric type), `dx`/`dy` cell sizes in
-    /// degrees and `xmin`, `xmax`, `ymin`, `ymax`: longitudes of the first and last column and
-    /// latitudes of the first (north) and last row.
+    /// Reads a DEM file, by extension: `.npz` ([`Terrain::from_npz`]), `.tif`/`.tiff`
+    /// (GeoTIFF, [`crate::io::geotiff`]) or `.asc` (ESRI ASCII grid, [`crate::io::ascii_grid`]).
+    pub fn from_file(path: &Path) -> Result<Terrain> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("npz") => Terrain::from_npz(path),
+            Some("tif" | "tiff") => Terrain::from_raster(crate::io::geotiff::read(path)?, path),
+            Some("asc") => Terrain::from_raster(crate::io::ascii_grid::read(path)?, path),
+            _ => Err(Error::setting(
+                "dem",
+                format!(
+                    "cannot tell the DEM format of {} from its extension: use .npz, .tif/.tiff (GeoTIFF) or .asc (ESRI ASCII grid)",
+                    path.display()
+                ),
+            )),
+        }
+    }
+
+    /// A terrain from a raster: cell sizes in metres (degrees turned into metres at the grid's
+    /// mid latitude for a geographic CRS), missing cells filled from their nearest valid cell.
+    pub fn from_raster(raster: ElevationRaster, path: &Path) -> Result<Terrain> {
+        let ElevationRaster {
+            mut elevation,
+            missing,
+            crs,
+            north_west,
+            cell,
+            source,
+        } = raster;
+        let bad = |what: String| {
+            Error::parse(
+                crate::error::Location::new(Some(path.to_path_buf()), None),
+                what,
+            )
+        };
+        let (rows, cols) = elevation.dim();
+        if rows < 2 || cols < 2 {
+            return Err(bad("the elevation grid needs at least 2 x 2 cells".into()));
+        }
+        if let Some(m) = &missing {
+            let valid = m.iter().filter(|&&x| !x).count();
+            if valid < 4 {
+                return Err(bad(format!(
+                    "only {valid} of {} cells have a value (the rest are nodata)",
+                    rows * cols
+                )));
+            }
+            fill_from_nearest(&mut elevation, m);
+        }
+        if let Some(v) = elevation.iter().find(|v| !v.is_finite()) {
+            return Err(bad(format!(
+                "the elevation grid has a non-finite value {v}"
+            )));
+        }
+        let south = north_west[1] - rows as f64 * cell[1];
+        let (cell_x, cell_y) = match crs {
+            Some(Crs::Geographic { .. }) => {
+                if !(-90.0..=90.0).contains(&south) || !(-90.0..=90.0).contains(&north_west[1]) {
+                    return Err(bad(format!(
+                        "latitudes {south}..{} are outside -90..90: is the CRS right?",
+                        north_west[1]
+                    )));
+                }
+                let (per_lat, per_lon) = metres_per_degree(0.5 * (north_west[1] + south));
+                (cell[0] * per_lon, cell[1] * per_lat)
+            }
+            _ => (cell[0], cell[1]),
+        };
+        let georeference = crs.map(|crs| Georeference {
+            crs,
+            origin: [north_west[0] + 0.5 * cell[0], south + 0.5 * cell[1]],
+            units_per_metre: [cell[0] / cell_x, cell[1] / cell_y],
+        });
+        Ok(Terrain {
+            elevation,
+            cell_x,
+            cell_y,
+            source,
+            georeference,
+            missing,
+        })
+    }
+
+    /// Reads a DEM `.npz` with an `elevation` grid (int16, float32 or float64), `dx`/`dy` cell
+    /// sizes in degrees (WGS84) and the grid's outer edges: `xmin`, `xmax` the west and east
+    /// longitudes, `ymin` the north and `ymax` the south latitude (row 0 is north; matplotlib's
+    /// sample DEM names them so).
     pub fn from_npz(path: &Path) -> Result<Terrain> {
         let io_err = |e: std::io::Error| Error::Io {
             path: path.to_path_buf(),
@@ -99,17 +186,33 @@ impl Terrain {
                 "cell sizes must be positive, got dx {dx}, dy {dy}"
             )));
         }
-        let (per_lat, per_lon) = metres_per_degree(0.5 * (lat_first + lat_last));
-        Ok(Terrain {
+        let source = format!(
+            "{} (longitude {xmin}..{xmax}, latitude {lat_last}..{lat_first})",
+            path.file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        );
+        let mut elevation = elevation;
+        let missing = ElevationRaster::mask(&mut elevation, None);
+        let raster = ElevationRaster {
             elevation,
-            cell_x: dx * per_lon,
-            cell_y: dy * per_lat,
-            source: format!(
-                "{} (longitude {xmin}..{xmax}, latitude {lat_last}..{lat_first})",
-                path.file_name()
-                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
-            ),
-        })
+            missing,
+            crs: Some(Crs::Geographic { epsg: 4326 }),
+            north_west: [xmin, lat_first],
+            cell: [dx, dy],
+            source,
+        };
+        Terrain::from_raster(raster, path)
+    }
+
+    /// Whether any of the four cells around `(x, y)` has no value in the DEM.
+    pub fn is_missing_near(&self, x: f64, y: f64) -> bool {
+        let Some(m) = &self.missing else {
+            return false;
+        };
+        let (r, c) = self.grid_position(x, y);
+        let (r0, c0) = (r.floor() as usize, c.floor() as usize);
+        let (r1, c1) = ((r0 + 1).min(self.rows() - 1), (c0 + 1).min(self.cols() - 1));
+        m[[r0, c0]] || m[[r0, c1]] || m[[r1, c0]] || m[[r1, c1]]
     }
 
     /// Row and column (fractional) of a point.
@@ -163,13 +266,22 @@ impl Terrain {
                 ),
             ));
         }
+        let cut = ndarray::s![row0..row0 + rows, col0..col0 + cols];
+        // The new origin: the centre of the window's south-west cell.
+        let (dx, dy) = (
+            col0 as f64 * self.cell_x,
+            (self.rows() - row0 - rows) as f64 * self.cell_y,
+        );
         Ok(Terrain {
-            elevation: self
-                .elevation
-                .slice(ndarray::s![row0..row0 + rows, col0..col0 + cols])
-                .to_owned(),
+            elevation: self.elevation.slice(cut).to_owned(),
             cell_x: self.cell_x,
             cell_y: self.cell_y,
+            georeference: self.georeference.map(|g| g.shifted(dx, dy)),
+            missing: self
+                .missing
+                .as_ref()
+                .map(|m| m.slice(cut).to_owned())
+                .filter(|m| m.iter().any(|&x| x)),
             source: format!(
                 "{}, window rows {row0}..{} cols {col0}..{}",
                 self.source,
@@ -177,5 +289,33 @@ impl Terrain {
                 col0 + cols
             ),
         })
+    }
+}
+
+/// Fills each missing cell with the value of its nearest valid cell (breadth-first over the
+/// 4-neighbourhood, ties to the first reached), so slopes and derived fields stay finite.
+fn fill_from_nearest(elevation: &mut Array2<f64>, missing: &Array2<bool>) {
+    let (rows, cols) = elevation.dim();
+    let mut done = missing.mapv(|m| !m);
+    let mut queue: std::collections::VecDeque<(usize, usize)> = done
+        .indexed_iter()
+        .filter(|(_, &d)| d)
+        .map(|(i, _)| i)
+        .collect();
+    while let Some((r, c)) = queue.pop_front() {
+        let v = elevation[[r, c]];
+        let around = [
+            (r.wrapping_sub(1), c),
+            (r + 1, c),
+            (r, c.wrapping_sub(1)),
+            (r, c + 1),
+        ];
+        for (nr, nc) in around {
+            if nr < rows && nc < cols && !done[[nr, nc]] {
+                done[[nr, nc]] = true;
+                elevation[[nr, nc]] = v;
+                queue.push_back((nr, nc));
+            }
+        }
     }
 }

@@ -4,6 +4,7 @@ pub mod conditions;
 pub mod dem;
 pub mod fields;
 pub mod procedural;
+pub mod tracks;
 pub mod waypoints;
 
 pub use dem::Terrain;
@@ -94,6 +95,36 @@ pub fn default_dem_path() -> PathBuf {
     }
 }
 
+/// Metadata key of a waypoint graph's DEM: `{"path": ..., "window": [row0, col0, rows, cols]}`.
+pub const DEM_METADATA_KEY: &str = "dem";
+
+/// The terrain a waypoint graph was built on, from its metadata ([`DEM_METADATA_KEY`]); a
+/// relative path is taken from the working directory, then from the repository.
+pub fn terrain_of(doc: &GraphDocument) -> Result<Option<Terrain>> {
+    let Some(dem) = doc.metadata.get(DEM_METADATA_KEY) else {
+        return Ok(None);
+    };
+    let bad = || {
+        Error::InvalidGraph(format!(
+            "the graph's '{DEM_METADATA_KEY}' metadata is not {{\"path\": ..., \"window\": ...}}"
+        ))
+    };
+    let path = PathBuf::from(dem.get("path").and_then(|p| p.as_str()).ok_or_else(bad)?);
+    let path = if path.is_relative() && !path.exists() {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
+    } else {
+        path
+    };
+    let window: Option<[usize; 4]> =
+        serde_json::from_value(dem.get("window").cloned().unwrap_or_default())
+            .map_err(|_| bad())?;
+    let full = Terrain::from_file(&path)?;
+    Ok(Some(match window {
+        Some([r, c, h, w]) => full.window(r, c, h, w)?,
+        None => full,
+    }))
+}
+
 /// Loads the terrain, computes its hidden fields and builds the waypoint graph.
 pub fn build(
     source: &TerrainSource,
@@ -101,7 +132,7 @@ pub fn build(
 ) -> Result<(Terrain, GraphDocument)> {
     let terrain = match source {
         TerrainSource::Dem { path, window } => {
-            let full = Terrain::from_npz(path)?;
+            let full = Terrain::from_file(path)?;
             match window {
                 Some([r, c, h, w]) => full.window(*r, *c, *h, *w)?,
                 None => full,
@@ -112,6 +143,13 @@ pub fn build(
         }
     };
     let fields = fields::hidden_fields(&terrain, params.seed);
-    let doc = waypoints::waypoint_graph(&terrain, &fields, params)?;
+    let mut doc = waypoints::waypoint_graph(&terrain, &fields, params)?;
+    if let TerrainSource::Dem { path, window } = source {
+        // Where the report and the maps find the terrain again.
+        doc.metadata.insert(
+            DEM_METADATA_KEY.into(),
+            serde_json::json!({ "path": path, "window": window }),
+        );
+    }
     Ok((terrain, doc))
 }

@@ -21,6 +21,8 @@ pub fn fractal_terrain(size: usize, cell: f64, relief: f64, seed: u64) -> Terrai
         cell_x: cell,
         cell_y: cell,
         source: format!("procedural fractal terrain {size}x{size}, cell {cell} m, seed {seed}"),
+        georeference: None,
+        missing: None,
     }
 }
 

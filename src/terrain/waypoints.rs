@@ -132,6 +132,19 @@ pub const OPEN_EXPOSURE: f64 = 0.9;
 /// area, in spots of a few tens of metres): no waypoint sits there.
 pub const LOOSE_GROUND: f64 = 0.9;
 
+/// Whether the segment `a -> b`, sampled every half cell, passes by a cell without data.
+fn crosses_missing(t: &Terrain, a: [f64; 2], b: [f64; 2]) -> bool {
+    if t.missing.is_none() {
+        return false;
+    }
+    let flat = (b[0] - a[0]).hypot(b[1] - a[1]);
+    let n = ((flat / (0.5 * t.cell_x.min(t.cell_y))).ceil() as usize).max(1);
+    (0..=n).any(|i| {
+        let f = i as f64 / n as f64;
+        t.is_missing_near(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
+    })
+}
+
 /// Samples the terrain along `a -> b` every half cell (bilinear interpolation; the largest
 /// stream crossed from the cells around each sample).
 pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> EdgeConditions {
@@ -207,7 +220,8 @@ pub fn waypoint_graph(
     // Waypoints on firm, open ground, as a mission planner places them: not on loose ground,
     // in a dense stand, in a stream channel or on a crest. Edges still cross such ground.
     let firm = |p: [f64; 2]| {
-        t.sample(&fields.loose, p[0], p[1]) < LOOSE_GROUND
+        !t.is_missing_near(p[0], p[1])
+            && t.sample(&fields.loose, p[0], p[1]) < LOOSE_GROUND
             && t.sample(&fields.vegetation, p[0], p[1]) < DENSE_VEGETATION
             && t.sample_max(&fields.catchment, p[0], p[1]) < FIRM_CATCHMENT
             && t.sample(&fields.exposure, p[0], p[1]) < OPEN_EXPOSURE
@@ -240,11 +254,15 @@ pub fn waypoint_graph(
     candidates.sort_unstable();
     candidates.dedup();
     let mut pairs: Vec<(usize, usize, EdgeConditions)> = Vec::new();
-    let (mut too_long, mut too_steep) = (0usize, 0usize);
+    let (mut too_long, mut too_steep, mut no_data) = (0usize, 0usize, 0usize);
     for (i, j) in candidates {
         let (a, b) = (pts[i], pts[j]);
         if (b[0] - a[0]).hypot(b[1] - a[1]) > max_len {
             too_long += 1;
+            continue;
+        }
+        if crosses_missing(t, a, b) {
+            no_data += 1;
             continue;
         }
         let prof = profile(t, fields, a, b);
@@ -315,6 +333,13 @@ pub fn waypoint_graph(
     });
     if let serde_json::Value::Object(m) = meta {
         doc.metadata = m.into_iter().collect();
+    }
+    if t.missing.is_some() {
+        doc.metadata
+            .insert("edges_dropped_nodata".into(), no_data.into());
+    }
+    if let Some(g) = &t.georeference {
+        g.write_metadata(&mut doc.metadata);
     }
     Ok(doc)
 }

@@ -45,6 +45,7 @@ pub fn small_case(max_n: usize, max_m: usize) -> impl Strategy<Value = Case> {
             for (k, (u, v)) in pairs.into_iter().enumerate() {
                 let (d, p) = costs[k % costs.len()];
                 let edge = Edge {
+                    geometry: Vec::new(),
                     distance: f64::from(d),
                     preference: Some(f64::from(p)),
                     ..Edge::default()
