@@ -91,9 +91,17 @@ pub enum Error {
     /// An internal invariant was broken. This is a bug in agvplan.
     #[error("BUG: {0}")]
     Internal(String),
+    /// An exact method would need more memory than its budget (`--memory-limit`).
+    #[error("memory limit: the exact search would hold {} MB, over the {} MB budget (raise --memory-limit, or drop mandatory nodes)", bytes / 1_000_000, limit / 1_000_000)]
+    MemoryLimit {
+        /// Bytes held (or needed) when the search stopped.
+        bytes: u64,
+        /// The budget.
+        limit: u64,
+    },
 }
 
-/// The three families of errors, for callers that act on them (the CLI's exit codes).
+/// The families of errors, for callers that act on them (the CLI's exit codes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {
     /// The input, a setting or the environment (a file that cannot be read or written).
@@ -102,6 +110,8 @@ pub enum ErrorKind {
     SolverFailure,
     /// A bug in agvplan: a plan failed validation or an invariant broke.
     Bug,
+    /// A resource budget (memory) ran out before an answer.
+    Limit,
 }
 
 impl Error {
@@ -125,6 +135,7 @@ impl Error {
         match self {
             Error::Solver(_) => ErrorKind::SolverFailure,
             Error::Validation(_) | Error::Internal(_) => ErrorKind::Bug,
+            Error::MemoryLimit { .. } => ErrorKind::Limit,
             _ => ErrorKind::BadInput,
         }
     }

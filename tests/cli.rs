@@ -151,7 +151,7 @@ fn bad_input_is_reported() {
     let cases: Vec<(PathBuf, [&str; 3], i32, Vec<&str>)> = vec![
         (write("short.tsv", "a b 1\nb c\n"), ["a", "c", ""], 2, vec!["short.tsv:2", "field"]),
         (write("nan.tsv", "a b 1\nb c NaN\n"), ["a", "c", ""], 2, vec!["nan.tsv:2", "distance"]),
-        (write("neg.tsv", "a b -3\n"), ["a", "b", ""], 2, vec!["neg.tsv:1", "distance must be finite and > 0"]),
+        (write("neg.tsv", "a b -3\n"), ["a", "b", ""], 2, vec!["neg.tsv:1", "distance must be finite and >= 0"]),
         (write("word.tsv", "a b x\n"), ["a", "b", ""], 2, vec!["word.tsv:1", "'x' is not a number"]),
         (write("negpref.tsv", "a b 1 -1\n"), ["a", "b", ""], 2, vec!["negpref.tsv:1", "preference"]),
         (write("loop.tsv", "a a 1\n"), ["a", "a", ""], 2, vec!["loop.tsv:1", "self-loop"]),

@@ -48,6 +48,7 @@ const OPTIMA: &[(&str, f64)] = &[
     ("pr76", 108159.0),
     ("st70", 675.0),
     ("ulysses16", 6859.0),
+    ("a280", 2579.0),
 ];
 
 #[test]
@@ -130,4 +131,35 @@ fn reduced_engine_proves_every_tsplib_closed_walk() {
             "{name}"
         );
     }
+}
+
+#[test]
+fn zero_length_edges_are_valid_data() {
+    // a280's cities 171 and 172 share their coordinates.
+    let g = read_graph(&instance("a280.tsp"), None).unwrap();
+    let (a, b) = (g.find("171").unwrap(), g.find("172").unwrap());
+    assert_eq!(g.distance(g.find_edge(a, b).unwrap()), 0.0);
+    // A mission through both, solved by the Pareto DP, the scalar DP and the reduced MILP: the
+    // same optimum.
+    let mission =
+        Mission::from_labels(&g, "1", "1", &MandatorySpec::parse("171,172,2,30,250")).unwrap();
+    let dp = solve(&g, &mission, &SolveSettings::default().engine(Engine::Dp)).unwrap();
+    let scalar = solve(
+        &g,
+        &mission,
+        &SolveSettings::default().engine(Engine::ScalarDp),
+    )
+    .unwrap();
+    let milp = solve(
+        &g,
+        &mission,
+        &SolveSettings::default().engine(Engine::Reduced),
+    )
+    .unwrap();
+    for r in [&dp, &scalar, &milp] {
+        assert_eq!(r.status, SolveStatus::Optimal);
+    }
+    let d = |r: &agvplan::planning::SolveReport| r.plan.as_ref().unwrap().distance;
+    assert_eq!(d(&dp), d(&scalar));
+    assert_eq!(d(&dp), d(&milp));
 }

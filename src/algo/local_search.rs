@@ -28,13 +28,16 @@ pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f
     c
 }
 
-/// A locally optimal order of nodes `0..n` (node 0 first; the path's end last).
+/// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): nearest
+/// neighbour, 2-opt and Or-opt, then `kicks` double-bridge kicks, stopping early at `until`
+/// (deterministic without it).
 pub fn good_order(
     n: usize,
     ends: Ends,
     cost: impl Fn(usize, usize) -> f64,
     kicks: usize,
     seed: u64,
+    until: Option<std::time::Instant>,
 ) -> Vec<usize> {
     if n <= 3 {
         return trivial(n, ends);
@@ -52,6 +55,9 @@ pub fn good_order(
         return order;
     }
     for _ in 0..kicks {
+        if until.is_some_and(|u| std::time::Instant::now() >= u) {
+            break;
+        }
         let mut cuts = [0usize; 3];
         for c in &mut cuts {
             *c = rng.random_range(2..=last_free);
@@ -203,14 +209,14 @@ mod tests {
         let perm = [0usize, 7, 3, 10, 1, 5, 11, 8, 2, 9, 4, 6];
         let base = circle(12);
         let cost = |a: usize, b: usize| base(perm[a], perm[b]);
-        let order = good_order(12, Ends::Cycle, cost, 20, 1);
+        let order = good_order(12, Ends::Cycle, cost, 20, 1, None);
         let optimum = 12.0 * base(0, 1);
         assert!((order_cost(&order, Ends::Cycle, &cost) - optimum).abs() < 1e-9);
         assert_eq!(order[0], 0);
         let mut sorted = order.clone();
         sorted.sort_unstable();
         assert_eq!(sorted, (0..12).collect::<Vec<_>>());
-        let path = good_order(12, Ends::Path { end: 5 }, cost, 20, 1);
+        let path = good_order(12, Ends::Path { end: 5 }, cost, 20, 1, None);
         assert_eq!((path[0], path[11]), (0, 5));
         let mut sorted = path.clone();
         sorted.sort_unstable();

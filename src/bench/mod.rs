@@ -1,11 +1,14 @@
 //! `agvplan bench ...`: timed benchmarks that write Markdown to `results/`. One file a
 //! subject: the engines side by side on random geometric graphs ([`engines`]), the Pareto
 //! engine's targets on terrain graphs ([`pareto`]), TSPLIB closed walks ([`tsplib`]) and
-//! prediction time ([`predict`]). Speed targets are checked here, not by timed unit tests.
+//! prediction time ([`predict`]), exact fronts and lex with slack at scale on a street graph
+//! (`scale`, Unix). Speed targets are checked here, not by timed unit tests.
 
 pub mod engines;
 pub mod pareto;
 pub mod predict;
+#[cfg(unix)]
+pub mod scale;
 pub mod tsplib;
 
 use crate::error::Result;

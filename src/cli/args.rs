@@ -190,6 +190,10 @@ pub struct PlanArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Memory budget of the Pareto searches and DP (e.g. 512M, 4G; default: half the physical
+    /// memory); `auto` switches to the reduced MILP on reaching it.
+    #[arg(long, value_parser = super::planning::parse_memory_arg)]
+    pub memory_limit: Option<u64>,
 }
 
 impl PlanArgs {
@@ -212,6 +216,10 @@ impl PlanArgs {
             .lp_bound(!self.no_lp_bound)
             .connectivity(conn.into())
             .probe(self.probe.into())
+            .memory_limit(
+                self.memory_limit
+                    .unwrap_or_else(agvplan::planning::settings::default_memory_limit),
+            )
     }
 }
 

@@ -25,6 +25,23 @@ pub enum BenchCommand {
     Tsplib(TsplibArgs),
     /// Time filling the preferences of a 10,000-edge graph from a model.
     Predict(PredictArgs),
+    /// Exact fronts for growing mandatory sets and lex with slack at |M| = 30 on the Helsinki
+    /// street graph, each case a child process (time and peak memory).
+    Scale(ScaleArgs),
+}
+
+/// `agvplan bench scale`.
+#[derive(Args)]
+pub struct ScaleArgs {
+    /// Seed of the preferences and missions.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Missions of |M| = 30 per lex case.
+    #[arg(long, default_value_t = 3)]
+    lex_missions: usize,
+    /// Markdown to write.
+    #[arg(long, default_value = "results/bench-scale.md")]
+    out: PathBuf,
 }
 
 /// Runs one benchmark.
@@ -47,6 +64,22 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
                 run(&config, progress)?
             };
             (table, a.out)
+        }
+        #[cfg(unix)]
+        BenchCommand::Scale(a) => {
+            let program = std::env::current_exe()?;
+            let table = agvplan::bench::scale::run_scale(
+                &program,
+                std::path::Path::new("target/bench-scale"),
+                a.seed,
+                a.lex_missions,
+                progress,
+            )?;
+            (table, a.out)
+        }
+        #[cfg(not(unix))]
+        BenchCommand::Scale(_) => {
+            anyhow::bail!("bench scale measures child processes with wait4: Unix only")
         }
         BenchCommand::Pareto(a) => {
             let graph = read_graph(&a.graph, None)?;

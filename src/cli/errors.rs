@@ -9,6 +9,8 @@ use std::process::ExitCode;
 const BAD_INPUT: u8 = 2;
 /// Exit code of a bug in agvplan.
 const BUG: u8 = 3;
+/// Exit code of a run without an answer (infeasible, or a budget ran out first).
+const NO_ANSWER: u8 = 1;
 /// Exit code of a solver back end's failure.
 const SOLVER_FAILURE: u8 = 4;
 
@@ -39,12 +41,13 @@ pub fn message(e: &anyhow::Error) -> String {
     }
 }
 
-/// The exit code for `e`: 3 for a bug, 4 for a solver failure, 2 for everything else (bad
-/// input, usage, files).
+/// The exit code for `e`: 3 for a bug, 4 for a solver failure, 1 for a budget that ran out, 2
+/// for everything else (bad input, usage, files).
 pub fn exit_code(e: &anyhow::Error) -> ExitCode {
     ExitCode::from(match e.downcast_ref::<Error>().map(Error::kind) {
         Some(ErrorKind::Bug) => BUG,
         Some(ErrorKind::SolverFailure) => SOLVER_FAILURE,
+        Some(ErrorKind::Limit) => NO_ANSWER,
         _ => BAD_INPUT,
     })
 }

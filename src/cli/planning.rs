@@ -6,8 +6,9 @@ use agvplan::io::read_graph_document;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::front::MarkedFront;
 use agvplan::planning::model::export::{export_mission, ModelFormat};
+use agvplan::planning::settings::default_memory_limit;
 use agvplan::planning::settings::DEFAULT_EPS;
-use agvplan::planning::{pareto_front, Changes, ReplanRequest, Replanner};
+use agvplan::planning::{pareto_front_with, Changes, FrontMethod, ReplanRequest, Replanner};
 use agvplan::plot::front::write_front_chart;
 use anyhow::bail;
 use clap::Args;
@@ -112,6 +113,11 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Parses `--memory-limit`.
+pub fn parse_memory_arg(text: &str) -> Result<u64, String> {
+    agvplan::planning::settings::parse_memory(text).map_err(|e| e.to_string())
+}
+
 /// `agvplan pareto`.
 #[derive(Args)]
 pub struct ParetoArgs {
@@ -137,6 +143,10 @@ pub struct ParetoArgs {
     /// The front as GeoJSON: one walk feature per point, with its marks.
     #[arg(long)]
     geojson: Option<PathBuf>,
+    /// Memory budget of the searches and the DP (e.g. 512M, 4G; default: half the physical
+    /// memory). On reaching it the front holds the supported points, each exact, and says so.
+    #[arg(long, value_parser = parse_memory_arg)]
+    memory_limit: Option<u64>,
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
@@ -157,7 +167,8 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     let (doc, mission) = args.mission.load_document()?;
     let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
-    let front = pareto_front(&graph, &mission)?;
+    let limit = args.memory_limit.unwrap_or_else(default_memory_limit);
+    let front = pareto_front_with(&graph, &mission, FrontMethod::Auto, limit)?;
     let marked = MarkedFront::new(&graph, &mission, front, args.eps, args.probe.into())?;
     let json = serde_json::to_string_pretty(&marked.to_json(&graph))? + "\n";
     write_bytes(&args.out, json.as_bytes())?;

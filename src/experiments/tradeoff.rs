@@ -10,7 +10,7 @@ use super::runs::{evaluate_walk, first_seen, graph_for, Learners, Shard};
 use super::stats::paired_t;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
-use crate::planning::engines::pareto_dp::front_within;
+use crate::planning::engines::pareto_dp::{complete, front_within};
 use crate::planning::engines::scalar_dp::scalar_dp;
 use crate::planning::front::Bounds;
 use crate::planning::model::formulation::with_slack;
@@ -60,14 +60,18 @@ fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result
     for (name, source) in learners.with_oracle(ORACLE) {
         let g = graph_for(graph, source, learners, instance.weather)?;
         // The front within the largest budget is all any budget needs.
-        let front = front_within(
+        let limit = crate::planning::settings::default_memory_limit();
+        let outcome = front_within(
             &g,
             &mission,
             Bounds {
                 distance: with_slack((1.0 + BUDGETS[BUDGETS.len() - 1]) * d_star),
                 preference: f64::INFINITY,
             },
+            limit,
+            None,
         )?;
+        let front = complete(outcome, limit, Bounds::NONE)?;
         for budget in BUDGETS {
             let p = front
                 .lex(budget)

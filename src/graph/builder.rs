@@ -67,9 +67,10 @@ impl GraphBuilder {
         if u == v {
             return Err(format!("self-loop at node '{lu}'"));
         }
-        if !(edge.distance.is_finite() && edge.distance > 0.0) {
+        // Zero is valid data (co-located waypoints, TSPLIB's a280); negative or infinite is not.
+        if !(edge.distance.is_finite() && edge.distance >= 0.0) {
             return Err(format!(
-                "edge {lu}-{lv}: distance must be finite and > 0, got {}",
+                "edge {lu}-{lv}: distance must be finite and >= 0, got {}",
                 edge.distance
             ));
         }

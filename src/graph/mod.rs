@@ -31,7 +31,7 @@ pub struct Node {
 /// An undirected edge between two distinct waypoints.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Edge {
-    /// Length of the edge, strictly positive and finite.
+    /// Length of the edge, finite and non-negative (0 between co-located waypoints).
     pub distance: f64,
     /// Steepest slope along the edge in degrees, if known.
     pub max_slope: Option<f64>,

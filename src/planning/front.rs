@@ -35,6 +35,24 @@ pub struct Front {
     pub dp_seconds: f64,
     /// Pareto pieces between terminal pairs (the terminal multigraph's arcs).
     pub pieces: usize,
+    /// Whether the front is complete.
+    pub status: FrontStatus,
+}
+
+/// Whether a front holds every non-dominated point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrontStatus {
+    /// Every non-dominated point (within the bounds asked).
+    #[default]
+    Complete,
+    /// The time limit ended the search: the points are the supported ones found (each exact and
+    /// non-dominated); others may be missing.
+    TimeLimit,
+    /// The memory budget ran out: the points are the supported ones (each exact and
+    /// non-dominated); any missing point lies strictly inside the box between two neighbours
+    /// (see [`Front::gaps`]).
+    MemoryLimit,
 }
 
 /// Upper bounds on the points sought; `Bounds::NONE` asks for the whole front.
@@ -55,6 +73,26 @@ impl Bounds {
 }
 
 impl Front {
+    /// Where missing points may lie when the front is not complete: for each pair of
+    /// neighbours `(a, b)`, the box of distances `a.distance..b.distance` and preferences
+    /// `b.preference..a.preference` (open); empty for a complete front.
+    pub fn gaps(&self) -> Vec<[f64; 4]> {
+        if self.status == FrontStatus::Complete {
+            return Vec::new();
+        }
+        self.points
+            .windows(2)
+            .map(|w| {
+                [
+                    w[0].distance,
+                    w[1].distance,
+                    w[1].preference,
+                    w[0].preference,
+                ]
+            })
+            .collect()
+    }
+
     /// Least distance, then least preference: the lexicographic optimum with `eps = 0`.
     pub fn shortest(&self) -> Option<&FrontPoint> {
         self.points.first()
@@ -155,8 +193,9 @@ impl MarkedFront {
         &self.front.points[self.pcmco]
     }
 
-    /// The JSON document of `agvplan pareto`: every point with its walk (labels), the marked
-    /// points, and the reduction's figures. Full precision.
+    /// The JSON document of `agvplan pareto`: its status (`complete`, or `memory-limit` with the
+    /// `gaps` where missing points may lie, as `[d_from, d_to, p_from, p_to]`), every point with
+    /// its walk (labels), the marked points, and the reduction's figures. Full precision.
     pub fn to_json(&self, graph: &Graph) -> serde_json::Value {
         let point = |p: &FrontPoint| {
             serde_json::json!({
@@ -166,6 +205,8 @@ impl MarkedFront {
             })
         };
         serde_json::json!({
+            "status": self.front.status,
+            "gaps": self.front.gaps(),
             "points": self.front.points.iter().map(point).collect::<Vec<_>>(),
             "distance_only": point(self.shortest()),
             "lex": { "eps": self.eps, "point": point(self.lex()) },
@@ -196,7 +237,12 @@ impl MarkedFront {
             self.shortest(),
             &self.front.points[self.front.points.len() - 1],
         );
-        format!(
+        let partial = match self.front.status {
+            FrontStatus::Complete => "",
+            FrontStatus::TimeLimit => "time limit: the DP stopped; only the supported points below are proven (each exact). ",
+            FrontStatus::MemoryLimit => "memory limit: the DP stopped; only the supported points below are proven (each exact), the marks are the best of them, and missing points lie in the gaps between neighbours. ",
+        };
+        partial.to_string() + &format!(
             "{} non-dominated points (distance {} .. {}, preference {} .. {}); {} Pareto pieces; reduction {:.3} s, DP {:.3} s",
             self.front.points.len(),
             number(first.distance),

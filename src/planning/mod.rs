@@ -24,9 +24,12 @@ mod solve;
 pub mod solvers;
 pub mod validation;
 
-pub use front::{Bounds, Front, FrontPoint};
+pub use front::{Bounds, Front, FrontPoint, FrontStatus};
 pub use reduction::pieces::PieceCache;
 pub use replan::{Changes, ReplanRequest, Replanned, Replanner};
 pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
 pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
-pub use solve::{pareto_front, pareto_front_by, solve, solve_cached, solve_checked, FrontMethod};
+pub use solve::{
+    pareto_front, pareto_front_by, pareto_front_with, solve, solve_cached, solve_checked,
+    FrontMethod,
+};

@@ -119,6 +119,55 @@ pub struct SolveSettings {
     pub connectivity: ConnectivityChoice,
     /// The probe of [`Objective::Probe`]. Default: greedy.
     pub probe: Probe,
+    /// Bytes the Pareto searches and DP may hold. Default: [`default_memory_limit`]. On
+    /// reaching it, `auto` switches to the reduced MILP; a front stops with the points proven.
+    pub memory_limit: u64,
+}
+
+/// The default memory budget: half the machine's physical memory (from `/proc/meminfo`), or
+/// 4 GiB where that cannot be read.
+pub fn default_memory_limit() -> u64 {
+    let total_kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|m| {
+        m.lines()
+            .find(|l| l.starts_with("MemTotal:"))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|kb| kb.parse::<u64>().ok())
+    });
+    total_kb.map_or(4 << 30, |kb| kb * 1024 / 2)
+}
+
+/// Parses a memory size: bytes, or a number with `K`, `M`, `G` (powers of 1024; a trailing `B`
+/// or `iB` allowed).
+///
+/// ```
+/// use agvplan::planning::settings::parse_memory;
+/// assert_eq!(parse_memory("2G").unwrap(), 2 << 30);
+/// assert_eq!(parse_memory("512MiB").unwrap(), 512 << 20);
+/// assert_eq!(parse_memory("1000").unwrap(), 1000);
+/// assert!(parse_memory("lots").is_err());
+/// ```
+pub fn parse_memory(text: &str) -> crate::error::Result<u64> {
+    let t = text.trim().to_ascii_uppercase();
+    let t = t.trim_end_matches("IB").trim_end_matches('B');
+    let (number, unit) = match t.char_indices().find(|(_, c)| c.is_ascii_alphabetic()) {
+        Some((i, _)) => (&t[..i], &t[i..]),
+        None => (t, ""),
+    };
+    let scale: u64 = match unit {
+        "" => 1,
+        "K" => 1 << 10,
+        "M" => 1 << 20,
+        "G" => 1 << 30,
+        "T" => 1 << 40,
+        _ => 0,
+    };
+    match number.trim().parse::<f64>() {
+        Ok(v) if scale > 0 && v.is_finite() && v > 0.0 => Ok((v * scale as f64) as u64),
+        _ => Err(crate::error::Error::setting(
+            "memory_limit",
+            format!("'{text}' is not a memory size such as 512M or 2G"),
+        )),
+    }
 }
 
 impl Default for SolveSettings {
@@ -131,6 +180,7 @@ impl Default for SolveSettings {
             threads: None,
             lp_bound: true,
             connectivity: ConnectivityChoice::Auto,
+            memory_limit: default_memory_limit(),
             probe: Probe::Greedy,
         }
     }
@@ -177,6 +227,11 @@ impl SolveSettings {
     /// Sets the pass limit.
     pub fn max_passes(mut self, n: Option<u32>) -> Self {
         self.max_passes = n;
+        self
+    }
+    /// Sets the memory budget, bytes.
+    pub fn memory_limit(mut self, bytes: u64) -> Self {
+        self.memory_limit = bytes;
         self
     }
     /// Sets the time limit, seconds.

@@ -3,14 +3,14 @@
 
 use super::engines::epsilon_constraint::front_by_epsilon_constraint;
 use super::engines::full::MilpRun;
-use super::engines::pareto_dp::{front_within, solve_pareto, MAX_TARGETS};
+use super::engines::pareto_dp::{front_within, solve_pareto, DpOutcome, MAX_TARGETS};
 use super::engines::reduced::ReducedRun;
 use super::engines::scalar_dp::solve_scalar_dp;
 use super::engines::stages::run_stages;
-use super::front::{Bounds, Front};
+use super::front::{Bounds, Front, FrontStatus};
 use super::reduction::pieces::PieceCache;
 use super::report::SolveReport;
-use super::settings::{CheckedSettings, Engine, SolveSettings};
+use super::settings::{default_memory_limit, CheckedSettings, Engine, SolveSettings};
 use super::validation::{validate, Requirements};
 use crate::error::{Error, Result};
 use crate::graph::Graph;
@@ -90,7 +90,26 @@ pub fn solve_cached(
         .map(|t| started + Duration::from_secs_f64(t));
     match report.engine {
         Engine::ScalarDp => solve_scalar_dp(graph, mission, settings, &mut report)?,
-        Engine::Dp => solve_pareto(graph, mission, settings, cache, &mut report)?,
+        Engine::Dp => {
+            let mut cache = cache;
+            match solve_pareto(graph, mission, settings, cache.as_deref_mut(), &mut report) {
+                // Auto keeps within the memory budget by switching to the reduced MILP.
+                Err(Error::MemoryLimit { bytes, limit }) if settings.engine == Engine::Auto => {
+                    report.notes.push(format!(
+                        "the Pareto DP would hold {} MB, over the {} MB memory limit: the reduced MILP ran instead",
+                        bytes / 1_000_000,
+                        limit / 1_000_000
+                    ));
+                    report.engine = Engine::Reduced;
+                    report.stages.clear();
+                    let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
+                    run_stages(&mut run, graph, mission, settings, &mut report)?;
+                    report.reduction_seconds = Some(run.reduction_seconds);
+                    report.reused_searches = Some(run.reused_searches);
+                }
+                other => other?,
+            }
+        }
         Engine::Reduced => {
             let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
             run_stages(&mut run, graph, mission, settings, &mut report)?;
@@ -171,8 +190,21 @@ pub fn pareto_front(graph: &Graph, mission: &Mission) -> Result<Front> {
 }
 
 /// The exact Pareto front of a mission (no pass limit) by the chosen method, every walk
-/// validated.
+/// validated, within the default memory budget.
 pub fn pareto_front_by(graph: &Graph, mission: &Mission, method: FrontMethod) -> Result<Front> {
+    pareto_front_with(graph, mission, method, default_memory_limit())
+}
+
+/// As [`pareto_front_by`] within `memory_limit` bytes for the DP's searches and labels. When
+/// the DP would outgrow it, the front holds the supported points only (each exact) and its
+/// status says so ([`FrontStatus::MemoryLimit`], with [`Front::gaps`] bounding what is
+/// missing).
+pub fn pareto_front_with(
+    graph: &Graph,
+    mission: &Mission,
+    method: FrontMethod,
+    memory_limit: u64,
+) -> Result<Front> {
     check_mission(graph, mission)?;
     require_preferences(graph, "a Pareto front")?;
     if let Some(v) = mission.unreachable_node(graph) {
@@ -188,7 +220,19 @@ pub fn pareto_front_by(graph: &Graph, mission: &Mission, method: FrontMethod) ->
         FrontMethod::EpsilonConstraint => false,
     };
     let front = if use_dp {
-        front_within(graph, mission, Bounds::NONE)?
+        match front_within(graph, mission, Bounds::NONE, memory_limit, None)? {
+            DpOutcome::Complete(front) => front,
+            DpOutcome::TimeLimit { .. } => {
+                return Err(Error::Internal("the front has no deadline".into()))
+            }
+            DpOutcome::MemoryLimit { supported, .. } => Front {
+                points: supported,
+                reduction_seconds: 0.0,
+                dp_seconds: 0.0,
+                pieces: 0,
+                status: FrontStatus::MemoryLimit,
+            },
+        }
     } else {
         let settings = SolveSettings::default().lp_bound(false);
         front_by_epsilon_constraint(graph, mission, &settings)?

@@ -18,10 +18,6 @@ use geographiclib_rs::{Geodesic, InverseGeodesic};
 use petgraph::unionfind::UnionFind;
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-/// Length given to an edge between two distinct nodes at the same position (the graph needs
-/// positive lengths), metres; such edges are counted in the metadata.
-pub const ZERO_LENGTH_STAND_IN: f64 = 1e-3;
-
 /// Options of the track graph.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrackParams {
@@ -229,7 +225,6 @@ pub fn track_graph(
         conditions_from_tags(way, &mut c);
         if c.distance <= 0.0 {
             zero_length += 1;
-            c.distance = ZERO_LENGTH_STAND_IN;
         }
         let mut edge = Edge::default();
         c.write_to(&mut edge);

@@ -102,6 +102,7 @@ pub(crate) fn front_by_epsilon_constraint(
     let pieces = run.pareto_piece_count();
     let total = started.elapsed().as_secs_f64();
     Ok(Front {
+        status: crate::planning::front::FrontStatus::Complete,
         points,
         reduction_seconds: run.reduction_seconds,
         dp_seconds: total - run.reduction_seconds,

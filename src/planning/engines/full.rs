@@ -207,7 +207,10 @@ impl StageSolver for MilpRun<'_> {
         if self.connectivity.uses_cuts() {
             report.cut_rounds = Some(rounds);
         }
-        if self.settings.lp_bound && outcome.status != MilpStatus::Infeasible {
+        // The bound is skipped once time is out (clarabel checks its limit only between
+        // iterations): the time limit covers the whole command.
+        let time_left = self.remaining().is_none_or(|r| r >= 1.0);
+        if self.settings.lp_bound && outcome.status == MilpStatus::Optimal && time_left {
             let lp_started = Instant::now();
             let lp = lp_relaxation(&compiled.model, self.remaining())?;
             report.lp_bound = lp.bound().map(|b| b.value);

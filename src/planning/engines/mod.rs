@@ -6,6 +6,7 @@
 //! - [`epsilon_constraint`]: the exact front above the DP's target limit;
 //! - [`probe`]: the paper's greedy probe walk (a heuristic stage).
 
+pub(crate) mod bound_set;
 pub(crate) mod epsilon_constraint;
 pub(crate) mod full;
 pub(crate) mod pareto_dp;

@@ -17,22 +17,40 @@
 //! path problem", EJOR 16 (1984); for the DP over subsets: M. Held and R. M. Karp, "A dynamic
 //! programming approach to sequencing problems", J. SIAM 10 (1962).
 
+use super::bound_set::{may_improve, nadirs, supported_points};
 use super::probe::probe_stage;
 use super::scalar_dp::scalar_dp;
 use super::stages::{exact_stage, validated_plan};
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
-use crate::planning::front::{Bounds, Front, FrontPoint};
+use crate::planning::front::{Bounds, Front, FrontPoint, FrontStatus};
 use crate::planning::model::formulation::with_slack;
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::report::{SolveReport, SolveStatus};
 use crate::planning::settings::{Objective, Probe, SolveSettings};
 use crate::planning::validation::Requirements;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Largest number of targets (mandatory nodes besides the start) the DP accepts.
-pub(crate) const MAX_TARGETS: usize = 16;
+pub(crate) const MAX_TARGETS: usize = 20;
+
+/// Weighted-sum solves spent on the supported points that bound the DP.
+const SUPPORTED_SOLVES: usize = 8;
+
+/// Weighted sums whose completion bounds the DP keeps per state.
+const LOWER_BOUND_WEIGHTS: usize = 4;
+
+/// At most `n` of the sorted `values`, evenly spread (all of them if there are few).
+fn spread(values: &[f64], n: usize) -> Vec<f64> {
+    if values.len() <= n {
+        return values.to_vec();
+    }
+    (0..n)
+        .map(|i| values[(i * (values.len() - 1)) / (n - 1).max(1)])
+        .collect()
+}
 
 fn check_targets(mission: &Mission) -> Result<()> {
     let k = mission.targets().count();
@@ -45,174 +63,292 @@ fn check_targets(mission: &Mission) -> Result<()> {
     Ok(())
 }
 
+/// A DP label, 24 bytes: its costs, its predecessor (an index into the label arena,
+/// `u32::MAX` for the start) and its piece, with its target in the top 5 bits.
 #[derive(Debug, Clone, Copy)]
 struct DpLabel {
     distance: f64,
     preference: f64,
-    /// Previous target (`u8::MAX`: the start) and the label index in its state.
-    prev: u8,
-    prev_label: u32,
-    /// The piece's label index in the previous terminal's tree.
-    piece: u32,
+    prev: u32,
+    piece_and_target: u32,
+}
+
+const TARGET_SHIFT: u32 = 27;
+const PIECE_MASK: u32 = (1 << TARGET_SHIFT) - 1;
+
+impl DpLabel {
+    fn piece(&self) -> u32 {
+        self.piece_and_target & PIECE_MASK
+    }
+    fn target(&self) -> usize {
+        (self.piece_and_target >> TARGET_SHIFT) as usize
+    }
 }
 
 /// Keeps the non-dominated labels, sorted by distance then preference.
-fn pareto_filter(mut v: Vec<DpLabel>) -> Vec<DpLabel> {
+fn pareto_filter(v: &mut Vec<DpLabel>) {
     v.sort_by(|a, b| {
         a.distance
             .total_cmp(&b.distance)
             .then(a.preference.total_cmp(&b.preference))
     });
-    let mut out: Vec<DpLabel> = Vec::with_capacity(v.len());
-    for l in v {
-        if out.last().is_none_or(|last| l.preference < last.preference) {
-            out.push(l);
+    let mut kept = 0;
+    for i in 0..v.len() {
+        if kept == 0 || v[i].preference < v[kept - 1].preference {
+            v[kept] = v[i];
+            kept += 1;
         }
     }
-    out
+    v.truncate(kept);
 }
 
-/// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]).
-pub(crate) fn front_within(graph: &Graph, mission: &Mission, bounds: Bounds) -> Result<Front> {
+/// How the DP ended.
+pub(crate) enum DpOutcome {
+    /// The whole front (within the bounds).
+    Complete(Front),
+    /// The deadline passed first: the supported points found so far (feasible walks; each
+    /// non-dominated, but the front is incomplete).
+    TimeLimit {
+        /// The supported points, by increasing distance.
+        supported: Vec<FrontPoint>,
+    },
+    /// The labels would outgrow the memory budget: only the supported points are proven.
+    MemoryLimit {
+        /// The supported points (each exact and non-dominated), by increasing distance.
+        supported: Vec<FrontPoint>,
+        /// Bytes the DP held when it stopped, or would have needed at the start.
+        bytes: u64,
+    },
+}
+
+/// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]), in at most
+/// `memory_limit` bytes of searches and DP.
+pub(crate) fn front_within(
+    graph: &Graph,
+    mission: &Mission,
+    bounds: Bounds,
+    memory_limit: u64,
+    deadline: Option<Instant>,
+) -> Result<DpOutcome> {
     check_targets(mission)?;
     let trees = ParetoTrees::compute(graph, mission, bounds.distance);
-    front_from_trees(&trees, mission, bounds)
+    front_from_trees(graph, &trees, mission, bounds, memory_limit, deadline)
 }
 
 /// As [`front_within`], on searches already run (bounded by at least `bounds.distance`).
+// The states are indexed by (mask, target): index loops read clearer than iterators here.
+#[allow(clippy::needless_range_loop)]
 pub(crate) fn front_from_trees(
+    graph: &Graph,
     trees: &ParetoTrees,
     mission: &Mission,
     bounds: Bounds,
-) -> Result<Front> {
+    memory_limit: u64,
+    deadline: Option<Instant>,
+) -> Result<DpOutcome> {
     check_targets(mission)?;
+    let started = std::time::Instant::now();
+    let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
+    let supported =
+        supported_points(graph, mission, SUPPORTED_SOLVES, deadline).ok_or_else(|| {
+            Error::Internal("a terminal is unreachable after the reachability check".into())
+        })?;
+    let incumbents: Vec<FrontPoint> = supported
+        .points
+        .iter()
+        .filter(|p| p.distance <= bounds.distance && p.preference <= bounds.preference)
+        .cloned()
+        .collect();
+    if out_of_time() {
+        return Ok(DpOutcome::TimeLimit {
+            supported: supported.points,
+        });
+    }
+    let nadir = nadirs(&supported.points);
+    // A few weighted lower bounds, spread over the facets' weights: each costs a backward
+    // Held-Karp and one bound per state.
+    let weights: Vec<f64> = spread(&supported.weights, LOWER_BOUND_WEIGHTS);
+    let weights = &weights;
     let targets = &trees.targets;
     let k = targets.len();
-    let started = std::time::Instant::now();
     let start_tree = trees.start_tree();
     let pieces = |from: usize, to: NodeId| trees.pieces(from, to);
     let piece_count = trees.piece_count(mission.end);
     let reduction_seconds = trees.seconds;
+    let tree_memory = trees.bytes();
     let trees = &trees.trees;
-    // rest[c][mask * k + j]: least criterion-c cost from target j, having visited `mask`,
-    // through the other targets to the end (cheapest pieces, so a lower bound).
+    let full = if k == 0 { 0 } else { (1usize << k) - 1 };
+    let states = (full + 1) * k.max(1);
+    // Fixed memory: the lower bounds (2 + weights) and the arena offsets, before any label.
+    let fixed = tree_memory + (states as u64) * (8 * (2 + weights.len() as u64) + 4);
+    if fixed > memory_limit {
+        return Ok(DpOutcome::MemoryLimit {
+            supported: supported.points,
+            bytes: fixed,
+        });
+    }
+    // rest[c][mask * k + j]: least cost c (distance, preference, then each weighted sum) from
+    // target j, having visited `mask`, through the other targets to the end, over the
+    // cheapest pieces: a lower bound.
+    let criteria = 2 + weights.len();
+    let piece_cost = |tree: usize, i: u32, c: usize| {
+        let l = trees[tree].labels[i as usize];
+        match c {
+            0 => l.distance,
+            1 => l.preference,
+            w => l.distance + weights[w - 2] * l.preference,
+        }
+    };
     let cheapest = |tree: usize, to: NodeId, c: usize| -> f64 {
         pieces(tree, to)
             .iter()
-            .map(|&i| {
-                let l = trees[tree].labels[i as usize];
-                if c == 0 {
-                    l.distance
-                } else {
-                    l.preference
-                }
-            })
+            .map(|&i| piece_cost(tree, i, c))
             .fold(f64::INFINITY, f64::min)
     };
-    let full_mask = if k == 0 { 0 } else { (1usize << k) - 1 };
-    let mut rest = vec![vec![f64::INFINITY; (full_mask + 1) * k.max(1)]; 2];
-    for (c, rest_c) in rest.iter_mut().enumerate() {
-        for mask in (1..=full_mask).rev() {
+    // cheap[c][j * (k + 1) + t]: the cheapest piece from target j to target t (t = k: the end).
+    let cheap: Vec<Vec<f64>> = (0..criteria)
+        .map(|c| {
+            (0..k * (k + 1))
+                .map(|i| {
+                    let (j, t) = (i / (k + 1), i % (k + 1));
+                    cheapest(j, if t == k { mission.end } else { targets[t] }, c)
+                })
+                .collect()
+        })
+        .collect();
+    let mut rest = vec![vec![f64::INFINITY; states]; criteria];
+    // One backward DP per criterion, in parallel.
+    rest.par_iter_mut().enumerate().for_each(|(c, rest_c)| {
+        let cheap = &cheap[c];
+        for mask in (1..=full).rev() {
             for j in (0..k).filter(|j| mask & (1 << j) != 0) {
-                rest_c[mask * k + j] = if mask == full_mask {
-                    cheapest(j, mission.end, c)
+                let row = &cheap[j * (k + 1)..(j + 1) * (k + 1)];
+                rest_c[mask * k + j] = if mask == full {
+                    row[k]
                 } else {
-                    (0..k)
-                        .filter(|t| mask & (1 << t) == 0)
-                        .map(|t| cheapest(j, targets[t], c) + rest_c[(mask | (1 << t)) * k + t])
-                        .fold(f64::INFINITY, f64::min)
+                    let mut best = f64::INFINITY;
+                    for t in (0..k).filter(|t| mask & (1 << t) == 0) {
+                        best = best.min(row[t] + rest_c[(mask | (1 << t)) * k + t]);
+                    }
+                    best
                 };
             }
         }
+    });
+    if out_of_time() {
+        return Ok(DpOutcome::TimeLimit {
+            supported: supported.points,
+        });
     }
-    let within = |mask: usize, t: usize, d: f64, p: f64| {
-        d + rest[0][mask * k + t] <= bounds.distance
-            && p + rest[1][mask * k + t] <= bounds.preference
+    // A label is kept if it may end within the bounds and may add a point no incumbent has.
+    let useful = |state: usize, d: f64, p: f64| {
+        let (lo_d, lo_p) = (d + rest[0][state], p + rest[1][state]);
+        lo_d <= bounds.distance
+            && lo_p <= bounds.preference
+            && may_improve(&nadir, weights, lo_d, lo_p, |w| {
+                d + weights[w] * p + rest[2 + w][state]
+            })
     };
-
-    let full = full_mask;
-    let mut states: Vec<Vec<DpLabel>> = vec![Vec::new(); (full + 1) * k.max(1)];
+    let label_bytes = std::mem::size_of::<DpLabel>() as u64;
+    let mut arena: Vec<DpLabel> = Vec::new();
+    let mut offsets: Vec<u32> = vec![0; states + 1];
+    let mut cand: Vec<DpLabel> = Vec::new();
     for mask in 1..=full {
-        for t in (0..k).filter(|t| mask & (1 << t) != 0) {
-            let prev_mask = mask ^ (1 << t);
-            let mut cand = Vec::new();
-            let mut extend = |prev: u8, prev_label: u32, d0: f64, p0: f64, tree: usize| {
-                for &pi in pieces(tree, targets[t]) {
-                    let l = trees[tree].labels[pi as usize];
-                    let (d, p) = (d0 + l.distance, p0 + l.preference);
-                    if within(mask, t, d, p) {
-                        cand.push(DpLabel {
-                            distance: d,
-                            preference: p,
-                            prev,
-                            prev_label,
-                            piece: pi,
-                        });
+        if out_of_time() {
+            return Ok(DpOutcome::TimeLimit {
+                supported: supported.points,
+            });
+        }
+        for t in 0..k {
+            let state = mask * k + t;
+            if mask & (1 << t) != 0 {
+                let prev_mask = mask ^ (1 << t);
+                cand.clear();
+                let mut extend = |prev: u32, d0: f64, p0: f64, tree: usize| {
+                    for &pi in pieces(tree, targets[t]) {
+                        let l = trees[tree].labels[pi as usize];
+                        let (d, p) = (d0 + l.distance, p0 + l.preference);
+                        if useful(state, d, p) {
+                            cand.push(DpLabel {
+                                distance: d,
+                                preference: p,
+                                prev,
+                                piece_and_target: pi | ((t as u32) << TARGET_SHIFT),
+                            });
+                        }
+                    }
+                };
+                if prev_mask == 0 {
+                    extend(u32::MAX, 0.0, 0.0, start_tree);
+                } else {
+                    for j in (0..k).filter(|j| prev_mask & (1 << j) != 0) {
+                        let s = prev_mask * k + j;
+                        for li in offsets[s]..offsets[s + 1] {
+                            let l = arena[li as usize];
+                            extend(li, l.distance, l.preference, j);
+                        }
                     }
                 }
-            };
-            if prev_mask == 0 {
-                extend(u8::MAX, 0, 0.0, 0.0, start_tree);
-            } else {
-                for j in (0..k).filter(|j| prev_mask & (1 << j) != 0) {
-                    for (li, l) in states[prev_mask * k + j].iter().enumerate() {
-                        extend(j as u8, li as u32, l.distance, l.preference, j);
-                    }
+                pareto_filter(&mut cand);
+                arena.extend_from_slice(&cand);
+                let bytes =
+                    fixed + (arena.capacity() as u64 + cand.capacity() as u64) * label_bytes;
+                if bytes > memory_limit || arena.len() >= u32::MAX as usize {
+                    return Ok(DpOutcome::MemoryLimit {
+                        supported: supported.points,
+                        bytes,
+                    });
                 }
             }
-            states[mask * k + t] = pareto_filter(cand);
+            offsets[state + 1] = arena.len() as u32;
         }
     }
     // Last leg to the end.
-    let mut finals: Vec<(DpLabel, u8)> = Vec::new();
-    let to_end =
-        |last: u8, prev_label: u32, d0: f64, p0: f64, tree: usize, out: &mut Vec<(DpLabel, u8)>| {
-            for &pi in pieces(tree, mission.end) {
-                let l = trees[tree].labels[pi as usize];
-                let (d, p) = (d0 + l.distance, p0 + l.preference);
-                if d <= bounds.distance && p <= bounds.preference {
-                    out.push((
-                        DpLabel {
-                            distance: d,
-                            preference: p,
-                            prev: last,
-                            prev_label,
-                            piece: pi,
-                        },
-                        last,
-                    ));
-                }
+    let mut finals: Vec<DpLabel> = Vec::new();
+    let mut to_end = |prev: u32, d0: f64, p0: f64, tree: usize, target: usize| {
+        for &pi in pieces(tree, mission.end) {
+            let l = trees[tree].labels[pi as usize];
+            let (d, p) = (d0 + l.distance, p0 + l.preference);
+            if d <= bounds.distance && p <= bounds.preference {
+                finals.push(DpLabel {
+                    distance: d,
+                    preference: p,
+                    prev,
+                    // The tree the piece comes from: the last target's (or the start's).
+                    piece_and_target: pi | ((target as u32) << TARGET_SHIFT),
+                });
             }
-        };
+        }
+    };
     if k == 0 {
-        to_end(u8::MAX, 0, 0.0, 0.0, start_tree, &mut finals);
+        to_end(u32::MAX, 0.0, 0.0, start_tree, 0);
     } else {
         for j in 0..k {
-            for (li, l) in states[full * k + j].iter().enumerate() {
-                to_end(j as u8, li as u32, l.distance, l.preference, j, &mut finals);
+            let s = full * k + j;
+            for li in offsets[s]..offsets[s + 1] {
+                let l = arena[li as usize];
+                to_end(li, l.distance, l.preference, j, j);
             }
         }
     }
-    let kept = pareto_filter(finals.iter().map(|f| f.0).collect());
-    let tree_of = |prev: u8| {
-        if prev == u8::MAX {
+    pareto_filter(&mut finals);
+    let tree_of = |prev: u32| {
+        if prev == u32::MAX {
             start_tree
         } else {
-            prev as usize
+            arena[prev as usize].target()
         }
     };
-    let points = kept
+    let mut points: Vec<FrontPoint> = finals
         .iter()
         .map(|fl| {
             // Walk back: the last piece into the end, then each target's piece.
-            let mut legs: Vec<Vec<NodeId>> = vec![trees[tree_of(fl.prev)].path(fl.piece)];
-            let (mut mask, mut at, mut li) = (full, fl.prev, fl.prev_label);
-            while at != u8::MAX {
-                let l = states[mask * k + at as usize][li as usize];
-                legs.push(trees[tree_of(l.prev)].path(l.piece));
-                mask ^= 1 << at;
+            let mut legs: Vec<Vec<NodeId>> = vec![trees[tree_of(fl.prev)].path(fl.piece())];
+            let mut at = fl.prev;
+            while at != u32::MAX {
+                let l = arena[at as usize];
+                legs.push(trees[tree_of(l.prev)].path(l.piece()));
                 at = l.prev;
-                li = l.prev_label;
             }
             legs.reverse();
             let mut walk = vec![mission.start];
@@ -226,12 +362,48 @@ pub(crate) fn front_from_trees(
             }
         })
         .collect();
-    Ok(Front {
-        points,
+    // The incumbents pruned their own copies: put them back, keep the non-dominated.
+    points.extend(incumbents);
+    points.sort_by(|a, b| {
+        a.distance
+            .total_cmp(&b.distance)
+            .then(a.preference.total_cmp(&b.preference))
+    });
+    let mut front: Vec<FrontPoint> = Vec::with_capacity(points.len());
+    for p in points {
+        if front
+            .last()
+            .is_none_or(|last| p.preference < last.preference)
+        {
+            front.push(p);
+        }
+    }
+    Ok(DpOutcome::Complete(Front {
+        points: front,
         reduction_seconds,
         dp_seconds: started.elapsed().as_secs_f64(),
         pieces: piece_count,
-    })
+        status: FrontStatus::Complete,
+    }))
+}
+
+/// The front of an outcome (after a time limit, the supported points within `bounds`, with
+/// that status), or the memory-limit error for the planner's stages.
+pub(crate) fn complete(outcome: DpOutcome, limit: u64, bounds: Bounds) -> Result<Front> {
+    match outcome {
+        DpOutcome::Complete(f) => Ok(f),
+        DpOutcome::TimeLimit { supported } => Ok(Front {
+            points: supported
+                .into_iter()
+                .filter(|p| p.distance <= bounds.distance && p.preference <= bounds.preference)
+                .collect(),
+            reduction_seconds: 0.0,
+            dp_seconds: 0.0,
+            pieces: 0,
+            status: FrontStatus::TimeLimit,
+        }),
+        DpOutcome::MemoryLimit { bytes, .. } => Err(Error::MemoryLimit { bytes, limit }),
+    }
 }
 
 /// The Pareto engine: a front restricted by a distance cap that cannot exclude the answer,
@@ -246,15 +418,23 @@ pub(crate) fn solve_pareto(
     let started = Instant::now();
     let mut reused = None;
     // With a cache, unbounded searches (reusable later); without, bounded ones (faster).
+    let limit = settings.memory_limit;
+    let deadline = settings
+        .time_limit
+        .map(|t| started + std::time::Duration::from_secs_f64(t));
+    let mut timed_out = false;
     let mut front_within = |b: Bounds| -> Result<Front> {
-        match cache.as_deref_mut() {
+        let outcome = match cache.as_deref_mut() {
             Some(c) => {
                 let trees = ParetoTrees::cached(graph, mission, c);
                 reused = Some(trees.reused);
-                front_from_trees(&trees, mission, b)
+                front_from_trees(graph, &trees, mission, b, limit, deadline)?
             }
-            None => front_within(graph, mission, b),
-        }
+            None => front_within(graph, mission, b, limit, deadline)?,
+        };
+        let front = complete(outcome, limit, b)?;
+        timed_out |= front.status == FrontStatus::TimeLimit;
+        Ok(front)
     };
     // The scalar DP's answers bound the point sought in both criteria.
     let unreachable =
@@ -349,6 +529,36 @@ pub(crate) fn solve_pareto(
         }
     };
     report.reused_searches = reused;
+    if timed_out {
+        // The point read off the supported points is feasible, not proven; the shortest
+        // distance (from the scalar DP) is proven for distance and lex.
+        let proven_first = matches!(
+            settings.objective,
+            Objective::Distance | Objective::Lex { .. }
+        );
+        for (i, s) in stages.iter_mut().enumerate() {
+            if i == 0 && proven_first || s.status == crate::planning::report::StageStatus::Heuristic
+            {
+                continue;
+            }
+            s.status = crate::planning::report::StageStatus::TimeLimit;
+            s.dual_bound = None;
+        }
+        report.status = SolveStatus::TimeLimit;
+        report.notes.push("the time limit ended the Pareto DP: the plan is the best supported point found, not proven optimal".into());
+        if let Some(point) = point {
+            report.plan = Some(validated_plan(
+                graph,
+                mission,
+                point.walk,
+                (point.distance, point.preference),
+                &caps,
+            )?);
+        }
+        report.objective = stages.last().and_then(|s| s.objective);
+        report.stages = stages;
+        return Ok(());
+    }
     let point = point.ok_or_else(|| {
         Error::Internal("the Pareto DP found no walk within a cap that a walk meets".into())
     })?;

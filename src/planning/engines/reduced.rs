@@ -147,7 +147,12 @@ impl<'a> ReducedRun<'a> {
                 Ends::Path { end: tg.end }
             };
             let kicks = (20 * n).min(2000);
-            let mut order = good_order(n, ends, |a, b| pair_cost[a * n + b], kicks, 0);
+            // The heuristic gets at most a third of the time left; the search the rest.
+            let until = self.deadline.map(|d| {
+                let now = Instant::now();
+                now + d.saturating_duration_since(now) / 3
+            });
+            let mut order = good_order(n, ends, |a, b| pair_cost[a * n + b], kicks, 0, until);
             if tg.is_closed() {
                 order.push(0);
             }
@@ -213,7 +218,10 @@ impl StageSolver for ReducedRun<'_> {
         report.columns = Some(tour.model.columns.len());
         report.rows = Some(tour.model.rows.len());
         report.nodes = Some(outcome.nodes);
-        if self.settings.lp_bound && outcome.status != MilpStatus::Infeasible {
+        // The bound is skipped once time is out (clarabel checks its limit only between
+        // iterations): the time limit covers the whole command.
+        let time_left = self.remaining().is_none_or(|r| r >= 1.0);
+        if self.settings.lp_bound && outcome.status == MilpStatus::Optimal && time_left {
             let lp_started = Instant::now();
             let lp = lp_relaxation(&tour.model, self.remaining())?;
             report.lp_bound = lp.bound().map(|b| b.value);

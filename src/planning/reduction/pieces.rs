@@ -29,6 +29,17 @@ pub struct ParetoTrees {
 }
 
 impl ParetoTrees {
+    /// Bytes the searches hold (their labels and per-node lists).
+    pub fn bytes(&self) -> u64 {
+        self.trees
+            .iter()
+            .map(|t| {
+                (t.labels.len() * std::mem::size_of::<crate::algo::pareto_dijkstra::Label>()
+                    + t.at.iter().map(|a| 24 + 4 * a.len()).sum::<usize>()) as u64
+            })
+            .sum()
+    }
+
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
     /// not created (exact for every walk of distance at most `max_distance`).
     pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {

@@ -94,10 +94,14 @@ struct Lp {
     /// Columns whose bounds the current node changed, and how.
     changed: Vec<usize>,
     node_fixes: Vec<(usize, f64, f64)>,
+    /// When the whole search must stop: no LP solve starts after it.
+    deadline: Option<Instant>,
 }
 
 enum LpResult {
     Infeasible,
+    /// The time limit ended the solve first.
+    TimedOut,
     /// The optimum, its point and its reduced costs (zero for columns left out).
     Optimal {
         objective: f64,
@@ -107,7 +111,7 @@ enum LpResult {
 }
 
 impl Lp {
-    fn new(tour: &TourModel, threads: Option<u32>) -> Result<Lp> {
+    fn new(tour: &TourModel, threads: Option<u32>, deadline: Option<Instant>) -> Result<Lp> {
         let m = &tour.model;
         let rows = m
             .rows
@@ -133,6 +137,7 @@ impl Lp {
             active: Vec::new(),
             changed: Vec::new(),
             node_fixes: Vec::new(),
+            deadline,
         };
         lp.rebuild()?;
         Ok(lp)
@@ -258,8 +263,14 @@ impl Lp {
     /// Solves the LP; a solve that ends neither optimal nor infeasible (HiGHS's `Unknown` after
     /// numerical trouble) is repeated once from a fresh instance, without the old basis.
     fn solve(&mut self) -> Result<LpResult> {
+        let deadline = self.deadline;
+        let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
+        if out_of_time() {
+            return Ok(LpResult::TimedOut);
+        }
         match self.solve_once()? {
             Some(r) => Ok(r),
+            None if out_of_time() => Ok(LpResult::TimedOut),
             None => {
                 self.rebuild()?;
                 let fixes = std::mem::take(&mut self.node_fixes);
@@ -292,6 +303,9 @@ impl Lp {
                 LpResult::Infeasible
             }));
         }
+        // No HiGHS time limit here: its clock adds up over the runs of one instance. The
+        // deadline is checked before each solve; one LP of the search takes a fraction of a
+        // second.
         let model = self.model.take().expect("the LP is kept between solves");
         let solved = model
             .try_solve()
@@ -344,7 +358,7 @@ pub fn branch_and_cut(
         Some((ub, _)) if integral_costs => bound > ub - 1.0 + 1e-6,
         Some((ub, _)) => bound >= ub - 1e-9 * ub.abs().max(1.0),
     };
-    let mut lp = Lp::new(tour, threads)?;
+    let mut lp = Lp::new(tour, threads, deadline)?;
     let add_cuts = |lp: &mut Lp, cuts: &mut Vec<Cut>, found: Vec<Cut>| -> usize {
         let mut added = 0;
         for cut in found {
@@ -407,6 +421,8 @@ pub fn branch_and_cut(
                     (objective, x, reduced)
                 }
                 LpResult::Infeasible => break None,
+                // The deadline check below keeps the node open.
+                LpResult::TimedOut => break None,
             };
             if prunes(objective, &best) {
                 break None;
@@ -511,6 +527,8 @@ pub fn branch_and_cut(
                 bounds[side] = match lp.solve()? {
                     LpResult::Infeasible => f64::INFINITY,
                     LpResult::Optimal { objective: o, .. } => o.max(objective),
+                    // Out of time: the parent's bound, still valid.
+                    LpResult::TimedOut => objective,
                 };
             }
             let gain = |b: f64| (b - objective).max(1e-6 * objective.abs().max(1.0));

@@ -1,0 +1,248 @@
+//! Scale without surprises: the memory budget (a tiny one here) and the bound-set DP's front
+//! against the epsilon-constraint method on a street graph from the shipped extract.
+
+use agvplan::mission::{MandatorySpec, Mission};
+use agvplan::planning::{
+    pareto_front_by, pareto_front_with, solve, FrontMethod, FrontStatus, Objective, SolveSettings,
+    SolveStatus,
+};
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::{Path, PathBuf};
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// The Helsinki track graph with seeded integer preferences 0..9.
+fn street_graph() -> agvplan::graph::Graph {
+    let extract =
+        agvplan::io::osm::read(&repo("instances/osm/helsinki.osm.pbf"), &Default::default())
+            .unwrap();
+    let mut doc =
+        agvplan::terrain::tracks::track_graph(&extract, None, &Default::default()).unwrap();
+    let ids: Vec<_> = doc.graph.edge_ids().collect();
+    for (i, e) in ids.into_iter().enumerate() {
+        doc.graph.edge_mut(e).preference = Some(((i * 7919 + 13) % 10) as f64);
+    }
+    doc.graph
+}
+
+fn mission(g: &agvplan::graph::Graph, picks: &[usize]) -> Mission {
+    let labels: Vec<String> = picks
+        .iter()
+        .map(|&i| g.label(agvplan::graph::NodeId::new(i)).to_string())
+        .collect();
+    Mission::from_labels(
+        g,
+        &labels[0],
+        &labels[1],
+        &MandatorySpec::Labels(labels[2..].to_vec()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
+    let g = street_graph();
+    let m = mission(&g, &[0, 50, 10, 20, 30, 40, 60, 70, 80, 90]);
+    let full = pareto_front_by(&g, &m, FrontMethod::Dp).unwrap();
+    assert_eq!(full.status, FrontStatus::Complete);
+    assert!(full.gaps().is_empty());
+    let partial = pareto_front_with(&g, &m, FrontMethod::Dp, 1 << 16).unwrap();
+    assert_eq!(partial.status, FrontStatus::MemoryLimit);
+    assert!(!partial.points.is_empty() && partial.points.len() < full.points.len());
+    // Every point proven under the budget is a point of the whole front.
+    for p in &partial.points {
+        assert!(
+            full.points
+                .iter()
+                .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
+                    && q.preference == p.preference),
+            "{} {} is not on the front",
+            p.distance,
+            p.preference
+        );
+    }
+    // And every missing point lies in a gap.
+    let gaps = partial.gaps();
+    for q in &full.points {
+        let known = partial.points.iter().any(|p| {
+            (q.distance - p.distance).abs() < 1e-6 * q.distance && q.preference == p.preference
+        });
+        let in_gap = gaps.iter().any(|g| {
+            g[0] < q.distance && q.distance < g[1] && g[2] < q.preference && q.preference < g[3]
+        });
+        assert!(
+            known || in_gap,
+            "{} {} is neither proven nor in a gap",
+            q.distance,
+            q.preference
+        );
+    }
+    // A solve under the same budget switches to the reduced MILP and still proves the optimum.
+    let settings = SolveSettings::default()
+        .objective(Objective::Lex { eps: 0.05 })
+        .memory_limit(1 << 16)
+        .lp_bound(false);
+    let r = solve(&g, &m, &settings).unwrap();
+    assert_eq!(r.status, SolveStatus::Optimal);
+    assert!(
+        r.notes.iter().any(|n| n.contains("memory limit")),
+        "{:?}",
+        r.notes
+    );
+    let exact = solve(&g, &m, &settings.memory_limit(1 << 32)).unwrap();
+    assert_eq!(r.plan.unwrap().preference, exact.plan.unwrap().preference);
+}
+
+#[test]
+fn the_bound_set_dp_front_equals_the_epsilon_constraint_front() {
+    let g = street_graph();
+    let m = mission(&g, &[3, 77, 12, 45, 66, 90]);
+    let dp = pareto_front_by(&g, &m, FrontMethod::Dp).unwrap();
+    let ec = pareto_front_by(&g, &m, FrontMethod::EpsilonConstraint).unwrap();
+    let pts = |f: &agvplan::planning::Front| {
+        f.points
+            .iter()
+            .map(|p| ((p.distance * 1e6).round(), p.preference))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(pts(&dp), pts(&ec));
+    assert!(dp.points.len() > 3);
+}
+
+#[test]
+fn memory_limit_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("front.json");
+    Command::cargo_bin("agvplan")
+        .unwrap()
+        .current_dir(repo(""))
+        .args([
+            "pareto",
+            "--graph",
+            "instances/jacksboro.json",
+            "--start",
+            "w0",
+            "--end",
+            "w12",
+            "--mandatory",
+            "w3,w7,w30,w93,w120",
+        ])
+        .args([
+            "--oracle",
+            "--weather",
+            "7,3,5",
+            "--memory-limit",
+            "64K",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("memory limit: the DP stopped"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["status"], "memory-limit");
+    assert!(!v["gaps"].as_array().unwrap().is_empty());
+    Command::cargo_bin("agvplan")
+        .unwrap()
+        .current_dir(repo(""))
+        .args([
+            "pareto",
+            "--graph",
+            "instances/jacksboro.json",
+            "--start",
+            "w0",
+            "--end",
+            "w12",
+            "--memory-limit",
+            "lots",
+            "--out",
+            "-",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("not a memory size"));
+}
+
+/// Runs `agvplan ARGS` and returns its JSON report and wall time.
+fn timed_json(args: &[&str]) -> (serde_json::Value, f64) {
+    let started = std::time::Instant::now();
+    let out = Command::cargo_bin("agvplan")
+        .unwrap()
+        .current_dir(repo(""))
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let secs = started.elapsed().as_secs_f64();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (serde_json::from_slice(&out.stdout).unwrap(), secs)
+}
+
+#[test]
+fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
+    // The reduced engine on a280 (280 mandatory nodes, with a zero-length edge): heuristic,
+    // branch and cut and LP bound all within the limit. The bound asked is 10 % or 1 s; the
+    // test allows 2 s on a shared CI machine, `agvplan bench` measures it exactly.
+    let (v, secs) = timed_json(&[
+        "solve",
+        "--graph",
+        "instances/tsplib/a280.tsp",
+        "--start",
+        "1",
+        "--end",
+        "1",
+        "--mandatory",
+        "all",
+        "--time-limit",
+        "3",
+    ]);
+    assert_eq!(v["status"], "time-limit");
+    assert!(
+        v["distance"].as_f64().unwrap() >= 2579.0,
+        "no walk beats the tour optimum here"
+    );
+    assert!(secs < 3.0 + 2.0, "{secs} s under a 3 s limit");
+    // The Pareto DP stopped by its deadline: a feasible plan, not called optimal.
+    let (v, secs) = timed_json(&[
+        "solve",
+        "--graph",
+        "instances/jacksboro.json",
+        "--start",
+        "w0",
+        "--end",
+        "w12",
+        "--mandatory",
+        "w3,w7,w30,w93,w120,w150,w170,w200,w220,w240,w260,w280,w290,w10,w20",
+        "--oracle",
+        "--weather",
+        "7,3,5",
+        "--objective",
+        "lex",
+        "--eps",
+        "0.2",
+        "--time-limit",
+        "0.05",
+        "--no-lp-bound",
+    ]);
+    if v["status"] == "time-limit" {
+        assert!(v["stages"][1]["dual_bound"].is_null());
+        assert!(v["notes"].as_array().unwrap().iter().any(|n| n
+            .as_str()
+            .unwrap()
+            .contains("time limit ended the Pareto DP")));
+    } else {
+        assert_eq!(
+            v["status"], "optimal",
+            "finished within 0.05 s: then proven"
+        );
+    }
+    assert!(secs < 0.05 + 2.0, "{secs} s");
+}
