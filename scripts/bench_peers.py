@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Peers side by side: the same missions solved by agvplan and by Google OR-Tools CP-SAT, in one
+run, written to results/bench-peers.md with both times and their ratio. Lex (eps 0 and 0.1) for
+|M| = 10, 20, 30 on the terrain and street graphs; TSPLIB closed walks are not in it yet.
+
+Run from the repository root after `cargo build --release`:
+    python3 scripts/bench_peers.py
+It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210).
+
+The CP-SAT model (ours): the terminals (start, end, mandatory nodes) and, between each ordered
+pair, the Pareto-optimal pieces (distance, preference) of the graph, found here by a
+bi-objective label-setting search; a Hamiltonian circuit over the terminals (AddCircuit; an
+open walk closes through a zero-cost arc from the end to the start) choosing one piece per arc.
+Cutting a walk at the first visit of each terminal shows this is exact without a pass limit.
+Lex: stage 1 minimises distance; stage 2 minimises preference with distance <= (1 + eps) D*.
+Distances are scaled to integer millimetres for CP-SAT (TSPLIB distances are integers already);
+the script checks both tools agree. Times are wall-clock, whole runs (agvplan as a process,
+CP-SAT from model building on; the pieces' search is timed separately and not counted for
+CP-SAT). 2 workers for CP-SAT, the machine's 2 cores.
+"""
+import heapq
+import json
+import os
+import random
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+VENV = os.path.join(ROOT, "target", "peers-venv")
+if sys.prefix != VENV:
+    py = os.path.join(VENV, "bin", "python")
+    if not os.path.exists(py):
+        subprocess.check_call([sys.executable, "-m", "venv", VENV])
+        subprocess.check_call([py, "-m", "pip", "install", "-q", "ortools==9.11.4210"])
+    os.execv(py, [py] + sys.argv)
+
+from ortools.sat.python import cp_model  # noqa: E402
+
+os.chdir(ROOT)
+AGV = "target/release/agvplan"
+TIME_LIMIT = 120.0
+
+
+def load(path):
+    d = json.load(open(path))
+    labels = [n["label"] for n in d["nodes"]]
+    index = {l: i for i, l in enumerate(labels)}
+    adj = [[] for _ in labels]
+    for e in d["edges"]:
+        u, v = index[e["u"]], index[e["v"]]
+        c = (e["distance"], e.get("preference") or 0.0)
+        adj[u].append((v, c))
+        adj[v].append((u, c))
+    return d, labels, index, adj
+
+
+def pareto_pieces(adj, source):
+    """Martins' label setting: every Pareto-optimal (distance, preference) from source."""
+    best = [float("inf")] * len(adj)
+    out = [[] for _ in adj]
+    heap = [(0.0, 0.0, source)]
+    while heap:
+        d, p, v = heapq.heappop(heap)
+        if p >= best[v]:
+            continue
+        best[v] = p
+        out[v].append((d, p))
+        for w, (dd, dp) in adj[v]:
+            if p + dp < best[w]:
+                heapq.heappush(heap, (d + dd, p + dp, w))
+    return out
+
+
+def cpsat_lex(terms, pieces, eps, scale):
+    """Stage 1 then stage 2 on the terminal circuit; returns (D, P, seconds, status)."""
+    started = time.time()
+    n = len(terms)
+    closed = terms[0] == terms[-1]
+    nodes = terms[:-1] if closed else terms
+
+    def build():
+        m = cp_model.CpModel()
+        arcs, dist, pref = [], [], []
+        for i in range(len(nodes)):
+            for j in range(len(nodes)):
+                if i == j:
+                    continue
+                to = nodes[j] if not (closed and j == 0) else terms[0]
+                if not closed and i == len(nodes) - 1 and j == 0:
+                    lit = m.NewBoolVar("back")
+                    arcs.append((i, j, lit))
+                    continue
+                if not closed and j == 0:
+                    continue
+                cands = pieces[nodes[i]][to]
+                arc = m.NewBoolVar(f"a{i}_{j}")
+                arcs.append((i, j, arc))
+                lits = [m.NewBoolVar(f"p{i}_{j}_{k}") for k in range(len(cands))]
+                m.Add(sum(lits) == arc)
+                for lit, (d, p) in zip(lits, cands):
+                    dist.append((round(d * scale), lit))
+                    pref.append((round(p * scale), lit))
+        m.AddCircuit(arcs)
+        return m, dist, pref
+
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 2
+    m, dist, pref = build()
+    D = sum(c * l for c, l in dist)
+    m.Minimize(D)
+    solver.parameters.max_time_in_seconds = TIME_LIMIT
+    s1 = solver.Solve(m)
+    if s1 != cp_model.OPTIMAL:
+        return None, None, time.time() - started, solver.StatusName(s1)
+    d_star = solver.ObjectiveValue()
+    if eps == 0:
+        m.Add(D <= round(d_star))
+    else:
+        m.Add(D <= int((1 + eps) * d_star))
+    P = sum(c * l for c, l in pref)
+    m.Minimize(P)
+    left = TIME_LIMIT - (time.time() - started)
+    solver.parameters.max_time_in_seconds = max(left, 1.0)
+    s2 = solver.Solve(m)
+    status = solver.StatusName(s2)
+    return d_star / scale, solver.ObjectiveValue() / scale, time.time() - started, status
+
+
+def agvplan_lex(graph, s, d, mandatory, eps):
+    started = time.time()
+    out = subprocess.run([AGV, "solve", "--graph", graph, "--start", s, "--end", d, "--mandatory", ",".join(mandatory),
+                          "--objective", "lex", "--eps", str(eps), "--no-lp-bound", "--time-limit", str(TIME_LIMIT), "--json"],
+                         capture_output=True, text=True)
+    secs = time.time() - started
+    if out.returncode != 0:
+        return None, None, secs, out.stderr.strip()[-80:]
+    v = json.loads(out.stdout)
+    return v["distance"], v["preference"], secs, v["status"]
+
+
+def with_integer_preferences(src, dst, seed):
+    d = json.load(open(src))
+    rng = random.Random(seed)
+    for e in d["edges"]:
+        e["preference"] = float(rng.randint(0, 9))
+    json.dump(d, open(dst, "w"))
+
+
+def from_log(path):
+    """Rewrites the table from the rows a run printed (no solving)."""
+    import ast
+    rows = [ast.literal_eval(l) for l in open(path) if l.startswith("(")]
+    write(rows)
+
+
+def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--from-log":
+        return from_log(sys.argv[2])
+    os.makedirs("target/peers", exist_ok=True)
+    subprocess.run([AGV, "osm", "--pbf", "instances/osm/helsinki.osm.pbf", "--highways", "all", "--out",
+                    "target/peers/streets.json", "--force"], check=True, capture_output=True)
+    with_integer_preferences("target/peers/streets.json", "target/peers/streets-int.json", 1)
+    with_integer_preferences("instances/jacksboro.json", "target/peers/terrain-int.json", 1)
+    rows = []
+    for name, graph in [("terrain (300 nodes)", "target/peers/terrain-int.json"), ("streets (3,779 nodes)", "target/peers/streets-int.json")]:
+        _, labels, index, adj = load(graph)
+        for k in (10, 20, 30):
+            rng = random.Random(1000 + k)
+            picks = rng.sample(labels, k + 2)
+            s, d, mand = picks[0], picks[1], picks[2:]
+            terms_l = [s] + mand + [d]
+            terms = [index[t] for t in terms_l]
+            t0 = time.time()
+            pieces = {}
+            for src in set(terms):
+                found = pareto_pieces(adj, src)
+                pieces[src] = {t: found[t] for t in terms}
+            pieces_secs = time.time() - t0
+            for eps in (0, 0.1):
+                a = agvplan_lex(graph, s, d, mand, eps)
+                c = cpsat_lex(terms, pieces, eps, 1000.0)
+                rows.append((name, f"lex eps {eps}", k, a, c, pieces_secs))
+                print(rows[-1], flush=True)
+    write(rows)
+
+
+def write(rows):
+    lines = ["# Peers: agvplan and OR-Tools CP-SAT on the same missions", "",
+             "Written by `python3 scripts/bench_peers.py` (one run, this 2-core machine). Lex (distance, then "
+             "preference within (1 + eps) of the shortest distance), seeded integer preferences 0..9, seeded "
+             "random mandatory sets. agvplan: `solve --objective lex --no-lp-bound`, the whole process. CP-SAT "
+             "(9.11, 2 workers): our model on the terminals' Pareto pieces (see the script), model building and "
+             "both stages; the pieces' search (Python) is listed apart and not counted. Limit 120 s per case "
+             "(a CP-SAT status other than OPTIMAL: not proven within it, no answer compared). The run shared "
+             "the 2 cores with a CI build, so both tools' times are inflated: read the ratios.", "",
+             "| graph | case | \\|M\\| | agvplan s | agvplan status | CP-SAT s | CP-SAT status | CP-SAT / agvplan | same answer | pieces s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, case, k, a, c, ps in rows:
+        # Stage 1 (D*) is compared for eps 0, where it is the lex distance; the lex preference
+        # always. A CP-SAT stage that did not finish has no answer to compare.
+        proven = c[3] == "OPTIMAL"
+        same_p = a[1] is not None and c[1] is not None and abs(a[1] - c[1]) <= 1e-3 * max(1, a[1])
+        same_d = case.endswith("eps 0") is False or (a[0] is not None and abs(a[0] - c[0]) <= 1e-6 * a[0] + 0.01)
+        same = "yes" if proven and same_p and same_d else ("-" if not proven else "NO")
+        ratio = c[2] / a[2] if a[2] > 0 else float("nan")
+        lines.append(f"| {name} | {case} | {k} | {a[2]:.2f} | {a[3]} | {c[2]:.2f} | {c[3]} | {ratio:.2f} | {same} | {ps:.2f} |")
+    faster = [r for r in rows if r[4][2] < r[3][2] and r[4][3] == "OPTIMAL"]
+    lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} cases" + (": " + ", ".join(f"{r[0]} {r[1]} |M|={r[2]}" for r in faster) if faster else "") + "."]
+    open("results/bench-peers.md", "w").write("\n".join(lines) + "\n")
+    print("wrote results/bench-peers.md")
+
+
+if __name__ == "__main__":
+    main()
