@@ -166,7 +166,8 @@ fn bad_input_is_reported() {
         (write("syntax.json", "{\n\"format\": \"agvplan-graph\",\n\"version\": 1,\n\"nodes\": [,\n"), ["a", "b", ""], 2, vec!["syntax.json:4"]),
         (write("v2.json", "{\"format\": \"agvplan-graph\", \"version\": 2, \"nodes\": [], \"edges\": []}"), ["a", "b", ""], 2, vec!["version 2"]),
         (write("bad.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 1 oops\n3 2 2\nEOF\n"), ["1", "1", "all"], 2, vec!["bad.tsp:7", "oops"]),
-        (write("zero.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEDGE_WEIGHT_SECTION\n1 2\n0\nEOF\n"), ["1", "1", "all"], 2, vec!["zero.tsp:8", "distance"]),
+        // A zero distance is valid data (tests/tsplib.rs); a negative one is not.
+        (write("negative.tsp", "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEDGE_WEIGHT_SECTION\n1 2\n-1\nEOF\n"), ["1", "1", "all"], 2, vec!["negative.tsp", "distance"]),
         (write("atsp.tsp", "NAME: x\nTYPE: ATSP\nDIMENSION: 3\n"), ["1", "1", "all"], 2, vec!["atsp.tsp:2", "ATSP"]),
     ];
     for (path, mission, code, needles) in cases {
