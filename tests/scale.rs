@@ -16,9 +16,13 @@ fn repo(p: &str) -> PathBuf {
 
 /// The Helsinki track graph with seeded integer preferences 0..9.
 fn street_graph() -> agvplan::graph::Graph {
+    street_graph_of(&Default::default())
+}
+
+/// The Helsinki graph of the given highways with seeded integer preferences 0..9.
+fn street_graph_of(highways: &agvplan::io::osm::HighwayFilter) -> agvplan::graph::Graph {
     let extract =
-        agvplan::io::osm::read(&repo("instances/osm/helsinki.osm.pbf"), &Default::default())
-            .unwrap();
+        agvplan::io::osm::read(&repo("instances/osm/helsinki.osm.pbf"), highways).unwrap();
     let mut doc =
         agvplan::terrain::tracks::track_graph(&extract, None, &Default::default()).unwrap();
     let ids: Vec<_> = doc.graph.edge_ids().collect();
@@ -245,4 +249,61 @@ fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
         );
     }
     assert!(secs < 0.05 + 2.0, "{secs} s");
+}
+
+#[test]
+fn the_reduced_engine_with_root_bound_restrictions_equals_the_dp_on_the_street_graph() {
+    // Thousands of Pareto pieces between 14 terminals: the branch and cut runs on the
+    // restriction by root reduced costs, and the later stages leave out pieces by the earlier
+    // stages' root bounds. Each must still find the DP's optimum, at every objective.
+    use agvplan::planning::Engine;
+    let g = street_graph_of(&agvplan::io::osm::HighwayFilter::All);
+    let missions: [&[usize]; 3] = [
+        &[
+            5, 600, 40, 80, 120, 160, 200, 240, 280, 320, 360, 400, 440, 480,
+        ],
+        &[
+            1000, 1000, 1100, 1200, 1300, 1400, 1500, 1600, 1700, 1800, 1900, 2000, 2100,
+        ],
+        &[
+            7, 3000, 2500, 2000, 1500, 1000, 500, 250, 750, 1250, 1750, 2250, 2750, 3250,
+        ],
+    ];
+    let mut restricted_runs = 0;
+    for picks in missions {
+        let m = mission(&g, picks);
+        for objective in [
+            Objective::Lex { eps: 0.0 },
+            Objective::Lex { eps: 0.1 },
+            Objective::Lex { eps: 0.3 },
+            Objective::Probe,
+            Objective::Weighted { lambda: 20.0 },
+        ] {
+            let at = |engine| {
+                let settings = SolveSettings::default()
+                    .objective(objective)
+                    .engine(engine)
+                    .lp_bound(false);
+                solve(&g, &m, &settings).unwrap()
+            };
+            let (reduced, dp) = (at(Engine::Reduced), at(Engine::Dp));
+            assert_eq!(reduced.status, SolveStatus::Optimal);
+            let (r, d) = (reduced.plan.unwrap(), dp.plan.unwrap());
+            assert!(
+                (r.distance - d.distance).abs() <= 1e-6 * d.distance
+                    && r.preference == d.preference,
+                "{objective:?} {picks:?}: reduced {} {}, dp {} {}",
+                r.distance,
+                r.preference,
+                d.distance,
+                d.preference
+            );
+            restricted_runs += reduced
+                .stages
+                .iter()
+                .filter(|s| s.excluded_pieces.is_some_and(|n| n > 0))
+                .count();
+        }
+    }
+    assert!(restricted_runs > 0, "no stage left pieces out");
 }

@@ -222,7 +222,8 @@ fn join(v: &[usize]) -> String {
 
 /// [`run`], then the targets of the fast-engine issue appended as sections: the Pareto engine
 /// on `terrain` (50 instances, 10 on a 10,000-waypoint graph; [`super::pareto::run_pareto`])
-/// and every TSPLIB instance in `tsplib_dir` (60 s each; [`super::tsplib::run_tsplib`]).
+/// and every TSPLIB instance in `tsplib_dir` (20 s each up to 200 nodes, 300 s above;
+/// [`super::tsplib::run_tsplib`]).
 pub fn run_with_targets(
     config: &BenchConfig,
     terrain: &Graph,
@@ -235,13 +236,12 @@ pub fn run_with_targets(
         ..Default::default()
     };
     let terrain = super::pareto::run_pareto(&pareto, terrain, progress)?;
-    let tsplib_settings = SolveSettings::default()
-        .time_limit(Some(60.0))
-        .lp_bound(false);
-    let tsplib = super::tsplib::run_tsplib(tsplib_dir, &tsplib_settings, progress)?;
-    for section in [terrain, tsplib] {
-        table.push('\n');
-        table.push_str(&section.replacen("# ", "## Targets: ", 1));
-    }
+    let tsplib_settings = SolveSettings::default().lp_bound(false);
+    let bench = super::tsplib::TsplibBench::default();
+    let tsplib = super::tsplib::run_tsplib(tsplib_dir, &tsplib_settings, &bench, progress)?;
+    table.push('\n');
+    table.push_str(&terrain.replacen("# ", "## Targets: ", 1));
+    table.push('\n');
+    table.push_str(&tsplib);
     Ok(table)
 }

@@ -1,11 +1,14 @@
 //! `agvplan bench scale`: exact fronts with growing mandatory sets, and lex with a distance
 //! slack at |M| = 30, on the street graph of the shipped Helsinki extract (every highway, seeded
-//! integer preferences 0..9). Each case runs `agvplan` as a child process, so its wall time and
+//! integer preferences 0..9); lex at |M| = 50 on a 2,000-waypoint procedural terrain graph and
+//! exact fronts on a 10,000-waypoint one (preferences from the simulator's truth). Each case runs `agvplan` as a child process, so its wall time and
 //! its peak resident memory (`wait4`'s `ru_maxrss`) are its own.
 
 use crate::error::{Error, Result};
 use crate::io::osm::{read, HighwayFilter};
 use crate::terrain::tracks::{track_graph, TrackParams};
+use crate::terrain::waypoints::WaypointParams;
+use crate::terrain::{build, TerrainSource};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -102,7 +105,7 @@ pub fn run_scale(
         l
     };
     let mut table = format!(
-        "# Scale: exact fronts and lex with slack on a street graph\n\n\
+        "# Scale: exact fronts and lex with slack on street and terrain graphs\n\n\
          Street graph: `agvplan osm --pbf instances/osm/helsinki.osm.pbf --highways all` ({} nodes, {} edges), \
          preferences seeded integers 0..9 (seed {seed}); missions seeded random node sets. Each case is one \
          `agvplan` child process: wall time and peak resident memory (`ru_maxrss`) are its own. \
@@ -129,44 +132,22 @@ pub fn run_scale(
         table.push_str(&line);
         Ok(m.seconds)
     };
+    let front_out = work.join("bench-front.json").display().to_string();
     for k in [6, 8, 10, 12, 15, 18, 20] {
-        let l = pick(k);
-        let args = vec![
-            "pareto".into(),
-            "--graph".into(),
-            graph_arg.clone(),
-            "--start".into(),
-            l[0].clone(),
-            "--end".into(),
-            l[1].clone(),
-            "--mandatory".into(),
-            l[2..].join(","),
-            "--out".into(),
-            work.join("bench-front.json").display().to_string(),
-            "--force".into(),
-        ];
+        let args = front_args(&graph_arg, &pick(k), &front_out, &[]);
         row("exact front", k, args, &mut table, progress)?;
     }
+    let median_row = |case: &str, k: usize, times: Vec<f64>, table: &mut String| {
+        table.push_str(&format!(
+            "| {case}: median of {} | {k} | {:.2} | | |\n",
+            times.len(),
+            super::median(times).unwrap_or(f64::NAN)
+        ));
+    };
     for eps in ["0", "0.1"] {
         let mut times = Vec::new();
         for _ in 0..lex_missions {
-            let l = pick(30);
-            let args = vec![
-                "solve".into(),
-                "--graph".into(),
-                graph_arg.clone(),
-                "--start".into(),
-                l[0].clone(),
-                "--end".into(),
-                l[1].clone(),
-                "--mandatory".into(),
-                l[2..].join(","),
-                "--objective".into(),
-                "lex".into(),
-                "--eps".into(),
-                eps.into(),
-                "--no-lp-bound".into(),
-            ];
+            let args = lex_args(&graph_arg, &pick(30), eps, &[]);
             times.push(row(
                 &format!("lex eps {eps}"),
                 30,
@@ -175,10 +156,82 @@ pub fn run_scale(
                 progress,
             )?);
         }
+        median_row(&format!("lex eps {eps}"), 30, times, &mut table);
+    }
+    // Procedural terrain graphs, preferences from the simulator's true failure probabilities.
+    let oracle = ["--oracle", "--weather", "6,2,3"];
+    for (waypoints, size) in [(2000usize, 300usize), (10_000, 600)] {
+        let params = WaypointParams {
+            waypoints,
+            seed,
+            ..WaypointParams::default()
+        };
+        let (_, doc) = build(&TerrainSource::Procedural { size }, &params)?;
+        let path = work.join(format!("bench-terrain-{waypoints}.json"));
+        crate::io::files::write_bytes(&path, crate::io::json::write(&doc).as_bytes())?;
+        let labels: Vec<String> = doc
+            .graph
+            .node_ids()
+            .map(|v| doc.graph.label(v).to_string())
+            .collect();
+        let terrain_arg = path.display().to_string();
         table.push_str(&format!(
-            "| lex eps {eps}: median of {lex_missions} | 30 | {:.2} | | |\n",
-            super::median(times).unwrap_or(f64::NAN)
+            "| *procedural terrain: {waypoints} waypoints, {} edges ({size}x{size} cells, seed {seed}), oracle preferences at weather 6,2,3* | | | | |\n",
+            doc.graph.edge_count()
         ));
+        let mut pick_terrain = |n: usize| {
+            let mut l = labels.clone();
+            l.shuffle(&mut rng);
+            l.truncate(n + 2);
+            l
+        };
+        if waypoints == 2000 {
+            for eps in ["0", "0.1"] {
+                let mut times = Vec::new();
+                for _ in 0..lex_missions {
+                    let args = lex_args(&terrain_arg, &pick_terrain(50), eps, &oracle);
+                    let case = format!("terrain lex eps {eps}");
+                    times.push(row(&case, 50, args, &mut table, progress)?);
+                }
+                median_row(&format!("terrain lex eps {eps}"), 50, times, &mut table);
+            }
+        } else {
+            // Bounded: the fronts here have thousands of points.
+            let bounded = [&oracle[..], &["--memory-limit", "4G"]].concat();
+            for k in [12, 15] {
+                let args = front_args(&terrain_arg, &pick_terrain(k), &front_out, &bounded);
+                row("terrain exact front", k, args, &mut table, progress)?;
+            }
+        }
     }
     Ok(table)
+}
+
+/// The mission arguments: `--graph`, `--start`, `--end`, `--mandatory` from `labels`
+/// (start, end, then the mandatory nodes), then `extra`.
+fn mission_args(command: &str, graph: &str, labels: &[String], extra: &[&str]) -> Vec<String> {
+    let mut args: Vec<String> = [
+        command, "--graph", graph, "--start", &labels[0], "--end", &labels[1],
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    args.push("--mandatory".into());
+    args.push(labels[2..].join(","));
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args
+}
+
+/// `agvplan pareto` on a mission, the front written to `out`.
+fn front_args(graph: &str, labels: &[String], out: &str, extra: &[&str]) -> Vec<String> {
+    let mut args = mission_args("pareto", graph, labels, extra);
+    args.extend(["--out", out, "--force"].map(String::from));
+    args
+}
+
+/// `agvplan solve --objective lex --eps EPS` on a mission, without the LP bound.
+fn lex_args(graph: &str, labels: &[String], eps: &str, extra: &[&str]) -> Vec<String> {
+    let mut args = mission_args("solve", graph, labels, extra);
+    args.extend(["--objective", "lex", "--eps", eps, "--no-lp-bound"].map(String::from));
+    args
 }

@@ -4,9 +4,6 @@ use crate::error::Result;
 use crate::planning::{solve, SolveSettings, SolveStatus};
 use std::fmt::Write;
 
-/// Time limit per instance, seconds.
-pub const DEFAULT_TIME_LIMIT: f64 = 60.0;
-
 /// Published optimal tour lengths of the TSPLIB95 instances shipped in `instances/tsplib/`.
 pub const TSPLIB_OPTIMA: [(&str, f64); 20] = [
     ("att48", 10628.0),
@@ -31,15 +28,78 @@ pub const TSPLIB_OPTIMA: [(&str, f64); 20] = [
     ("ulysses22", 7013.0),
 ];
 
+/// Which instances `run_tsplib` solves, and with what time limits.
+#[derive(Debug, Clone)]
+pub struct TsplibBench {
+    /// Instances with more nodes are skipped.
+    pub max_nodes: usize,
+    /// Instances up to this many nodes get `small_time_limit`, larger ones `large_time_limit`.
+    pub small_nodes: usize,
+    /// Seconds per instance of at most `small_nodes` nodes.
+    pub small_time_limit: f64,
+    /// Seconds per larger instance.
+    pub large_time_limit: f64,
+}
+
+impl Default for TsplibBench {
+    /// Issue 13's targets: every instance up to 200 nodes in 20 s, all up to 442 in 300 s.
+    fn default() -> Self {
+        Self {
+            max_nodes: 442,
+            small_nodes: 200,
+            small_time_limit: 20.0,
+            large_time_limit: 300.0,
+        }
+    }
+}
+
+/// Published tour optima: `optima.txt` in `dir` (`name<TAB>length` lines, `#` comments) if it
+/// is there, else [`TSPLIB_OPTIMA`].
+pub fn published_optima(dir: &std::path::Path) -> Result<Vec<(String, f64)>> {
+    let path = dir.join("optima.txt");
+    if !path.exists() {
+        return Ok(TSPLIB_OPTIMA
+            .iter()
+            .map(|(n, o)| (n.to_string(), *o))
+            .collect());
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| crate::Error::Io {
+        path: path.clone(),
+        source: e,
+    })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let mut fields = line.split_whitespace();
+        let parsed = match (fields.next(), fields.next().map(str::parse::<f64>)) {
+            (Some(name), Some(Ok(v))) if v.is_finite() => Some((name.to_string(), v)),
+            _ => None,
+        };
+        let Some(entry) = parsed else {
+            return Err(crate::Error::parse(
+                crate::error::Location::new(Some(path.clone()), Some(i + 1)),
+                format!("expected `name<TAB>length`, got '{line}'"),
+            ));
+        };
+        out.push(entry);
+    }
+    Ok(out)
+}
+
 /// Closed walks through every node of each TSPLIB instance (`s = d = 1`), with a time limit per
-/// instance, against the published tour optimum (a closed walk can be shorter where the
-/// triangle inequality fails).
+/// instance by its size, against the published tour optimum (a closed walk can be shorter
+/// where the triangle inequality fails). `settings`' time limit is replaced by `bench`'s.
 pub fn run_tsplib(
     dir: &std::path::Path,
     settings: &SolveSettings,
+    bench: &TsplibBench,
     progress: &mut dyn FnMut(String),
 ) -> Result<String> {
     use crate::mission::{MandatorySpec, Mission};
+    let optima = published_optima(dir)?;
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .map_err(|e| crate::Error::Io {
             path: dir.to_path_buf(),
@@ -51,25 +111,60 @@ pub fn run_tsplib(
         .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
         .collect();
     names.sort();
-    let mut rows = String::new();
+    let mut instances = Vec::new();
     for name in names {
         let graph = crate::io::read_graph(&dir.join(format!("{name}.tsp")), None)?;
-        let mission = Mission::from_labels(&graph, "1", "1", &MandatorySpec::All)?;
-        let report = solve(&graph, &mission, settings)?;
-        let optimum = TSPLIB_OPTIMA.iter().find(|(n, _)| *n == name).map(|x| x.1);
+        if graph.node_count() <= bench.max_nodes {
+            instances.push((name, graph));
+        }
+    }
+    instances.sort_by(|a, b| a.1.node_count().cmp(&b.1.node_count()).then(a.0.cmp(&b.0)));
+    let mut rows = String::new();
+    let (mut proven_small, mut small, mut proven, mut within) = (0, 0, 0, 0);
+    for (name, graph) in &instances {
+        let n = graph.node_count();
+        let limit = if n <= bench.small_nodes {
+            small += 1;
+            bench.small_time_limit
+        } else {
+            bench.large_time_limit
+        };
+        let mission = Mission::from_labels(graph, "1", "1", &MandatorySpec::All)?;
+        let started = std::time::Instant::now();
+        let report = solve(graph, &mission, &(*settings).time_limit(Some(limit)))?;
+        let seconds = started.elapsed().as_secs_f64();
+        let optimum = optima.iter().find(|(o, _)| o == name).map(|x| x.1);
         let d = report.plan.as_ref().map(|p| p.distance);
+        let optimal = report.status == SolveStatus::Optimal;
+        if optimal {
+            proven += 1;
+            if n <= bench.small_nodes {
+                proven_small += 1;
+            }
+            if seconds <= limit {
+                within += 1;
+            }
+        }
         let verdict = match (report.status, d, optimum) {
             (SolveStatus::Optimal, Some(d), Some(o)) if d == o => "= tour optimum".to_string(),
             (SolveStatus::Optimal, Some(d), Some(o)) if d < o => {
                 format!("{:.0} below the tour optimum (revisits pay)", o - d)
             }
             (SolveStatus::Optimal, Some(_), Some(_)) => "ABOVE the tour optimum: a bug".to_string(),
-            (SolveStatus::TimeLimit, _, _) => "time limit: not proven".to_string(),
+            (SolveStatus::TimeLimit, Some(_), _) => "time limit: best walk, not proven".to_string(),
+            (SolveStatus::TimeLimit, None, _) => "time limit: no walk".to_string(),
             _ => "-".to_string(),
         };
+        // The proven gap of the last stage: its best walk against its dual bound.
+        let proven_gap = report.stages.iter().rev().find_map(|s| s.mip_gap);
+        let gap = match (proven_gap, optimal) {
+            (_, true) => "0".to_string(),
+            (Some(g), false) => format!("{:.2} %", 100.0 * g),
+            (None, false) => "-".to_string(),
+        };
         progress(format!(
-            "{name}: {:?} {d:?} in {:.2} s",
-            report.status, report.solve_seconds
+            "{name} ({n}): {:?} {d:?} in {seconds:.2} s",
+            report.status
         ));
         let bc_nodes: Option<usize> = report
             .stages
@@ -78,25 +173,80 @@ pub fn run_tsplib(
             .reduce(|a, b| a + b);
         let _ = writeln!(
             rows,
-            "| {name} | {} | {} | {:?} | {} | {} | {:.2} s | {} | {verdict} |",
-            graph.node_count(),
+            "| {name} | {n} | {} | {:?} | {} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
             format!("{:?}", report.engine).to_lowercase(),
             report.status,
             d.map_or("-".into(), |d| format!("{d:.0}")),
             optimum.map_or("-".into(), |o| format!("{o:.0}")),
-            report.solve_seconds,
             bc_nodes.map_or("-".into(), |n| n.to_string())
         );
     }
-    let mut out = String::from("# TSPLIB closed walks\n\n");
+    let mut out = String::from("## TSPLIB closed walks\n\n");
     let _ = writeln!(
         out,
-        "Generated by `agvplan bench tsplib` (release build): start = end = node 1, every node \
-         mandatory, engine {:?} (auto: dp up to 16 targets, reduced above), connectivity {:?}, \
-         time limit {:?} s per instance.\n",
-        settings.engine, settings.connectivity, settings.time_limit
+        "Generated by `agvplan bench tsplib` (release build) on the instances of `{}` with at most {} nodes: \
+         start = end = node 1, every node mandatory, engine {:?} (auto: dp up to 16 targets, reduced above), \
+         connectivity {:?}; time limit {:.0} s per instance up to {} nodes, {:.0} s above. Time is the whole \
+         solve, wall clock. `gap` is the proven relative gap of the best walk (0 when optimal). The tour \
+         optimum is the published one (`optima.txt`); a closed walk may be shorter, never longer.\n\n\
+         Proven optimal: {proven_small} of {small} instances up to {} nodes, {proven} of {} in all \
+         ({within} within their limit).\n",
+        dir.display(),
+        bench.max_nodes,
+        settings.engine,
+        settings.connectivity,
+        bench.small_time_limit,
+        bench.small_nodes,
+        bench.large_time_limit,
+        bench.small_nodes,
+        instances.len()
     );
-    out.push_str("| instance | nodes | engine | status | closed walk | tour optimum | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("| instance | nodes | engine | status | closed walk | gap | tour optimum | limit | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     out.push_str(&rows);
     Ok(out)
+}
+
+/// Replaces the section of `markdown` that starts with the line `heading` (up to the next
+/// heading of the same or a higher level) by `section`, or appends it.
+pub fn replace_section(markdown: &str, heading: &str, section: &str) -> String {
+    let level = heading.chars().take_while(|&c| c == '#').count();
+    let ends_section = |line: &str| {
+        let l = line.chars().take_while(|&c| c == '#').count();
+        l > 0 && l <= level && line[l..].starts_with(' ')
+    };
+    let lines: Vec<&str> = markdown.lines().collect();
+    let Some(start) = lines.iter().position(|l| l.trim_end() == heading) else {
+        let mut out = markdown.trim_end().to_string();
+        out.push_str("\n\n");
+        out.push_str(section);
+        return out;
+    };
+    let end = lines[start + 1..]
+        .iter()
+        .position(|l| ends_section(l))
+        .map_or(lines.len(), |i| start + 1 + i);
+    let mut out = lines[..start].join("\n");
+    out.push('\n');
+    out.push_str(section.trim_end());
+    out.push('\n');
+    if end < lines.len() {
+        out.push('\n');
+        out.push_str(&lines[end..].join("\n"));
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::replace_section;
+
+    #[test]
+    fn a_section_is_replaced_up_to_the_next_heading_of_its_level() {
+        let md = "# A\n\ntext\n\n## T\n\nold\n### sub\nold too\n\n## U\n\nkept\n";
+        let out = replace_section(md, "## T", "## T\n\nnew\n");
+        assert_eq!(out, "# A\n\ntext\n\n## T\n\nnew\n\n## U\n\nkept\n");
+        let appended = replace_section("# A\n", "## T", "## T\n\nnew\n");
+        assert_eq!(appended, "# A\n\n## T\n\nnew\n");
+    }
 }

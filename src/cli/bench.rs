@@ -4,7 +4,7 @@ use super::args::ConnectivityArg;
 use agvplan::bench::engines::{run, run_with_targets, BenchConfig};
 use agvplan::bench::pareto::{run_pareto, ParetoBenchConfig};
 use agvplan::bench::predict::{bench_prediction, DEFAULT_EDGES, DEFAULT_REPEATS};
-use agvplan::bench::tsplib::{run_tsplib, DEFAULT_TIME_LIMIT};
+use agvplan::bench::tsplib::{replace_section, run_tsplib, TsplibBench};
 use agvplan::io::files::{is_stdio, write_bytes};
 use agvplan::io::read_graph;
 use agvplan::learn::model_file::ModelFile;
@@ -36,8 +36,8 @@ pub struct ScaleArgs {
     /// Seed of the preferences and missions.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Missions of |M| = 30 per lex case.
-    #[arg(long, default_value_t = 3)]
+    /// Missions per lex case (|M| = 30 on the street graph, 50 on the terrain graph).
+    #[arg(long, default_value_t = 10)]
     lex_missions: usize,
     /// Markdown to write.
     #[arg(long, default_value = "results/bench-scale.md")]
@@ -93,10 +93,26 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         }
         BenchCommand::Tsplib(a) => {
             let settings = SolveSettings::default()
-                .time_limit(Some(a.time_limit))
                 .lp_bound(false)
                 .connectivity(a.connectivity.into());
-            (run_tsplib(&a.dir, &settings, progress)?, a.out)
+            let bench = TsplibBench {
+                max_nodes: a.max_nodes,
+                small_nodes: a.small_nodes,
+                small_time_limit: a.time_limit,
+                large_time_limit: a.large_time_limit,
+            };
+            let section = run_tsplib(&a.dir, &settings, &bench, progress)?;
+            // Into its section of an existing report (bench-solve.md), or a file of its own.
+            let table = match std::fs::read_to_string(&a.out) {
+                Ok(old) if !is_stdio(&a.out) && old.contains("\n## ") => {
+                    replace_section(&old, "## TSPLIB closed walks", &section)
+                }
+                _ => format!(
+                    "# TSPLIB closed walks\n\n{}",
+                    section.trim_start_matches("## TSPLIB closed walks\n\n")
+                ),
+            };
+            (table, a.out)
         }
         BenchCommand::Predict(a) => {
             let file = ModelFile::load(&a.model)?;
@@ -138,7 +154,7 @@ pub struct EnginesArgs {
     #[arg(long, default_value_t = BenchConfig::default().seed)]
     seed: u64,
     /// Also measure the targets of the fast-engine issue and append them: `bench pareto` on
-    /// `--graph` and `bench tsplib` on `--tsplib-dir` (time limit 60 s each).
+    /// `--graph` and `bench tsplib` on `--tsplib-dir` (20 s each up to 200 nodes, 300 s above).
     #[arg(long)]
     with_targets: bool,
     #[arg(long, default_value = "instances/jacksboro.json")]
@@ -171,12 +187,22 @@ pub struct ParetoArgs {
 pub struct TsplibArgs {
     #[arg(long, default_value = "instances/tsplib")]
     dir: PathBuf,
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT)]
+    /// Seconds per instance of at most --small-nodes nodes.
+    #[arg(long, default_value_t = TsplibBench::default().small_time_limit)]
     time_limit: f64,
+    /// Seconds per larger instance.
+    #[arg(long, default_value_t = TsplibBench::default().large_time_limit)]
+    large_time_limit: f64,
+    #[arg(long, default_value_t = TsplibBench::default().small_nodes)]
+    small_nodes: usize,
+    /// Instances with more nodes are skipped.
+    #[arg(long, default_value_t = TsplibBench::default().max_nodes)]
+    max_nodes: usize,
     #[arg(long, value_enum, default_value_t = ConnectivityArg::Auto)]
     connectivity: ConnectivityArg,
-    /// Markdown file to write (`-`: standard output).
-    #[arg(long, default_value = "results/bench-tsplib.md")]
+    /// Markdown file to write (`-`: standard output); a report with sections (such as
+    /// results/bench-solve.md) gets its "## TSPLIB closed walks" section replaced.
+    #[arg(long, default_value = "results/bench-solve.md")]
     out: PathBuf,
 }
 

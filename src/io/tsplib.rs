@@ -158,7 +158,9 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
             match upper_key.as_str() {
                 "NAME" | "COMMENT" | "DISPLAY_DATA_TYPE" | "NODE_COORD_TYPE" => {}
                 "TYPE" => {
-                    if !value.eq_ignore_ascii_case("TSP") {
+                    // Some published files annotate the type: `TSP (M.~Hofmeister)`.
+                    let kind = value.split(|c: char| c.is_whitespace() || c == '(').next();
+                    if !kind.is_some_and(|k| k.eq_ignore_ascii_case("TSP")) {
                         return Err(Error::parse(
                             at(line_no),
                             format!("TYPE '{value}' is not supported (only symmetric TSP)"),
@@ -409,5 +411,15 @@ mod tests {
         assert_eq!(att([0.0, 0.0], [10.0, 10.0]), 5.0);
         // sqrt(1000/10) = 10 exactly -> 10.
         assert_eq!(att([0.0, 0.0], [30.0, 10.0]), 10.0);
+    }
+
+    #[test]
+    fn an_annotated_type_is_read_and_another_type_refused() {
+        let body = "DIMENSION: 3\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\n\
+                    EDGE_WEIGHT_SECTION\n1 2\n3\nEOF\n";
+        let g = parse(&format!("NAME: x\nTYPE: TSP (M.~Hofmeister)\n{body}"), None).unwrap();
+        assert_eq!(g.node_count(), 3);
+        let e = parse(&format!("NAME: x\nTYPE: TSPX\n{body}"), None).unwrap_err();
+        assert!(e.to_string().contains("TSPX"), "{e}");
     }
 }

@@ -84,6 +84,9 @@ pub struct StageReport {
     pub columns: Option<usize>,
     /// Rows of the stage's model (MILP engines).
     pub rows: Option<usize>,
+    /// Pieces left out by the previous stage's root LP bound (reduced engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excluded_pieces: Option<usize>,
     /// Wall-clock seconds of the stage.
     pub seconds: f64,
 }
@@ -123,6 +126,7 @@ impl StageReport {
             nodes: None,
             columns: None,
             rows: None,
+            excluded_pieces: None,
             seconds: 0.0,
         }
     }

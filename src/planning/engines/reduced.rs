@@ -17,12 +17,13 @@ use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::linear::{LinearModel, Sense};
 use crate::planning::model::tour::{compile, Cut, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
-use crate::planning::reduction::terminal_graph::TerminalGraph;
+use crate::planning::reduction::terminal_graph::{Piece, TerminalGraph};
 use crate::planning::report::StageReport;
 use crate::planning::settings::SolveSettings;
-use crate::planning::solvers::branch_cut::branch_and_cut;
+use crate::planning::solvers::branch_cut::{RootLp, SearchLimits};
 use crate::planning::solvers::clarabel::lp_relaxation;
 use crate::planning::solvers::highs::{check_point, MilpStatus};
+use crate::planning::solvers::restricted::{branch_and_cut_restricted, COLUMNS_PER_TERMINAL};
 use std::time::Instant;
 
 /// The reduced engine for one solve: terminal graphs built so far, cuts (sets of terminals,
@@ -40,6 +41,12 @@ pub(crate) struct ReducedRun<'a> {
     pareto: Option<(f64, TerminalGraph)>,
     /// The last stage's order of terminals.
     last_order: Option<Vec<usize>>,
+    /// Rebuilds of the Pareto terminal graph so far (piece indices hold within one).
+    pareto_generation: usize,
+    /// The last capped stage on the Pareto terminal graph.
+    previous: Option<PreviousStage>,
+    /// Root bounds of the last stage without caps, by terminal pair.
+    pair_bounds: Option<PairBounds>,
     /// Searches reused from the cache.
     pub(crate) reused_searches: usize,
     /// Time spent building terminal graphs.
@@ -65,6 +72,9 @@ impl<'a> ReducedRun<'a> {
             cheapest: Vec::new(),
             pareto: None,
             last_order: None,
+            pareto_generation: 0,
+            previous: None,
+            pair_bounds: None,
             reused_searches: 0,
             reduction_seconds: 0.0,
         }
@@ -122,17 +132,21 @@ impl<'a> ReducedRun<'a> {
             let tg = TerminalGraph::pareto(&trees, m);
             self.reduction_seconds += tg.seconds;
             self.pareto = Some((searched, tg));
+            self.pareto_generation += 1;
+            self.previous = None;
         }
         &self.pareto.as_ref().expect("just built").1
     }
 
     /// A feasible tour to start from: a local-search tour for a stage without caps (one
-    /// piece per pair, so a plain travelling-salesman problem), else the previous stage's
-    /// order of terminals if it meets this stage's caps.
+    /// piece per pair, so a plain travelling-salesman problem); with caps, the better of the
+    /// previous stage's order of terminals (least-distance pieces, so distance caps are met
+    /// where possible) and the previous stage's own tour, each improved by piece swaps that
+    /// keep the caps ([`improve_pieces`]).
     fn start_tour(&self, tg: &TerminalGraph, tour: &TourModel, caps: &[Cap]) -> Option<Vec<f64>> {
         let n = tg.nodes.len();
         let costs = tour.model.dense_objective();
-        let order = if caps.is_empty() {
+        if caps.is_empty() {
             let mut pair_cost = vec![f64::INFINITY; n * n];
             for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
                 if let Some(c) = col {
@@ -156,29 +170,279 @@ impl<'a> ReducedRun<'a> {
             if tg.is_closed() {
                 order.push(0);
             }
-            order
-        } else {
-            self.last_order.clone()?
+            let steps = least_distance_steps(tg, tour, &order)?;
+            let x = tour_values(tour, &steps);
+            // Strictly within every row: a tour that meets a lowered cap only within a
+            // tolerance would be found again (the epsilon-constraint loop would not move).
+            return satisfies_strictly(&tour.model, &x).then_some(x);
+        }
+        let mut candidates = Vec::new();
+        if let Some(order) = &self.last_order {
+            candidates.extend(least_distance_steps(tg, tour, order));
+        }
+        if let Some(prev) = self
+            .previous
+            .as_ref()
+            .filter(|p| p.generation == self.pareto_generation)
+        {
+            if let Ok(steps) = tg.steps(&prev.used) {
+                let steps: Vec<usize> = steps.into_iter().map(|(p, _)| p).collect();
+                if steps.iter().all(|&p| available(tour, p)) {
+                    candidates.push(steps);
+                }
+            }
+        }
+        candidates
+            .into_iter()
+            .filter_map(|mut steps| {
+                improve_pieces(tg, tour, caps, &mut steps);
+                let x = tour_values(tour, &steps);
+                satisfies_strictly(&tour.model, &x).then(|| (tour.model.objective.eval(&x), x))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, x)| x)
+    }
+
+    /// The previous stage, when its caps hold for every optimal tour of this one: this stage
+    /// caps the previous one's objective at `v`, no lower than the previous tour's value, and
+    /// minimises the criterion the previous one capped, so the previous tour is feasible here
+    /// and no worse in this objective.
+    fn implying_stage(
+        &self,
+        objective: StageObjective,
+        caps: &[Cap],
+    ) -> Option<(&PreviousStage, f64)> {
+        let prev = self
+            .previous
+            .as_ref()
+            .filter(|p| p.generation == self.pareto_generation)?;
+        let [previous_cap] = prev.caps.as_slice() else {
+            return None;
         };
-        // The least-distance piece of each step (so distance caps are met where possible).
-        let mut x = vec![0.0; tour.model.columns.len()];
-        for w in order.windows(2) {
-            let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
-            let best = tg
-                .pieces
+        if criterion_of(objective)? != previous_cap.criterion {
+            return None;
+        }
+        let before = criterion_of(prev.objective)?;
+        let v = caps.iter().find(|c| c.criterion == before)?.value;
+        // Below the earlier optimum (the epsilon-constraint loop's next step), the earlier
+        // tour is not feasible here and the earlier caps need not hold.
+        (v >= prev.value).then_some((prev, v))
+    }
+
+    /// Pieces in no optimal tour of this stage, by the implying stage's root LP: those whose
+    /// root bound there (LP value plus reduced cost) exceeds this stage's cap `v` on it.
+    fn excluded_pieces(&self, objective: StageObjective, caps: &[Cap]) -> Option<Vec<bool>> {
+        let (prev, v) = self.implying_stage(objective, caps)?;
+        let root = prev.root.as_ref()?;
+        let margin = 1e-6 * v.abs().max(1.0);
+        Some(
+            root.x
                 .iter()
-                .zip(&tour.piece_cols)
-                .filter(|(p, c)| (p.a, p.b) == (a, b) && c.is_some())
-                .min_by(|(p, _), (q, _)| {
+                .zip(&root.reduced)
+                .map(|(&x, &rc)| x <= 1e-9 && root.objective + rc > v + margin)
+                .collect(),
+        )
+    }
+}
+
+/// The criterion a stage minimises, if it is one of the two.
+fn criterion_of(objective: StageObjective) -> Option<Criterion> {
+    match objective {
+        StageObjective::Distance => Some(Criterion::Distance),
+        StageObjective::Preference => Some(Criterion::Preference),
+        StageObjective::Weighted(_) => None,
+    }
+}
+
+/// The last capped stage on the Pareto terminal graph: what it solved, its tour and its root
+/// LP (by piece; NaN reduced cost for pieces it left out).
+struct PreviousStage {
+    generation: usize,
+    objective: StageObjective,
+    /// Its optimum.
+    value: f64,
+    caps: Vec<Cap>,
+    used: Vec<(usize, u32)>,
+    root: Option<PieceRoot>,
+}
+
+/// The root LP of a stage without caps, by terminal pair: a tour using the pair's piece
+/// (`cost`, the least of the pair in the stage's criterion) costs at least
+/// `objective + reduced`, so one using another piece of the pair (a Pareto piece costing `c`)
+/// costs at least `objective + reduced + c - cost` (swap it for the least piece).
+struct PairBounds {
+    criterion: Criterion,
+    objective: f64,
+    n: usize,
+    /// `(cost, reduced cost)` by `a * n + b`; `None` for pairs without a column.
+    pairs: Vec<Option<(f64, f64)>>,
+}
+
+impl PairBounds {
+    fn new(
+        tg: &TerminalGraph,
+        tour: &TourModel,
+        objective: StageObjective,
+        root: &RootLp,
+    ) -> Option<Self> {
+        let criterion = criterion_of(objective)?;
+        let n = tg.nodes.len();
+        let mut pairs = vec![None; n * n];
+        for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
+            let Some(c) = col else { continue };
+            // A column in the LP's support has no bound beyond the LP value.
+            let reduced = if root.x[c.0] <= 1e-9 {
+                root.reduced[c.0].max(0.0)
+            } else {
+                0.0
+            };
+            pairs[p.a * n + p.b] = Some((piece_cost(criterion, p), reduced));
+        }
+        Some(Self {
+            criterion,
+            objective: root.objective,
+            n,
+            pairs,
+        })
+    }
+
+    /// Pieces of `tg` (with the same terminals) in no tour meeting `caps`.
+    fn excluded(&self, tg: &TerminalGraph, caps: &[Cap]) -> Option<Vec<bool>> {
+        if tg.nodes.len() != self.n {
+            return None;
+        }
+        let v = caps
+            .iter()
+            .filter(|c| c.criterion == self.criterion)
+            .map(|c| c.value)
+            .fold(f64::INFINITY, f64::min);
+        if !v.is_finite() {
+            return None;
+        }
+        let margin = 1e-6 * v.abs().max(1.0);
+        Some(
+            tg.pieces
+                .iter()
+                .map(|p| {
+                    self.pairs[p.a * self.n + p.b].is_some_and(|(least, reduced)| {
+                        self.objective + reduced + (piece_cost(self.criterion, p) - least)
+                            > v + margin
+                    })
+                })
+                .collect(),
+        )
+    }
+}
+
+/// A root LP by piece.
+struct PieceRoot {
+    objective: f64,
+    x: Vec<f64>,
+    reduced: Vec<f64>,
+}
+
+/// The least-distance piece (then least preference) of each step of `order`, if every step
+/// has a piece in the model.
+fn least_distance_steps(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    order: &[usize],
+) -> Option<Vec<usize>> {
+    order
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+            tg.pieces
+                .iter()
+                .enumerate()
+                .filter(|&(i, p)| (p.a, p.b) == (a, b) && available(tour, i))
+                .min_by(|(_, p), (_, q)| {
                     p.distance
                         .total_cmp(&q.distance)
                         .then(p.preference.total_cmp(&q.preference))
-                })?;
-            x[best.1.expect("filtered").0] += 1.0;
+                })
+                .map(|(i, _)| i)
+        })
+        .collect()
+}
+
+/// A piece's cost in `criterion`.
+fn piece_cost(criterion: Criterion, p: &Piece) -> f64 {
+    match criterion {
+        Criterion::Distance => p.distance,
+        Criterion::Preference => p.preference,
+    }
+}
+
+/// Whether piece `i` has a column that may be used.
+fn available(tour: &TourModel, i: usize) -> bool {
+    tour.piece_cols[i].is_some_and(|c| tour.model.columns[c.0].upper > 0.0)
+}
+
+/// The column values of a tour given by its steps' pieces.
+fn tour_values(tour: &TourModel, steps: &[usize]) -> Vec<f64> {
+    let mut x = vec![0.0; tour.model.columns.len()];
+    for &p in steps {
+        if let Some(c) = tour.piece_cols[p] {
+            x[c.0] += 1.0;
         }
-        // Strictly within every row: a tour that meets a lowered cap only within a tolerance
-        // would be found again (the epsilon-constraint loop would not move).
-        satisfies_strictly(&tour.model, &x).then_some(x)
+    }
+    x
+}
+
+/// Best-improvement piece swaps on a fixed order of terminals: each round replaces the piece
+/// of one step by another piece of the same pair, the swap that lowers the stage objective
+/// most while every cap still holds, until none does. `O(rounds * pieces)`.
+pub(crate) fn improve_pieces(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    caps: &[Cap],
+    steps: &mut [usize],
+) {
+    let costs = tour.model.dense_objective();
+    let cost = |p: usize| tour.piece_cols[p].map_or(f64::INFINITY, |c| costs[c.0]);
+    let n = tg.nodes.len();
+    let mut by_pair: Vec<Vec<usize>> = vec![Vec::new(); n * n];
+    for (i, p) in tg.pieces.iter().enumerate() {
+        if available(tour, i) {
+            by_pair[p.a * n + p.b].push(i);
+        }
+    }
+    let cap_of = |criterion| {
+        caps.iter()
+            .filter(|c| c.criterion == criterion)
+            .map(|c| c.value)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (max_distance, max_preference) =
+        (cap_of(Criterion::Distance), cap_of(Criterion::Preference));
+    let mut distance: f64 = steps.iter().map(|&p| tg.pieces[p].distance).sum();
+    let mut preference: f64 = steps.iter().map(|&p| tg.pieces[p].preference).sum();
+    // Each swap lowers the objective by more than a rounding error, so this ends.
+    loop {
+        let mut best: Option<(f64, usize, usize)> = None;
+        for (s, &cur) in steps.iter().enumerate() {
+            let here = &tg.pieces[cur];
+            for &q in &by_pair[here.a * n + here.b] {
+                let there = &tg.pieces[q];
+                let d = distance - here.distance + there.distance;
+                let p = preference - here.preference + there.preference;
+                let gain = cost(cur) - cost(q);
+                let threshold = 1e-9 * cost(cur).abs().max(1.0);
+                if d <= max_distance
+                    && p <= max_preference
+                    && gain > threshold
+                    && best.is_none_or(|b| gain > b.0)
+                {
+                    best = Some((gain, s, q));
+                }
+            }
+        }
+        let Some((_, s, q)) = best else { break };
+        let (old, new) = (&tg.pieces[steps[s]], &tg.pieces[q]);
+        distance += new.distance - old.distance;
+        preference += new.preference - old.preference;
+        steps[s] = q;
     }
 }
 
@@ -191,20 +455,51 @@ impl StageSolver for ReducedRun<'_> {
     ) -> Result<StageResult> {
         let started = Instant::now();
         let mut report = StageReport::for_stage(name, objective, &caps);
+        // The implying stage's caps hold for every optimal tour here: with them the Pareto
+        // pieces already searched serve, and its root LP leaves pieces out.
+        let by_previous = self.excluded_pieces(objective, &caps);
+        let mut model_caps = caps.clone();
+        if let Some((prev, _)) = self.implying_stage(objective, &caps) {
+            model_caps.extend(prev.caps.iter().cloned());
+        }
         // Owned: the search below borrows `self` mutably.
-        let tg = self.terminal_graph(objective, &caps).clone();
-        let tour = compile(&tg, objective, &caps, &self.cuts);
-        let start = self.start_tour(&tg, &tour, &caps);
-        let outcome = branch_and_cut(
-            &tg,
-            &tour,
-            &mut self.cuts,
-            start,
-            self.deadline,
-            self.settings.threads,
-        )?;
+        let tg = self.terminal_graph(objective, &model_caps).clone();
+        let by_pairs = self
+            .pair_bounds
+            .as_ref()
+            .filter(|_| !model_caps.is_empty())
+            .and_then(|b| b.excluded(&tg, &model_caps));
+        let excluded: Option<Vec<bool>> = match (by_previous, by_pairs) {
+            (Some(a), Some(b)) => Some(a.iter().zip(&b).map(|(x, y)| *x || *y).collect()),
+            (a, b) => a.or(b),
+        };
+        // The stage's model with the given cuts, the excluded pieces' columns fixed at zero.
+        let model = |cuts: &[Cut]| {
+            let mut tour = compile(&tg, objective, &model_caps, cuts);
+            for (col, _) in tour
+                .piece_cols
+                .iter()
+                .zip(excluded.iter().flatten())
+                .filter(|(_, &e)| e)
+            {
+                if let Some(c) = col {
+                    tour.model.columns[c.0].upper = 0.0;
+                }
+            }
+            tour
+        };
+        report.excluded_pieces = excluded.as_ref().map(|e| e.iter().filter(|&&e| e).count());
+        let tour = model(&self.cuts);
+        let start = self.start_tour(&tg, &tour, &model_caps);
+        let limits = SearchLimits {
+            deadline: self.deadline,
+            threads: self.settings.threads,
+            node_limit: None,
+        };
+        let first = COLUMNS_PER_TERMINAL * tg.nodes.len();
+        let outcome = branch_and_cut_restricted(&tg, model, &mut self.cuts, start, &limits, first)?;
         // The final model, with every cut found; the tour must satisfy all of it.
-        let tour = compile(&tg, objective, &caps, &self.cuts);
+        let tour = compile(&tg, objective, &model_caps, &self.cuts);
         if let (Some(x), Some(v)) = (&outcome.values, outcome.objective) {
             check_point(&tour.model, x, v)?;
         }
@@ -232,6 +527,31 @@ impl StageSolver for ReducedRun<'_> {
             Some(x) => {
                 let used = tour.used(x);
                 self.last_order = Some(tg.order(&used)?);
+                if model_caps.is_empty() {
+                    self.pair_bounds = outcome
+                        .root
+                        .as_ref()
+                        .and_then(|r| PairBounds::new(&tg, &tour, objective, r));
+                } else {
+                    let by_piece = |v: &[f64], missing: f64| -> Vec<f64> {
+                        tour.piece_cols
+                            .iter()
+                            .map(|c| c.map_or(missing, |c| v[c.0]))
+                            .collect()
+                    };
+                    self.previous = Some(PreviousStage {
+                        generation: self.pareto_generation,
+                        objective,
+                        value: outcome.objective.unwrap_or(f64::INFINITY),
+                        caps: model_caps.clone(),
+                        used: used.clone(),
+                        root: outcome.root.as_ref().map(|r| PieceRoot {
+                            objective: r.objective,
+                            x: by_piece(&r.x, 0.0),
+                            reduced: by_piece(&r.reduced, f64::NAN),
+                        }),
+                    });
+                }
                 Some(StageSolution {
                     walk: tg.expand(&used)?,
                     distance: tour.distance.eval(x),

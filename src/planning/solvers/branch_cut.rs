@@ -31,6 +31,17 @@ const INTEGRALITY: f64 = 1e-9;
 /// Columns tried by strong branching at each node.
 const STRONG_CANDIDATES: usize = 6;
 
+/// What bounds one branch and cut.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SearchLimits {
+    /// No LP solve starts after it.
+    pub deadline: Option<Instant>,
+    /// HiGHS threads.
+    pub threads: Option<u32>,
+    /// Nodes solved at most; a search stopped by it ends `TimeLimit` with `node_limited`.
+    pub node_limit: Option<usize>,
+}
+
 /// How a branch and cut ended.
 #[derive(Debug, Clone)]
 pub struct BranchCutOutcome {
@@ -42,6 +53,19 @@ pub struct BranchCutOutcome {
     pub dual_bound: Option<f64>,
     /// Branch-and-cut nodes solved.
     pub nodes: usize,
+    /// The root's last LP, with every root cut: a valid bound for the whole stage.
+    pub root: Option<RootLp>,
+    /// Whether the node limit stopped it (its status is then `TimeLimit`).
+    pub node_limited: bool,
+}
+
+/// An optimal LP point of the root and its reduced costs, by column: a tour using column `j`
+/// (at zero in `x`) costs at least `objective + reduced[j]` (LP duality).
+#[derive(Debug, Clone)]
+pub struct RootLp {
+    pub objective: f64,
+    pub x: Vec<f64>,
+    pub reduced: Vec<f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -343,9 +367,13 @@ pub fn branch_and_cut(
     tour: &TourModel,
     cuts: &mut Vec<Cut>,
     incumbent: Option<Vec<f64>>,
-    deadline: Option<Instant>,
-    threads: Option<u32>,
+    limits: &SearchLimits,
 ) -> Result<BranchCutOutcome> {
+    let SearchLimits {
+        deadline,
+        threads,
+        node_limit,
+    } = *limits;
     let objective_coefs = tour.model.dense_objective();
     // With integral costs every tour costs an integer, so a bound above `best - 1` prunes.
     let integral_costs = objective_coefs
@@ -383,12 +411,20 @@ pub fn branch_and_cut(
     let mut next_id = 1;
     let mut nodes = 0;
     let mut root_lp: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    let mut root: Option<RootLp> = None;
     // The incumbent value the last reduced-cost fixing used.
     let mut fixed_for: Option<f64> = None;
     let mut timed_out = false;
+    let mut node_limited = false;
     while let Some(node) = heap.pop() {
         if prunes(node.bound, &best) {
             continue;
+        }
+        if node_limit.is_some_and(|l| nodes >= l) {
+            heap.push(node);
+            timed_out = true;
+            node_limited = true;
+            break;
         }
         if deadline.is_some_and(|d| Instant::now() >= d) {
             heap.push(node);
@@ -424,6 +460,13 @@ pub fn branch_and_cut(
                 // The deadline check below keeps the node open.
                 LpResult::TimedOut => break None,
             };
+            if node.depth == 0 {
+                root = Some(RootLp {
+                    objective,
+                    x: x.clone(),
+                    reduced: reduced.clone(),
+                });
+            }
             if prunes(objective, &best) {
                 break None;
             }
@@ -578,5 +621,7 @@ pub fn branch_and_cut(
         values: best.map(|b| b.1),
         dual_bound,
         nodes,
+        root,
+        node_limited,
     })
 }

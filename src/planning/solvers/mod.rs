@@ -5,3 +5,4 @@
 pub(crate) mod branch_cut;
 pub mod clarabel;
 pub mod highs;
+pub(crate) mod restricted;

@@ -1,0 +1,180 @@
+//! Branch and cut on a restriction first. The root LP's reduced costs bound every tour: one
+//! using column `j` (at zero in the root LP) costs at least `z + rc_j`, with `z` the root
+//! bound. So the columns with `rc_j <= tau` hold every tour cheaper than `z + tau`, and the
+//! optimum over them is the optimum over all columns as soon as it costs at most `z + tau`.
+//! With few columns the search is fast and finds a near-optimal tour early; if its value
+//! exceeds `z + tau`, it is the incumbent of the search over all columns, whose
+//! reduced-cost fixing then keeps only columns with `rc_j <= value - z`.
+//!
+//! This is the column elimination of exact TSP codes (Held and Karp's bound, Padberg and
+//! Rinaldi's "fixing and setting"), here applied before the search so that the first
+//! incumbent is good: with many Pareto pieces per pair, a search started from a poor tour
+//! solves most of its LPs over columns that a good tour would have fixed at zero.
+
+use super::branch_cut::{branch_and_cut, BranchCutOutcome, RootLp, SearchLimits};
+use super::highs::MilpStatus;
+use crate::error::Result;
+use crate::planning::model::tour::{Cut, TourModel};
+use crate::planning::reduction::terminal_graph::TerminalGraph;
+
+/// Columns per terminal in the first restriction the reduced engine asks for.
+pub(crate) const COLUMNS_PER_TERMINAL: usize = 8;
+/// The restriction grows by this factor (in columns) while it holds no tour.
+const GROWTH: usize = 4;
+
+/// [`branch_and_cut`] over the columns of small root reduced cost first (see the module
+/// documentation), the `first` of least reduced cost to begin with (none with at most twice
+/// that many columns); the outcome is that of the whole model, with its root LP. `compile` gives
+/// the model with the cuts found so far (each search adds its cuts to `cuts` and expects
+/// the model it is given to hold every earlier one).
+pub fn branch_and_cut_restricted(
+    tg: &TerminalGraph,
+    compile: impl Fn(&[Cut]) -> TourModel,
+    cuts: &mut Vec<Cut>,
+    incumbent: Option<Vec<f64>>,
+    limits: &SearchLimits,
+    first: usize,
+) -> Result<BranchCutOutcome> {
+    let tour = compile(cuts);
+    let open: Vec<usize> = (0..tour.model.columns.len())
+        .filter(|&j| tour.model.columns[j].upper > 0.0)
+        .collect();
+    if open.len() <= 2 * first {
+        return branch_and_cut(tg, &tour, cuts, incumbent, limits);
+    }
+    let root_limits = SearchLimits {
+        node_limit: Some(1),
+        ..*limits
+    };
+    let at_root = branch_and_cut(tg, &tour, cuts, incumbent, &root_limits)?;
+    let (true, Some(root)) = (at_root.node_limited, at_root.root.clone()) else {
+        // Decided at the root (or out of time): nothing to restrict.
+        return Ok(at_root);
+    };
+    let mut nodes = at_root.nodes;
+    let mut best = at_root.values.clone();
+    let reduced = |j: usize| {
+        if root.x[j] <= 1e-9 {
+            root.reduced[j].max(0.0)
+        } else {
+            0.0
+        }
+    };
+    let mut sorted: Vec<f64> = open.iter().map(|&j| reduced(j)).collect();
+    sorted.sort_by(f64::total_cmp);
+    let largest = *sorted
+        .last()
+        .expect("more columns than the first restriction");
+    let mut kept = first;
+    let mut tau = sorted[kept.min(sorted.len() - 1)];
+    loop {
+        let mut restricted = compile(cuts);
+        for &j in &open {
+            if reduced(j) > tau {
+                restricted.model.columns[j].upper = 0.0;
+            }
+        }
+        let start = best.clone().filter(|x| {
+            x.iter()
+                .zip(&restricted.model.columns)
+                .all(|(v, c)| *v <= c.upper)
+        });
+        let mut run = branch_and_cut(tg, &restricted, cuts, start, limits)?;
+        nodes += run.nodes;
+        match (run.status, run.objective) {
+            (MilpStatus::Optimal, Some(v)) => {
+                // Every tour outside costs more than z + tau.
+                let margin = 1e-6 * v.abs().max(1.0);
+                if v <= root.objective + tau - margin || tau >= largest {
+                    return Ok(whole(run, nodes, root));
+                }
+                best = run.values.take();
+                break;
+            }
+            (MilpStatus::Infeasible, _) if tau < largest => {
+                kept = (kept.max(1) * GROWTH).min(sorted.len() - 1);
+                tau = sorted[kept];
+            }
+            (MilpStatus::TimeLimit, _) => {
+                // Tours outside cost more than z + tau; those inside at least the run's bound.
+                let outside = root.objective + tau;
+                run.dual_bound = Some(run.dual_bound.map_or(root.objective, |b| b.min(outside)));
+                return Ok(whole(run, nodes, root));
+            }
+            // Infeasible over all columns.
+            _ => return Ok(whole(run, nodes, root)),
+        }
+    }
+    let full = branch_and_cut(tg, &compile(cuts), cuts, best, limits)?;
+    let root = full.root.clone().unwrap_or(root);
+    let nodes = nodes + full.nodes;
+    Ok(whole(full, nodes, root))
+}
+
+/// An outcome as one of the whole model: all nodes counted, the whole model's root LP.
+fn whole(run: BranchCutOutcome, nodes: usize, root: RootLp) -> BranchCutOutcome {
+    BranchCutOutcome {
+        nodes,
+        root: Some(root),
+        node_limited: false,
+        ..run
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::Lex;
+    use crate::mission::Mission;
+    use crate::planning::model::formulation::StageObjective;
+    use crate::planning::model::tour::compile;
+    use rand::{Rng, SeedableRng};
+
+    /// A complete graph on `n` random points (integer distances), every node mandatory.
+    fn random_tour(seed: u64, n: usize, closed: bool) -> TerminalGraph {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
+            .collect();
+        let mut text = String::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = ((pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1)).round() + 1.0;
+                text.push_str(&format!("v{i} v{j} {d}\n"));
+            }
+        }
+        let g = crate::io::edgelist::parse(&text, None).unwrap();
+        let all: Vec<_> = g.node_ids().collect();
+        let end = if closed { all[0] } else { all[n - 1] };
+        let m = Mission::new(all[0], end, all.clone());
+        TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), 0.0))
+    }
+
+    #[test]
+    fn every_first_restriction_gives_the_optimum_of_the_whole_model() {
+        for seed in 0..12 {
+            let tg = random_tour(seed, 40, seed % 2 == 0);
+            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            let limits = SearchLimits::default();
+            let whole = branch_and_cut(&tg, &model(&[]), &mut Vec::new(), None, &limits).unwrap();
+            assert_eq!(whole.status, MilpStatus::Optimal);
+            // From a restriction too small to hold a tour, through one that holds a tour
+            // above z + tau, to one that holds the optimum.
+            for first in [0, 60, 150, 300] {
+                let mut cuts = Vec::new();
+                let run =
+                    branch_and_cut_restricted(&tg, model, &mut cuts, None, &limits, first).unwrap();
+                assert_eq!(run.status, MilpStatus::Optimal, "seed {seed} first {first}");
+                assert_eq!(run.objective, whole.objective, "seed {seed} first {first}");
+                assert!(run.root.is_some());
+                let x = run.values.unwrap();
+                crate::planning::solvers::highs::check_point(
+                    &model(&cuts).model,
+                    &x,
+                    run.objective.unwrap(),
+                )
+                .unwrap();
+            }
+        }
+    }
+}
