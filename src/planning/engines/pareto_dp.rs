@@ -17,7 +17,7 @@
 //! path problem", EJOR 16 (1984); for the DP over subsets: M. Held and R. M. Karp, "A dynamic
 //! programming approach to sequencing problems", J. SIAM 10 (1962).
 
-use super::bound_set::{may_improve, nadirs, supported_points};
+use super::bound_set::{may_improve, nadirs, supported_points, SupportedPoints};
 use super::probe::probe_stage;
 use super::scalar_dp::scalar_dp;
 use super::stages::{exact_stage, validated_plan};
@@ -131,8 +131,37 @@ pub(crate) fn front_within(
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
-    let trees = ParetoTrees::compute(graph, mission, bounds.distance);
-    front_from_trees(graph, &trees, mission, bounds, memory_limit, deadline)
+    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, deadline)
+        .ok_or_else(unreachable_terminal)?;
+    // Every front point within the bounds lies in a box below a local nadir of the supported
+    // points (or at a supported point): only pieces of walks in those boxes are searched for.
+    let (first, last) = (
+        &supported.points[0],
+        &supported.points[supported.points.len() - 1],
+    );
+    let corners = nadirs(&supported.points)
+        .into_iter()
+        .chain(supported.points.iter().map(|p| (p.distance, p.preference)));
+    let slacks: Vec<(f64, f64)> = corners
+        .map(|(d, p)| {
+            (
+                d.min(bounds.distance) - first.distance,
+                p.min(bounds.preference) - last.preference,
+            )
+        })
+        .filter(|&(sd, sp)| sd >= 0.0 && sp >= 0.0)
+        .collect();
+    let trees = if slacks.is_empty() {
+        // No walk within the bounds: the DP finds none either.
+        ParetoTrees::compute(graph, mission, bounds.distance)
+    } else {
+        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, slacks)
+    };
+    front_with_supported(&trees, mission, bounds, memory_limit, deadline, supported)
+}
+
+fn unreachable_terminal() -> Error {
+    Error::Internal("a terminal is unreachable after the reachability check".into())
 }
 
 /// As [`front_within`], on searches already run (bounded by at least `bounds.distance`).
@@ -147,12 +176,23 @@ pub(crate) fn front_from_trees(
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
+    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, deadline)
+        .ok_or_else(unreachable_terminal)?;
+    front_with_supported(trees, mission, bounds, memory_limit, deadline, supported)
+}
+
+/// As [`front_from_trees`], with the supported points already found.
+#[allow(clippy::needless_range_loop)]
+fn front_with_supported(
+    trees: &ParetoTrees,
+    mission: &Mission,
+    bounds: Bounds,
+    memory_limit: u64,
+    deadline: Option<Instant>,
+    supported: SupportedPoints,
+) -> Result<DpOutcome> {
     let started = std::time::Instant::now();
     let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
-    let supported =
-        supported_points(graph, mission, SUPPORTED_SOLVES, deadline).ok_or_else(|| {
-            Error::Internal("a terminal is unreachable after the reachability check".into())
-        })?;
     let incumbents: Vec<FrontPoint> = supported
         .points
         .iter()

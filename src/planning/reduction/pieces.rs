@@ -11,7 +11,7 @@
 //! a changed edge: those pieces keep their costs and every other path only gets worse. A change
 //! that makes an edge cheaper can create new Pareto pieces anywhere, so it empties the cache.
 
-use crate::algo::pareto_dijkstra::{pareto_paths, ParetoPaths};
+use crate::algo::pareto_dijkstra::{pareto_paths, pareto_paths_to, ParetoPaths, TargetBounds};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use std::collections::{HashMap, HashSet};
@@ -43,19 +43,34 @@ impl ParetoTrees {
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
     /// not created (exact for every walk of distance at most `max_distance`).
     pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {
-        Self::build(graph, mission, max_distance, None)
+        Self::build(graph, mission, max_distance, Vec::new(), None)
+    }
+
+    /// As [`ParetoTrees::compute`], only the pieces of walks in boxes: a walk of distance at
+    /// most `D* + sd` and preference at most `P* + sp` (`D*`, `P*` the least over all walks,
+    /// `(sd, sp)` one of `slacks`) has no piece from `a` to `t` exceeding the least distance or
+    /// preference between them by more (swap the piece for the least one: the walk stays
+    /// valid, and no cheaper than `D*`, `P*`).
+    pub fn compute_in_boxes(
+        graph: &Graph,
+        mission: &Mission,
+        max_distance: f64,
+        slacks: Vec<(f64, f64)>,
+    ) -> ParetoTrees {
+        Self::build(graph, mission, max_distance, slacks, None)
     }
 
     /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
     /// and storing the new ones there.
     pub fn cached(graph: &Graph, mission: &Mission, cache: &mut PieceCache) -> ParetoTrees {
-        Self::build(graph, mission, f64::INFINITY, Some(cache))
+        Self::build(graph, mission, f64::INFINITY, Vec::new(), Some(cache))
     }
 
     fn build(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
+        slacks: Vec<(f64, f64)>,
         mut cache: Option<&mut PieceCache>,
     ) -> ParetoTrees {
         let started = Instant::now();
@@ -64,9 +79,33 @@ impl ParetoTrees {
         let adjacency = graph.adjacency();
         let cost = |e| (graph.distance(e), graph.preference(e));
         let mut reused = 0;
-        let trees = targets
+        let sources: Vec<NodeId> = targets.iter().chain([&mission.start]).copied().collect();
+        if cache.is_none() {
+            // Exact at the terminals only (target pruning), so not for the cache: a replan may
+            // ask a search for a node that was not a terminal. Searches run in parallel.
+            use rayon::prelude::*;
+            let bounds = TargetBounds::new(&adjacency, &needed, cost, slacks);
+            let trees = sources
+                .par_iter()
+                .map(|&source| {
+                    Arc::new(pareto_paths_to(
+                        &adjacency,
+                        source,
+                        cost,
+                        max_distance,
+                        &bounds,
+                    ))
+                })
+                .collect();
+            return ParetoTrees {
+                targets,
+                trees,
+                reused,
+                seconds: started.elapsed().as_secs_f64(),
+            };
+        }
+        let trees = sources
             .iter()
-            .chain([&mission.start])
             .map(|&source| {
                 if let Some(c) = cache.as_deref_mut() {
                     if let Some(tree) = c.get(source, &needed) {
