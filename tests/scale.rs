@@ -307,3 +307,41 @@ fn the_reduced_engine_with_root_bound_restrictions_equals_the_dp_on_the_street_g
     }
     assert!(restricted_runs > 0, "no stage left pieces out");
 }
+
+#[test]
+fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
+    use agvplan::planning::pareto_front_within;
+    let g = street_graph_of(&agvplan::io::osm::HighwayFilter::All);
+    let picks: Vec<usize> = (0..17).map(|i| 37 + 211 * i).collect();
+    let m = mission(&g, &picks);
+    let full = pareto_front_by(&g, &m, FrontMethod::Dp).unwrap();
+    assert_eq!(full.status, FrontStatus::Complete);
+    // The DP stops before its searches: the supported points, each on the whole front.
+    let started = std::time::Instant::now();
+    let part = pareto_front_within(&g, &m, FrontMethod::Dp, 1 << 32, Some(0.01)).unwrap();
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+    assert_eq!(part.status, FrontStatus::TimeLimit);
+    assert!(!part.points.is_empty() && part.points.len() < full.points.len());
+    for p in &part.points {
+        assert!(
+            full.points
+                .iter()
+                .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
+                    && q.preference == p.preference),
+            "{} {} is not on the front",
+            p.distance,
+            p.preference
+        );
+    }
+    // The epsilon-constraint loop stops between points: those found are on the front too.
+    let part =
+        pareto_front_within(&g, &m, FrontMethod::EpsilonConstraint, 1 << 32, Some(1.0)).unwrap();
+    assert_eq!(part.status, FrontStatus::TimeLimit);
+    for p in &part.points {
+        assert!(full
+            .points
+            .iter()
+            .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
+                && q.preference == p.preference));
+    }
+}

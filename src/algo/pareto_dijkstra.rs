@@ -87,7 +87,7 @@ pub fn pareto_paths(
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
 ) -> ParetoPaths {
-    search(adjacency, source, cost, max_distance, None)
+    search(adjacency, source, cost, max_distance, None, None).expect("no deadline")
 }
 
 /// Completion bounds to a set of targets (one Dijkstra per target and criterion) for
@@ -150,14 +150,16 @@ impl TargetBounds {
 /// every box (the label's cost plus its least completion exceeds the least cost from the
 /// source by more than the box's slack in a criterion). Comparisons allow `1e-9` relative, so float summation order cannot
 /// drop a wanted cost. Target pruning after Pulse and BOA* (Hernandez et al., ICAPS 2020).
+/// `None` if `until` passes first.
 pub fn pareto_paths_to(
     adjacency: &[Vec<(NodeId, EdgeId)>],
     source: NodeId,
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
     bounds: &TargetBounds,
-) -> ParetoPaths {
-    search(adjacency, source, cost, max_distance, Some(bounds))
+    until: Option<std::time::Instant>,
+) -> Option<ParetoPaths> {
+    search(adjacency, source, cost, max_distance, Some(bounds), until)
 }
 
 fn search(
@@ -166,7 +168,8 @@ fn search(
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
     bounds: Option<&TargetBounds>,
-) -> ParetoPaths {
+    until: Option<std::time::Instant>,
+) -> Option<ParetoPaths> {
     let n = adjacency.len();
     let mut best_pref = vec![f64::INFINITY; n];
     let mut labels: Vec<Label> = Vec::new();
@@ -197,7 +200,12 @@ fn search(
         node: source,
         parent: u32::MAX,
     });
+    let mut pops: u32 = 0;
     while let Some(e) = heap.pop() {
+        pops = pops.wrapping_add(1);
+        if pops % 4096 == 0 && until.is_some_and(|u| std::time::Instant::now() >= u) {
+            return None;
+        }
         let v = e.node.index();
         // Weakly dominated by a kept label (same or smaller distance, no larger preference).
         if e.preference >= best_pref[v] || useless(&best_pref, v, e.distance, e.preference) {
@@ -228,5 +236,5 @@ fn search(
             }
         }
     }
-    ParetoPaths { source, labels, at }
+    Some(ParetoPaths { source, labels, at })
 }

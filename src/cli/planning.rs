@@ -8,7 +8,7 @@ use agvplan::planning::front::MarkedFront;
 use agvplan::planning::model::export::{export_mission, ModelFormat};
 use agvplan::planning::settings::default_memory_limit;
 use agvplan::planning::settings::DEFAULT_EPS;
-use agvplan::planning::{pareto_front_with, Changes, FrontMethod, ReplanRequest, Replanner};
+use agvplan::planning::{pareto_front_within, Changes, FrontMethod, ReplanRequest, Replanner};
 use agvplan::plot::front::write_front_chart;
 use anyhow::bail;
 use clap::Args;
@@ -147,6 +147,10 @@ pub struct ParetoArgs {
     /// memory). On reaching it the front holds the supported points, each exact, and says so.
     #[arg(long, value_parser = parse_memory_arg)]
     memory_limit: Option<u64>,
+    /// Wall-clock budget in seconds for the front (reading aside). On reaching it the front
+    /// holds the points proven so far, each exact, and says so (status `time-limit`).
+    #[arg(long)]
+    time_limit: Option<f64>,
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
@@ -168,7 +172,12 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
     let limit = args.memory_limit.unwrap_or_else(default_memory_limit);
-    let front = pareto_front_with(&graph, &mission, FrontMethod::Auto, limit)?;
+    if let Some(t) = args.time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            bail!("--time-limit must be a positive number of seconds, got {t}");
+        }
+    }
+    let front = pareto_front_within(&graph, &mission, FrontMethod::Auto, limit, args.time_limit)?;
     let marked = MarkedFront::new(&graph, &mission, front, args.eps, args.probe.into())?;
     let json = serde_json::to_string_pretty(&marked.to_json(&graph))? + "\n";
     write_bytes(&args.out, json.as_bytes())?;

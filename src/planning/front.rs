@@ -46,8 +46,9 @@ pub enum FrontStatus {
     /// Every non-dominated point (within the bounds asked).
     #[default]
     Complete,
-    /// The time limit ended the search: the points are the supported ones found (each exact and
-    /// non-dominated); others may be missing.
+    /// The time limit ended the search: the points are those proven by then (each exact and
+    /// non-dominated: the DP's supported points, or the epsilon-constraint loop's points from
+    /// the least-preference end); others may be missing.
     TimeLimit,
     /// The memory budget ran out: the points are the supported ones (each exact and
     /// non-dominated); any missing point lies strictly inside the box between two neighbours
@@ -239,7 +240,7 @@ impl MarkedFront {
         );
         let partial = match self.front.status {
             FrontStatus::Complete => "",
-            FrontStatus::TimeLimit => "time limit: the DP stopped; only the supported points below are proven (each exact). ",
+            FrontStatus::TimeLimit => "time limit: the search stopped; only the points below are proven (each exact), others may be missing. ",
             FrontStatus::MemoryLimit => "memory limit: the DP stopped; only the supported points below are proven (each exact), the marks are the best of them, and missing points lie in the gaps between neighbours. ",
         };
         partial.to_string() + &format!(

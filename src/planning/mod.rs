@@ -30,6 +30,6 @@ pub use replan::{Changes, ReplanRequest, Replanned, Replanner};
 pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
 pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
 pub use solve::{
-    pareto_front, pareto_front_by, pareto_front_with, solve, solve_cached, solve_checked,
-    FrontMethod,
+    pareto_front, pareto_front_by, pareto_front_with, pareto_front_within, solve, solve_cached,
+    solve_checked, FrontMethod,
 };

@@ -205,6 +205,22 @@ pub fn pareto_front_with(
     method: FrontMethod,
     memory_limit: u64,
 ) -> Result<Front> {
+    pareto_front_within(graph, mission, method, memory_limit, None)
+}
+
+/// As [`pareto_front_with`], stopping after `time_limit` seconds (reading aside): then the
+/// front holds the points proven by then, each exact and non-dominated, and its status is
+/// [`FrontStatus::TimeLimit`] (the DP's supported points; the epsilon-constraint loop's points
+/// from the least-preference end).
+pub fn pareto_front_within(
+    graph: &Graph,
+    mission: &Mission,
+    method: FrontMethod,
+    memory_limit: u64,
+    time_limit: Option<f64>,
+) -> Result<Front> {
+    let started = std::time::Instant::now();
+    let deadline = time_limit.map(|t| started + std::time::Duration::from_secs_f64(t.max(0.0)));
     check_mission(graph, mission)?;
     require_preferences(graph, "a Pareto front")?;
     if let Some(v) = mission.unreachable_node(graph) {
@@ -220,11 +236,15 @@ pub fn pareto_front_with(
         FrontMethod::EpsilonConstraint => false,
     };
     let front = if use_dp {
-        match front_within(graph, mission, Bounds::NONE, memory_limit, None)? {
+        match front_within(graph, mission, Bounds::NONE, memory_limit, deadline)? {
             DpOutcome::Complete(front) => front,
-            DpOutcome::TimeLimit { .. } => {
-                return Err(Error::Internal("the front has no deadline".into()))
-            }
+            DpOutcome::TimeLimit { supported } => Front {
+                points: supported,
+                reduction_seconds: 0.0,
+                dp_seconds: started.elapsed().as_secs_f64(),
+                pieces: 0,
+                status: FrontStatus::TimeLimit,
+            },
             DpOutcome::MemoryLimit { supported, .. } => Front {
                 points: supported,
                 reduction_seconds: 0.0,
@@ -234,7 +254,10 @@ pub fn pareto_front_with(
             },
         }
     } else {
-        let settings = SolveSettings::default().lp_bound(false);
+        let left = deadline.map(|d| d.saturating_duration_since(std::time::Instant::now()));
+        let settings = SolveSettings::default()
+            .lp_bound(false)
+            .time_limit(left.map(|l| l.as_secs_f64()));
         front_by_epsilon_constraint(graph, mission, &settings)?
     };
     for p in &front.points {

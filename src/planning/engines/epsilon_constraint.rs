@@ -39,10 +39,13 @@ pub(crate) fn front_by_epsilon_constraint(
     let mut run = ReducedRun::new(graph, mission, settings, deadline, None);
     let mut points: Vec<FrontPoint> = Vec::new();
     let mut cap = f64::INFINITY;
-    let optimal = |r: &StageResult| -> Result<bool> {
+    let mut status = crate::planning::front::FrontStatus::Complete;
+    // Some(true): proven; Some(false): no walk; None: out of time (the points so far stand).
+    let optimal = |r: &StageResult| -> Result<Option<bool>> {
         match r.report.status {
-            StageStatus::Optimal => Ok(true),
-            StageStatus::Infeasible => Ok(false),
+            StageStatus::Optimal => Ok(Some(true)),
+            StageStatus::Infeasible => Ok(Some(false)),
+            StageStatus::TimeLimit => Ok(None),
             s => Err(Error::Solver(format!(
                 "stage '{}' of the front ended {s:?}: the front would not be exact",
                 r.report.name
@@ -63,8 +66,13 @@ pub(crate) fn front_by_epsilon_constraint(
             StageObjective::Preference,
             distance_cap.clone(),
         )?;
-        if !optimal(&least)? {
-            break;
+        match optimal(&least)? {
+            Some(true) => {}
+            Some(false) => break,
+            None => {
+                status = crate::planning::front::FrontStatus::TimeLimit;
+                break;
+            }
         }
         let p = least
             .report
@@ -76,10 +84,15 @@ pub(crate) fn front_by_epsilon_constraint(
             value: with_slack(p),
         });
         let shortest = run.stage("distance-at-preference", StageObjective::Distance, caps)?;
-        if !optimal(&shortest)? {
-            return Err(Error::Solver(
+        match optimal(&shortest)? {
+            Some(true) => {}
+            None => {
+                status = crate::planning::front::FrontStatus::TimeLimit;
+                break;
+            }
+            Some(false) => return Err(Error::Solver(
                 "the distance stage of a front point was infeasible after its preference stage found a walk".into(),
-            ));
+            )),
         }
         let s = shortest.solution.expect("an optimal stage has a walk");
         if points
@@ -102,7 +115,7 @@ pub(crate) fn front_by_epsilon_constraint(
     let pieces = run.pareto_piece_count();
     let total = started.elapsed().as_secs_f64();
     Ok(Front {
-        status: crate::planning::front::FrontStatus::Complete,
+        status,
         points,
         reduction_seconds: run.reduction_seconds,
         dp_seconds: total - run.reduction_seconds,

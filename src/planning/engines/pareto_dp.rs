@@ -153,9 +153,14 @@ pub(crate) fn front_within(
         .collect();
     let trees = if slacks.is_empty() {
         // No walk within the bounds: the DP finds none either.
-        ParetoTrees::compute(graph, mission, bounds.distance)
+        Some(ParetoTrees::compute(graph, mission, bounds.distance))
     } else {
-        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, slacks)
+        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, slacks, deadline)
+    };
+    let Some(trees) = trees else {
+        return Ok(DpOutcome::TimeLimit {
+            supported: supported.points,
+        });
     };
     front_with_supported(&trees, mission, bounds, memory_limit, deadline, supported)
 }

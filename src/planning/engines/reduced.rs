@@ -160,7 +160,9 @@ impl<'a> ReducedRun<'a> {
             } else {
                 Ends::Path { end: tg.end }
             };
-            let kicks = (20 * n).min(2000);
+            // Each kick re-runs the whole local search (O(n^2) a pass): beyond a few hundred
+            // the tour rarely improves (kroA200: 300, 500 and 2000 kicks give the same tour).
+            let kicks = (5 * n).min(500);
             // The heuristic gets at most a third of the time left; the search the rest.
             let until = self.deadline.map(|d| {
                 let now = Instant::now();

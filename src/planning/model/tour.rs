@@ -254,27 +254,65 @@ pub fn fractional_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     }
 }
 
+/// Eq. R2 violated at `values`, on the support graph with the closing step as an edge of
+/// value 1. Pairs whose pieces sum to 1 are shrunk first (Padberg and Rinaldi 1990): with every
+/// degree 2, if `S` is violated and separates `u` from `v` with `x_uv >= 1`, then
+/// `x(δ(S ∪ {v})) = x(δ(S)) + 2 - 2 x(v, S) <= x(δ(S))`, so some violated set (or its
+/// complement) keeps them together. Then one maximum flow from the start's group to each
+/// other group not yet in a found set.
 fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     let n = tg.nodes.len();
-    let mut net = FlowNetwork::new(n);
+    let mut pair: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
     for (p, &v) in tg.pieces.iter().zip(values) {
         if v > 1e-9 {
-            net.add_arc(p.a, p.b, v);
-            net.add_arc(p.b, p.a, v);
+            *pair.entry((p.a, p.b)).or_default() += v;
         }
     }
     if !tg.is_closed() {
-        net.add_arc(0, tg.end, 1.0);
-        net.add_arc(tg.end, 0, 1.0);
+        *pair.entry((0, tg.end)).or_default() += 1.0;
+    }
+    let mut groups = UnionFind::<usize>::new(n);
+    for (&(a, b), &v) in &pair {
+        if v >= 1.0 - 1e-9 {
+            groups.union(a, b);
+        }
+    }
+    // Dense group numbers, the start's group first.
+    let mut index = vec![usize::MAX; n];
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    for v in std::iter::once(0).chain(1..n) {
+        let r = groups.find_mut(v);
+        if index[r] == usize::MAX {
+            index[r] = members.len();
+            members.push(Vec::new());
+        }
+        members[index[r]].push(v);
+    }
+    let group = |v: usize, g: &mut UnionFind<usize>| index[g.find_mut(v)];
+    let mut net = FlowNetwork::new(members.len());
+    for (&(a, b), &v) in &pair {
+        let (ga, gb) = (group(a, &mut groups), group(b, &mut groups));
+        if ga != gb {
+            net.add_arc(ga, gb, v);
+            net.add_arc(gb, ga, v);
+        }
     }
     let mut found: Vec<TerminalSet> = Vec::new();
-    for t in 1..n {
-        if found.iter().any(|s| s.contains(&t)) {
+    let mut covered = vec![false; members.len()];
+    for g in 1..members.len() {
+        if covered[g] {
             continue;
         }
-        let (flow, source_side) = net.max_flow(0, t, 2.0);
+        let (flow, source_side) = net.max_flow(0, g, 2.0);
         if flow < 2.0 - 1e-6 {
-            let set: TerminalSet = (1..n).filter(|&v| !source_side[v]).collect();
+            let mut set: TerminalSet = (1..members.len())
+                .filter(|&h| !source_side[h])
+                .flat_map(|h| members[h].iter().copied())
+                .collect();
+            set.sort_unstable();
+            for h in (1..members.len()).filter(|&h| !source_side[h]) {
+                covered[h] = true;
+            }
             if !found.contains(&set) {
                 found.push(set);
             }

@@ -43,7 +43,7 @@ impl ParetoTrees {
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
     /// not created (exact for every walk of distance at most `max_distance`).
     pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {
-        Self::build(graph, mission, max_distance, Vec::new(), None)
+        Self::build(graph, mission, max_distance, Vec::new(), None, None).expect("no deadline")
     }
 
     /// As [`ParetoTrees::compute`], only the pieces of walks in boxes: a walk of distance at
@@ -51,19 +51,22 @@ impl ParetoTrees {
     /// `(sd, sp)` one of `slacks`) has no piece from `a` to `t` exceeding the least distance or
     /// preference between them by more (swap the piece for the least one: the walk stays
     /// valid, and no cheaper than `D*`, `P*`).
+    /// `None` if `until` passes first.
     pub fn compute_in_boxes(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
         slacks: Vec<(f64, f64)>,
-    ) -> ParetoTrees {
-        Self::build(graph, mission, max_distance, slacks, None)
+        until: Option<Instant>,
+    ) -> Option<ParetoTrees> {
+        Self::build(graph, mission, max_distance, slacks, None, until)
     }
 
     /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
     /// and storing the new ones there.
     pub fn cached(graph: &Graph, mission: &Mission, cache: &mut PieceCache) -> ParetoTrees {
-        Self::build(graph, mission, f64::INFINITY, Vec::new(), Some(cache))
+        Self::build(graph, mission, f64::INFINITY, Vec::new(), Some(cache), None)
+            .expect("no deadline")
     }
 
     fn build(
@@ -72,7 +75,8 @@ impl ParetoTrees {
         max_distance: f64,
         slacks: Vec<(f64, f64)>,
         mut cache: Option<&mut PieceCache>,
-    ) -> ParetoTrees {
+        until: Option<Instant>,
+    ) -> Option<ParetoTrees> {
         let started = Instant::now();
         let targets: Vec<NodeId> = mission.targets().collect();
         let needed = mission.terminals();
@@ -85,24 +89,19 @@ impl ParetoTrees {
             // ask a search for a node that was not a terminal. Searches run in parallel.
             use rayon::prelude::*;
             let bounds = TargetBounds::new(&adjacency, &needed, cost, slacks);
-            let trees = sources
+            let trees: Option<Vec<_>> = sources
                 .par_iter()
                 .map(|&source| {
-                    Arc::new(pareto_paths_to(
-                        &adjacency,
-                        source,
-                        cost,
-                        max_distance,
-                        &bounds,
-                    ))
+                    pareto_paths_to(&adjacency, source, cost, max_distance, &bounds, until)
+                        .map(Arc::new)
                 })
                 .collect();
-            return ParetoTrees {
+            return Some(ParetoTrees {
                 targets,
-                trees,
+                trees: trees?,
                 reused,
                 seconds: started.elapsed().as_secs_f64(),
-            };
+            });
         }
         let trees = sources
             .iter()
@@ -120,12 +119,12 @@ impl ParetoTrees {
                 tree
             })
             .collect();
-        ParetoTrees {
+        Some(ParetoTrees {
             targets,
             trees,
             reused,
             seconds: started.elapsed().as_secs_f64(),
-        }
+        })
     }
 
     /// Index of the start's search.
