@@ -1,11 +1,18 @@
 #!/usr/bin/env python3
 """Peers side by side: the same missions solved by agvplan and by Google OR-Tools CP-SAT, in one
 run, written to results/bench-peers.md with both times and their ratio. Lex (eps 0 and 0.1) for
-|M| = 10, 20, 30 on the terrain and street graphs; TSPLIB closed walks are not in it yet.
+|M| = 10, 20, 30 on the terrain and street graphs, and TSPLIB closed walks.
 
 Run from the repository root after `cargo build --release`:
-    python3 scripts/bench_peers.py
-It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210).
+    python3 scripts/bench_peers.py               # everything
+    python3 scripts/bench_peers.py --only tsplib  # the TSPLIB section only (the rest is kept)
+    python3 scripts/bench_peers.py --only tsplib --from-log LOG  # rewrite it from a run's log
+It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210, tsplib95 0.7.1).
+
+TSPLIB (CP-SAT side, ours): the instance's distances by tsplib95 (the TSPLIB spec's rounding),
+closed under shortest paths (Floyd-Warshall: a closed walk may revisit cities, and with
+rounding the triangle inequality can fail), then one Hamiltonian circuit (AddCircuit) over
+every city minimising the closed distance: the closed-walk optimum.
 
 The CP-SAT model (ours): the terminals (start, end, mandatory nodes) and, between each ordered
 pair, the Pareto-optimal pieces (distance, preference) of the graph, found here by a
@@ -28,11 +35,17 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VENV = os.path.join(ROOT, "target", "peers-venv")
+REQUIREMENTS = ["ortools==9.11.4210", "tsplib95==0.7.1"]
 if sys.prefix != VENV:
     py = os.path.join(VENV, "bin", "python")
     if not os.path.exists(py):
         subprocess.check_call([sys.executable, "-m", "venv", VENV])
-        subprocess.check_call([py, "-m", "pip", "install", "-q", "ortools==9.11.4210"])
+    # Installed once per set of requirements (a marker in the venv says which).
+    marker = os.path.join(VENV, "requirements.txt")
+    wanted = "\n".join(REQUIREMENTS) + "\n"
+    if not os.path.exists(marker) or open(marker).read() != wanted:
+        subprocess.check_call([py, "-m", "pip", "install", "-q"] + REQUIREMENTS)
+        open(marker, "w").write(wanted)
     os.execv(py, [py] + sys.argv)
 
 from ortools.sat.python import cp_model  # noqa: E402
@@ -147,6 +160,93 @@ def with_integer_preferences(src, dst, seed):
     json.dump(d, open(dst, "w"))
 
 
+TSPLIB_DIR = os.path.join(os.path.dirname(ROOT), "shared", "data", "tsplib")
+TSPLIB_INSTANCES = ["gr96", "kroA100", "lin105", "pr124", "ch150", "kroA200"]
+
+
+def cpsat_closed_walk(path):
+    """The closed-walk optimum through every city by CP-SAT; returns (D, seconds, status)."""
+    import tsplib95
+    problem = tsplib95.load(path)
+    nodes = list(problem.get_nodes())
+    n = len(nodes)
+    d = [[0 if i == j else problem.get_weight(nodes[i], nodes[j]) for j in range(n)] for i in range(n)]
+    for k in range(n):  # shortest paths: revisits allowed
+        dk = d[k]
+        for i in range(n):
+            dik = d[i][k]
+            row = d[i]
+            for j in range(n):
+                if dik + dk[j] < row[j]:
+                    row[j] = dik + dk[j]
+    started = time.time()  # the closure (pure Python) is not counted
+    m = cp_model.CpModel()
+    arcs, cost = [], []
+    for i in range(n):
+        for j in range(n):
+            if i != j:
+                lit = m.NewBoolVar(f"a{i}_{j}")
+                arcs.append((i, j, lit))
+                cost.append(d[i][j] * lit)
+    m.AddCircuit(arcs)
+    m.Minimize(sum(cost))
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 2
+    solver.parameters.max_time_in_seconds = max(TIME_LIMIT - (time.time() - started), 1.0)
+    status = solver.Solve(m)
+    value = solver.ObjectiveValue() if status in (cp_model.OPTIMAL, cp_model.FEASIBLE) else None
+    return value, time.time() - started, solver.StatusName(status)
+
+
+def agvplan_closed_walk(path):
+    started = time.time()
+    out = subprocess.run([AGV, "solve", "--graph", path, "--start", "1", "--end", "1", "--mandatory", "all",
+                          "--no-lp-bound", "--time-limit", str(TIME_LIMIT), "--json"], capture_output=True, text=True)
+    secs = time.time() - started
+    if out.returncode != 0:
+        return None, secs, out.stderr.strip()[-80:]
+    v = json.loads(out.stdout)
+    return v["distance"], secs, v["status"]
+
+
+def tsplib_rows():
+    rows = []
+    for name in TSPLIB_INSTANCES:
+        path = os.path.join(TSPLIB_DIR, name + ".tsp")
+        a = agvplan_closed_walk(path)
+        c = cpsat_closed_walk(path)
+        rows.append((name, a, c))
+        print(rows[-1], flush=True)
+    return rows
+
+
+def tsplib_section(rows):
+    lines = ["## TSPLIB closed walks", "",
+             f"Every city of each instance, start and end at city 1, revisits allowed. agvplan: `solve --mandatory all "
+             f"--no-lp-bound --time-limit {TIME_LIMIT:.0f}` on the `.tsp` file, the whole process. CP-SAT (9.11, 2 workers): "
+             "the circuit on the shortest-path closure of tsplib95's distances (see the script), from model building "
+             "on (reading and the closure, in Python, not counted). Limit {:.0f} s each.".format(TIME_LIMIT), "",
+             "| instance | agvplan s | agvplan status | agvplan walk | CP-SAT s | CP-SAT status | CP-SAT walk | CP-SAT / agvplan | same answer |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, a, c in rows:
+        proven = c[2] == "OPTIMAL" and a[2] == "optimal"
+        same = "-" if not proven else ("yes" if abs(a[0] - c[0]) < 0.5 else "NO")
+        ratio = c[1] / a[1] if a[1] > 0 else float("nan")
+        # A peer stopped by the limit took at least that long: the ratio is a lower bound.
+        shown = f"{ratio:.2f}" if c[2] == "OPTIMAL" else f">= {ratio:.2f}"
+        fmt = lambda v: "-" if v is None else f"{v:.0f}"
+        lines.append(f"| {name} | {a[1]:.2f} | {a[2]} | {fmt(a[0])} | {c[1]:.2f} | {c[2]} | {fmt(c[0])} | {shown} | {same} |")
+    faster = [r for r in rows if r[2][1] < r[1][1] and r[2][2] == "OPTIMAL"]
+    lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} instances" + (": " + ", ".join(r[0] for r in faster) if faster else "") + "."]
+    return "\n".join(lines) + "\n"
+
+
+def with_tsplib(text, section):
+    """`text` with its TSPLIB section replaced by (or appended as) `section`."""
+    head = text.split("\n## TSPLIB closed walks")[0].rstrip("\n")
+    return head + "\n\n" + section
+
+
 def from_log(path):
     """Rewrites the table from the rows a run printed (no solving)."""
     import ast
@@ -157,6 +257,18 @@ def from_log(path):
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "--from-log":
         return from_log(sys.argv[2])
+    if len(sys.argv) >= 3 and sys.argv[1:3] == ["--only", "tsplib"]:
+        # `--only tsplib [--from-log FILE]`: that section alone, solved or rewritten from a log.
+        if len(sys.argv) == 5 and sys.argv[3] == "--from-log":
+            import ast
+            rows = [ast.literal_eval(l) for l in open(sys.argv[4]) if l.startswith("(")]
+        else:
+            rows = tsplib_rows()
+        out = "results/bench-peers.md"
+        old = open(out).read() if os.path.exists(out) else "# Peers: agvplan and OR-Tools CP-SAT\n"
+        open(out, "w").write(with_tsplib(old, tsplib_section(rows)))
+        print("wrote " + out)
+        return
     os.makedirs("target/peers", exist_ok=True)
     subprocess.run([AGV, "osm", "--pbf", "instances/osm/helsinki.osm.pbf", "--highways", "all", "--out",
                     "target/peers/streets.json", "--force"], check=True, capture_output=True)
@@ -183,6 +295,8 @@ def main():
                 rows.append((name, f"lex eps {eps}", k, a, c, pieces_secs))
                 print(rows[-1], flush=True)
     write(rows)
+    out = "results/bench-peers.md"
+    open(out, "w").write(with_tsplib(open(out).read(), tsplib_section(tsplib_rows())))
 
 
 def write(rows):

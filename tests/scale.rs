@@ -25,10 +25,9 @@ fn street_graph_of(highways: &agvplan::io::osm::HighwayFilter) -> agvplan::graph
         agvplan::io::osm::read(&repo("instances/osm/helsinki.osm.pbf"), highways).unwrap();
     let mut doc =
         agvplan::terrain::tracks::track_graph(&extract, None, &Default::default()).unwrap();
-    let ids: Vec<_> = doc.graph.edge_ids().collect();
-    for (i, e) in ids.into_iter().enumerate() {
-        doc.graph.edge_mut(e).preference = Some(((i * 7919 + 13) % 10) as f64);
-    }
+    // As `agvplan bench scale` does.
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+    agvplan::graph::generate::integer_preferences(&mut doc.graph, 10, &mut rng);
     doc.graph
 }
 

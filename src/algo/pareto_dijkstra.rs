@@ -203,7 +203,7 @@ fn search(
     let mut pops: u32 = 0;
     while let Some(e) = heap.pop() {
         pops = pops.wrapping_add(1);
-        if pops % 4096 == 0 && until.is_some_and(|u| std::time::Instant::now() >= u) {
+        if pops.is_multiple_of(4096) && until.is_some_and(|u| std::time::Instant::now() >= u) {
             return None;
         }
         let v = e.node.index();

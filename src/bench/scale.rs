@@ -10,7 +10,7 @@ use crate::terrain::tracks::{track_graph, TrackParams};
 use crate::terrain::waypoints::WaypointParams;
 use crate::terrain::{build, TerrainSource};
 use rand::seq::SliceRandom;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 
@@ -83,10 +83,7 @@ pub fn run_scale(
     let extract = read(&pbf, &HighwayFilter::All)?;
     let mut doc = track_graph(&extract, None, &TrackParams::default())?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let ids: Vec<_> = doc.graph.edge_ids().collect();
-    for e in ids {
-        doc.graph.edge_mut(e).preference = Some(f64::from(rng.random_range(0..10u8)));
-    }
+    crate::graph::generate::integer_preferences(&mut doc.graph, 10, &mut rng);
     std::fs::create_dir_all(work).map_err(|e| Error::Io {
         path: work.to_path_buf(),
         source: e,

@@ -101,3 +101,12 @@ pub fn random_nodes(graph: &Graph, k: usize, seed: u64) -> Vec<NodeId> {
     out.sort();
     out
 }
+
+/// Seeded integer preferences `0..levels` on every edge, in edge order, drawn from `rng` (the
+/// street graph of `agvplan bench scale` and its tests: `levels` 10, a `ChaCha8Rng` seeded 1).
+pub fn integer_preferences(graph: &mut Graph, levels: u8, rng: &mut impl Rng) {
+    let ids: Vec<_> = graph.edge_ids().collect();
+    for e in ids {
+        graph.edge_mut(e).preference = Some(f64::from(rng.random_range(0..levels)));
+    }
+}

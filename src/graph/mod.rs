@@ -122,6 +122,14 @@ impl Graph {
     pub fn find_edge(&self, u: NodeId, v: NodeId) -> Option<EdgeId> {
         self.inner.find_edge(u, v)
     }
+    /// Distance and preference summed along a walk, step by step from its start; `None` if
+    /// two consecutive nodes are not joined by an edge.
+    pub fn walk_costs(&self, walk: &[NodeId]) -> Option<(f64, f64)> {
+        walk.windows(2).try_fold((0.0, 0.0), |(d, p), w| {
+            let e = self.find_edge(w[0], w[1])?;
+            Some((d + self.distance(e), p + self.preference(e)))
+        })
+    }
     /// Arc with dense index `i` (see [`Arc::index`]).
     pub fn arc(&self, i: usize) -> Arc {
         let edge = EdgeId::new(i / 2);

@@ -26,10 +26,7 @@ pub(crate) struct SupportedPoints {
 }
 
 fn sums(graph: &Graph, walk: &[NodeId]) -> (f64, f64) {
-    walk.windows(2).fold((0.0, 0.0), |(d, p), w| {
-        let e = graph.find_edge(w[0], w[1]).expect("walks follow edges");
-        (d + graph.distance(e), p + graph.preference(e))
-    })
+    graph.walk_costs(walk).expect("walks follow edges")
 }
 
 /// The two lexicographic extremes and up to `max_solves` weighted-sum optima between them

@@ -21,6 +21,7 @@ use super::bound_set::{may_improve, nadirs, supported_points, SupportedPoints};
 use super::probe::probe_stage;
 use super::scalar_dp::scalar_dp;
 use super::stages::{exact_stage, validated_plan};
+use crate::algo::pareto_dijkstra::ParetoPaths;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -85,21 +86,51 @@ impl DpLabel {
     }
 }
 
-/// Keeps the non-dominated labels, sorted by distance then preference.
-fn pareto_filter(v: &mut Vec<DpLabel>) {
-    v.sort_by(|a, b| {
-        a.distance
-            .total_cmp(&b.distance)
-            .then(a.preference.total_cmp(&b.preference))
-    });
-    let mut kept = 0;
-    for i in 0..v.len() {
-        if kept == 0 || v[i].preference < v[kept - 1].preference {
-            v[kept] = v[i];
-            kept += 1;
+/// Appends to `out` the label `(prev, d0, p0)` extended by each piece of `search` to `to` that
+/// `keep` accepts (by its costs), tagged with `tag`.
+fn extend_label(
+    search: &ParetoPaths,
+    to: NodeId,
+    (prev, d0, p0): (u32, f64, f64),
+    tag: usize,
+    keep: impl Fn(f64, f64) -> bool,
+    out: &mut Vec<DpLabel>,
+) {
+    for &pi in &search.at[to.index()] {
+        let l = search.labels[pi as usize];
+        let (d, p) = (d0 + l.distance, p0 + l.preference);
+        if keep(d, p) {
+            out.push(DpLabel {
+                distance: d,
+                preference: p,
+                prev,
+                piece_and_target: pi | ((tag as u32) << TARGET_SHIFT),
+            });
         }
     }
-    v.truncate(kept);
+}
+
+/// Keeps the non-dominated labels, sorted by distance then preference.
+fn pareto_filter(v: &mut Vec<DpLabel>) {
+    keep_non_dominated(v, |l| (l.distance, l.preference));
+}
+
+/// Sorts `v` by `(distance, preference)` (stable) and keeps each item whose preference is
+/// below that of the last one kept: the non-dominated ones, one per cost vector.
+fn keep_non_dominated<T>(v: &mut Vec<T>, costs: impl Fn(&T) -> (f64, f64)) {
+    v.sort_by(|a, b| {
+        let (a, b) = (costs(a), costs(b));
+        a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
+    });
+    let mut last: Option<f64> = None;
+    v.retain(|x| {
+        let p = costs(x).1;
+        let keep = last.is_none_or(|l| p < l);
+        if keep {
+            last = Some(p);
+        }
+        keep
+    });
 }
 
 /// How the DP ended.
@@ -309,19 +340,10 @@ fn front_with_supported(
             if mask & (1 << t) != 0 {
                 let prev_mask = mask ^ (1 << t);
                 cand.clear();
+                let keep = |d: f64, p: f64| useful(state, d, p);
                 let mut extend = |prev: u32, d0: f64, p0: f64, tree: usize| {
-                    for &pi in pieces(tree, targets[t]) {
-                        let l = trees[tree].labels[pi as usize];
-                        let (d, p) = (d0 + l.distance, p0 + l.preference);
-                        if useful(state, d, p) {
-                            cand.push(DpLabel {
-                                distance: d,
-                                preference: p,
-                                prev,
-                                piece_and_target: pi | ((t as u32) << TARGET_SHIFT),
-                            });
-                        }
-                    }
+                    let from = (prev, d0, p0);
+                    extend_label(&trees[tree], targets[t], from, t, keep, &mut cand);
                 };
                 if prev_mask == 0 {
                     extend(u32::MAX, 0.0, 0.0, start_tree);
@@ -350,20 +372,17 @@ fn front_with_supported(
     }
     // Last leg to the end.
     let mut finals: Vec<DpLabel> = Vec::new();
+    let within = |d: f64, p: f64| d <= bounds.distance && p <= bounds.preference;
+    // Tagged with the tree the piece comes from: the last target's (or the start's).
     let mut to_end = |prev: u32, d0: f64, p0: f64, tree: usize, target: usize| {
-        for &pi in pieces(tree, mission.end) {
-            let l = trees[tree].labels[pi as usize];
-            let (d, p) = (d0 + l.distance, p0 + l.preference);
-            if d <= bounds.distance && p <= bounds.preference {
-                finals.push(DpLabel {
-                    distance: d,
-                    preference: p,
-                    prev,
-                    // The tree the piece comes from: the last target's (or the start's).
-                    piece_and_target: pi | ((target as u32) << TARGET_SHIFT),
-                });
-            }
-        }
+        extend_label(
+            &trees[tree],
+            mission.end,
+            (prev, d0, p0),
+            target,
+            within,
+            &mut finals,
+        );
     };
     if k == 0 {
         to_end(u32::MAX, 0.0, 0.0, start_tree, 0);
@@ -409,22 +428,9 @@ fn front_with_supported(
         .collect();
     // The incumbents pruned their own copies: put them back, keep the non-dominated.
     points.extend(incumbents);
-    points.sort_by(|a, b| {
-        a.distance
-            .total_cmp(&b.distance)
-            .then(a.preference.total_cmp(&b.preference))
-    });
-    let mut front: Vec<FrontPoint> = Vec::with_capacity(points.len());
-    for p in points {
-        if front
-            .last()
-            .is_none_or(|last| p.preference < last.preference)
-        {
-            front.push(p);
-        }
-    }
+    keep_non_dominated(&mut points, |p| (p.distance, p.preference));
     Ok(DpOutcome::Complete(Front {
-        points: front,
+        points,
         reduction_seconds,
         dp_seconds: started.elapsed().as_secs_f64(),
         pieces: piece_count,

@@ -40,12 +40,7 @@ pub(crate) fn scalar_dp(
         ));
     }
     let started = Instant::now();
-    let sums = |walk: &[NodeId]| {
-        walk.windows(2).fold((0.0, 0.0), |(d, p), w| {
-            let e = graph.find_edge(w[0], w[1]).expect("dp walks follow edges");
-            (d + graph.distance(e), p + graph.preference(e))
-        })
-    };
+    let sums = |walk: &[NodeId]| graph.walk_costs(walk).expect("dp walks follow edges");
     let finish = |name: &str, value: f64| exact_stage(name, value, started.elapsed().as_secs_f64());
     let answer = match objective {
         Objective::Distance | Objective::Lex { .. } => {
