@@ -3,7 +3,8 @@
 
 use super::engines::epsilon_constraint::front_by_epsilon_constraint;
 use super::engines::full::MilpRun;
-use super::engines::pareto_dp::{front_within, solve_pareto, DpOutcome, MAX_TARGETS};
+use super::engines::pareto_dp::{front_within, DpOutcome, MAX_TARGETS};
+use super::engines::pareto_solve::solve_pareto;
 use super::engines::reduced::ReducedRun;
 use super::engines::scalar_dp::solve_scalar_dp;
 use super::engines::stages::run_stages;

@@ -1,7 +1,8 @@
 //! The exact engines, one a file, behind the stage contract of [`stages`]:
 //! - [`full`]: the flow MILP on the whole graph (HiGHS);
 //! - [`reduced`]: the tour MILP on the terminal multigraph, by branch and cut;
-//! - [`pareto_dp`]: the bi-objective Held-Karp DP on Pareto pieces;
+//! - [`pareto_dp`]: the bi-objective Held-Karp DP on Pareto pieces, and [`pareto_solve`]: the
+//!   objective's point on its front;
 //! - [`scalar_dp`]: shortest paths and Held-Karp, the cross-check;
 //! - [`epsilon_constraint`]: the exact front above the DP's target limit;
 //! - [`probe`]: the paper's greedy probe walk (a heuristic stage).
@@ -10,6 +11,7 @@ pub(crate) mod bound_set;
 pub(crate) mod epsilon_constraint;
 pub(crate) mod full;
 pub(crate) mod pareto_dp;
+pub(crate) mod pareto_solve;
 pub(crate) mod probe;
 pub(crate) mod reduced;
 pub(crate) mod scalar_dp;

@@ -6,3 +6,4 @@ pub(crate) mod branch_cut;
 pub mod clarabel;
 pub mod highs;
 pub(crate) mod restricted;
+mod tour_lp;
