@@ -31,6 +31,11 @@ fn street_graph_of(highways: &agvplan::io::osm::HighwayFilter) -> agvplan::graph
     doc.graph
 }
 
+/// Whether `p` is the front point `q`: its preference, its distance to 1e-6 of `q`'s.
+fn same_point(q: &agvplan::planning::FrontPoint, p: &agvplan::planning::FrontPoint) -> bool {
+    (q.distance - p.distance).abs() < 1e-6 * q.distance && q.preference == p.preference
+}
+
 fn mission(g: &agvplan::graph::Graph, picks: &[usize]) -> Mission {
     let labels: Vec<String> = picks
         .iter()
@@ -58,10 +63,7 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
     // Every point proven under the budget is a point of the whole front.
     for p in &partial.points {
         assert!(
-            full.points
-                .iter()
-                .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
-                    && q.preference == p.preference),
+            full.points.iter().any(|q| same_point(q, p)),
             "{} {} is not on the front",
             p.distance,
             p.preference
@@ -70,9 +72,7 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
     // And every missing point lies in a gap.
     let gaps = partial.gaps();
     for q in &full.points {
-        let known = partial.points.iter().any(|p| {
-            (q.distance - p.distance).abs() < 1e-6 * q.distance && q.preference == p.preference
-        });
+        let known = partial.points.iter().any(|p| same_point(q, p));
         let in_gap = gaps.iter().any(|g| {
             g[0] < q.distance && q.distance < g[1] && g[2] < q.preference && q.preference < g[3]
         });
@@ -323,10 +323,7 @@ fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
     assert!(!part.points.is_empty() && part.points.len() < full.points.len());
     for p in &part.points {
         assert!(
-            full.points
-                .iter()
-                .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
-                    && q.preference == p.preference),
+            full.points.iter().any(|q| same_point(q, p)),
             "{} {} is not on the front",
             p.distance,
             p.preference
@@ -337,10 +334,6 @@ fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
         pareto_front_within(&g, &m, FrontMethod::EpsilonConstraint, 1 << 32, Some(1.0)).unwrap();
     assert_eq!(part.status, FrontStatus::TimeLimit);
     for p in &part.points {
-        assert!(full
-            .points
-            .iter()
-            .any(|q| (q.distance - p.distance).abs() < 1e-6 * q.distance
-                && q.preference == p.preference));
+        assert!(full.points.iter().any(|q| same_point(q, p)));
     }
 }
