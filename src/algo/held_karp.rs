@@ -96,19 +96,24 @@ pub fn held_karp<C: PathCost>(
 /// shortest paths from the start and from each target (Dijkstra), then [`held_karp`] over the
 /// targets, the legs expanded. Exact: cut a walk at the first visit of each target and replace
 /// each piece by a cheapest path between its ends. `None` when a terminal is unreachable.
-/// Complexity `O(k (V + E) log V + 2^k k^2)` for `k` targets (at most [`MAX_TARGETS`]).
-pub fn terminal_walk<C: PathCost>(
+/// Complexity `O(k (V + E) log V + 2^k k^2)` for `k` targets (at most [`MAX_TARGETS`]),
+/// the Dijkstras in parallel.
+pub fn terminal_walk<C: PathCost + Send + Sync>(
     graph: &Graph,
     mission: &Mission,
-    cost: impl Fn(EdgeId) -> C + Copy,
+    cost: impl Fn(EdgeId) -> C + Copy + Sync,
 ) -> Option<(C, Vec<NodeId>)> {
+    use rayon::prelude::*;
     let targets: Vec<NodeId> = mission.targets().collect();
     let adjacency = graph.adjacency();
-    let from_start = dijkstra_with_adjacency(&adjacency, mission.start, cost);
-    let from_target: Vec<ShortestPaths<C>> = targets
-        .iter()
+    // The start's tree last; the searches run in parallel.
+    let mut trees: Vec<ShortestPaths<C>> = targets
+        .par_iter()
+        .chain([mission.start].par_iter())
         .map(|&t| dijkstra_with_adjacency(&adjacency, t, cost))
         .collect();
+    let from_start = trees.pop().expect("the start's tree");
+    let from_target = trees;
     let (total, order) = held_karp(
         targets.len(),
         |j| from_start.cost[targets[j].index()],

@@ -3,8 +3,11 @@
 pub mod cost;
 pub mod dijkstra;
 pub mod held_karp;
+pub mod indexed_heap;
+pub mod leg_bounds;
 pub mod local_search;
 pub mod max_flow;
 pub mod pareto_dijkstra;
+pub mod target_bounds;
 
 pub use cost::{Lex, PathCost};

@@ -67,12 +67,13 @@ pub fn measure(program: &Path, args: &[String]) -> Result<Measured> {
     })
 }
 
-/// Writes the street graph and runs the cases; returns the Markdown table.
+/// Writes the street graph and runs the cases (`lex_missions` per lex case, `front_missions`
+/// per front size); returns the Markdown table.
 pub fn run_scale(
     program: &Path,
     work: &Path,
     seed: u64,
-    lex_missions: usize,
+    (lex_missions, front_missions): (usize, usize),
     progress: &mut dyn FnMut(String),
 ) -> Result<String> {
     let pbf = crate::terrain::default_dem_path()
@@ -89,12 +90,7 @@ pub fn run_scale(
         source: e,
     })?;
     let graph_path = work.join("bench-streets.json");
-    crate::io::files::write_bytes(&graph_path, crate::io::json::write(&doc).as_bytes())?;
-    let labels: Vec<String> = doc
-        .graph
-        .node_ids()
-        .map(|v| doc.graph.label(v).to_string())
-        .collect();
+    let labels = write_graph(&doc, &graph_path)?;
     let mut pick = |n: usize| {
         let mut l = labels.clone();
         l.shuffle(&mut rng);
@@ -130,17 +126,22 @@ pub fn run_scale(
         Ok(m.seconds)
     };
     let front_out = work.join("bench-front.json").display().to_string();
-    for k in [6, 8, 10, 12, 15, 18, 20] {
-        let args = front_args(&graph_arg, &pick(k), &front_out, &[]);
-        row("exact front", k, args, &mut table, progress)?;
-    }
     let median_row = |case: &str, k: usize, times: Vec<f64>, table: &mut String| {
+        let max = times.iter().copied().fold(f64::NAN, f64::max);
         table.push_str(&format!(
-            "| {case}: median of {} | {k} | {:.2} | | |\n",
+            "| {case}: median of {} (max {max:.2}) | {k} | {:.2} | | |\n",
             times.len(),
             super::median(times).unwrap_or(f64::NAN)
         ));
     };
+    for k in [6, 8, 10, 12, 15, 18, 20] {
+        let mut times = Vec::new();
+        for _ in 0..front_missions {
+            let args = front_args(&graph_arg, &pick(k), &front_out, &[]);
+            times.push(row("exact front", k, args, &mut table, progress)?);
+        }
+        median_row("exact front", k, times, &mut table);
+    }
     for eps in ["0", "0.1"] {
         let mut times = Vec::new();
         for _ in 0..lex_missions {
@@ -165,12 +166,7 @@ pub fn run_scale(
         };
         let (_, doc) = build(&TerrainSource::Procedural { size }, &params)?;
         let path = work.join(format!("bench-terrain-{waypoints}.json"));
-        crate::io::files::write_bytes(&path, crate::io::json::write(&doc).as_bytes())?;
-        let labels: Vec<String> = doc
-            .graph
-            .node_ids()
-            .map(|v| doc.graph.label(v).to_string())
-            .collect();
+        let labels = write_graph(&doc, &path)?;
         let terrain_arg = path.display().to_string();
         table.push_str(&format!(
             "| *procedural terrain: {waypoints} waypoints, {} edges ({size}x{size} cells, seed {seed}), oracle preferences at weather 6,2,3* | | | | |\n",
@@ -195,13 +191,27 @@ pub fn run_scale(
         } else {
             // Bounded: the fronts here have thousands of points.
             let bounded = [&oracle[..], &["--memory-limit", "4G"]].concat();
-            for k in [12, 15] {
-                let args = front_args(&terrain_arg, &pick_terrain(k), &front_out, &bounded);
-                row("terrain exact front", k, args, &mut table, progress)?;
+            for k in [12, 15, 20] {
+                let mut times = Vec::new();
+                for _ in 0..front_missions {
+                    let args = front_args(&terrain_arg, &pick_terrain(k), &front_out, &bounded);
+                    times.push(row("terrain exact front", k, args, &mut table, progress)?);
+                }
+                median_row("terrain exact front", k, times, &mut table);
             }
         }
     }
     Ok(table)
+}
+
+/// Writes a graph document to `path` for the child processes; returns its node labels.
+fn write_graph(doc: &crate::io::json::GraphDocument, path: &Path) -> Result<Vec<String>> {
+    crate::io::files::write_bytes(path, crate::io::json::write(doc).as_bytes())?;
+    Ok(doc
+        .graph
+        .node_ids()
+        .map(|v| doc.graph.label(v).to_string())
+        .collect())
 }
 
 /// The mission arguments: `--graph`, `--start`, `--end`, `--mandatory` from `labels`

@@ -39,6 +39,9 @@ pub struct ScaleArgs {
     /// Missions per lex case (|M| = 30 on the street graph, 50 on the terrain graph).
     #[arg(long, default_value_t = 10)]
     lex_missions: usize,
+    /// Missions per exact-front size.
+    #[arg(long, default_value_t = 3)]
+    front_missions: usize,
     /// Markdown to write.
     #[arg(long, default_value = "results/bench-scale.md")]
     out: PathBuf,
@@ -72,7 +75,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
                 &program,
                 std::path::Path::new("target/bench-scale"),
                 a.seed,
-                a.lex_missions,
+                (a.lex_missions, a.front_missions),
                 progress,
             )?;
             (table, a.out)

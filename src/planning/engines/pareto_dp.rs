@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use crate::planning::front::{Bounds, Front, FrontPoint, FrontStatus};
+use crate::planning::reduction::piece_boxes::FrontBoxes;
 use crate::planning::reduction::pieces::ParetoTrees;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -166,20 +167,19 @@ pub(crate) fn front_within(
     let corners = nadirs(&supported.points)
         .into_iter()
         .chain(supported.points.iter().map(|p| (p.distance, p.preference)));
-    let slacks: Vec<(f64, f64)> = corners
-        .map(|(d, p)| {
-            (
-                d.min(bounds.distance) - first.distance,
-                p.min(bounds.preference) - last.preference,
-            )
-        })
-        .filter(|&(sd, sp)| sd >= 0.0 && sp >= 0.0)
+    let corners: Vec<(f64, f64)> = corners
+        .map(|(d, p)| (d.min(bounds.distance), p.min(bounds.preference)))
+        .filter(|&(d, p)| d >= first.distance && p >= last.preference)
         .collect();
-    let trees = if slacks.is_empty() {
+    let front = FrontBoxes {
+        corners,
+        walk_least: [first.distance, last.preference],
+    };
+    let trees = if front.corners.is_empty() {
         // No walk within the bounds: the DP finds none either.
         Some(ParetoTrees::compute(graph, mission, bounds.distance))
     } else {
-        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, slacks, deadline)
+        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, &front, deadline)
     };
     let Some(trees) = trees else {
         return Ok(DpOutcome::TimeLimit {

@@ -176,31 +176,24 @@ pub(crate) fn solve_pareto(
         }
         report.status = SolveStatus::TimeLimit;
         report.notes.push("the time limit ended the Pareto DP: the plan is the best supported point found, not proven optimal".into());
-        if let Some(point) = point {
-            report.plan = Some(validated_plan(
-                graph,
-                mission,
-                point.walk,
-                (point.distance, point.preference),
-                &caps,
-            )?);
+    } else {
+        if point.is_none() {
+            return Err(Error::Internal(
+                "the Pareto DP found no walk within a cap that a walk meets".into(),
+            ));
         }
-        report.objective = stages.last().and_then(|s| s.objective);
-        report.stages = stages;
-        return Ok(());
+        report.status = SolveStatus::Optimal;
     }
-    let point = point.ok_or_else(|| {
-        Error::Internal("the Pareto DP found no walk within a cap that a walk meets".into())
-    })?;
-    report.plan = Some(validated_plan(
-        graph,
-        mission,
-        point.walk,
-        (point.distance, point.preference),
-        &caps,
-    )?);
+    if let Some(point) = point {
+        report.plan = Some(validated_plan(
+            graph,
+            mission,
+            point.walk,
+            (point.distance, point.preference),
+            &caps,
+        )?);
+    }
     report.objective = stages.last().and_then(|s| s.objective);
     report.stages = stages;
-    report.status = SolveStatus::Optimal;
     Ok(())
 }

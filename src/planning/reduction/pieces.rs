@@ -11,6 +11,7 @@
 //! a changed edge: those pieces keep their costs and every other path only gets worse. A change
 //! that makes an edge cheaper can create new Pareto pieces anywhere, so it empties the cache.
 
+use super::piece_boxes::{piece_boxes, FrontBoxes};
 use crate::algo::pareto_dijkstra::{pareto_paths, pareto_paths_to, ParetoPaths, TargetBounds};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -43,37 +44,32 @@ impl ParetoTrees {
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
     /// not created (exact for every walk of distance at most `max_distance`).
     pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {
-        Self::build(graph, mission, max_distance, Vec::new(), None, None).expect("no deadline")
+        Self::build(graph, mission, max_distance, None, None, None).expect("no deadline")
     }
 
-    /// As [`ParetoTrees::compute`], only the pieces of walks in boxes: a walk of distance at
-    /// most `D* + sd` and preference at most `P* + sp` (`D*`, `P*` the least over all walks,
-    /// `(sd, sp)` one of `slacks`) has no piece from `a` to `t` exceeding the least distance or
-    /// preference between them by more (swap the piece for the least one: the walk stays
-    /// valid, and no cheaper than `D*`, `P*`).
-    /// `None` if `until` passes first.
+    /// As [`ParetoTrees::compute`], only the pieces of walks below the `front`'s corners
+    /// (the boxes of [`piece_boxes`], leg by leg). `None` if `until` passes first.
     pub fn compute_in_boxes(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
-        slacks: Vec<(f64, f64)>,
+        front: &FrontBoxes,
         until: Option<Instant>,
     ) -> Option<ParetoTrees> {
-        Self::build(graph, mission, max_distance, slacks, None, until)
+        Self::build(graph, mission, max_distance, Some(front), None, until)
     }
 
     /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
     /// and storing the new ones there.
     pub fn cached(graph: &Graph, mission: &Mission, cache: &mut PieceCache) -> ParetoTrees {
-        Self::build(graph, mission, f64::INFINITY, Vec::new(), Some(cache), None)
-            .expect("no deadline")
+        Self::build(graph, mission, f64::INFINITY, None, Some(cache), None).expect("no deadline")
     }
 
     fn build(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
-        slacks: Vec<(f64, f64)>,
+        front: Option<&FrontBoxes>,
         mut cache: Option<&mut PieceCache>,
         until: Option<Instant>,
     ) -> Option<ParetoTrees> {
@@ -88,7 +84,10 @@ impl ParetoTrees {
             // Exact at the terminals only (target pruning), so not for the cache: a replan may
             // ask a search for a node that was not a terminal. Searches run in parallel.
             use rayon::prelude::*;
-            let bounds = TargetBounds::new(&adjacency, &needed, cost, slacks);
+            let mut bounds = TargetBounds::new(&adjacency, &needed, cost, front.is_some());
+            if let Some(front) = front {
+                bounds.boxes = piece_boxes(&bounds, mission, &sources, front);
+            }
             let trees: Option<Vec<_>> = sources
                 .par_iter()
                 .map(|&source| {
