@@ -6,6 +6,7 @@ run, written to results/bench-peers.md with both times and their ratio. Lex (eps
 Run from the repository root after `cargo build --release`:
     python3 scripts/bench_peers.py               # everything
     python3 scripts/bench_peers.py --only tsplib  # the TSPLIB section only (the rest is kept)
+    python3 scripts/bench_peers.py --only lex     # the lex section only (TSPLIB's is kept)
     python3 scripts/bench_peers.py --only tsplib --from-log LOG  # rewrite it from a run's log
 It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210, tsplib95 0.7.1).
 
@@ -269,6 +270,9 @@ def main():
         open(out, "w").write(with_tsplib(old, tsplib_section(rows)))
         print("wrote " + out)
         return
+    only_lex = sys.argv[1:] == ["--only", "lex"]
+    out = "results/bench-peers.md"
+    old = open(out).read() if os.path.exists(out) else ""
     os.makedirs("target/peers", exist_ok=True)
     subprocess.run([AGV, "osm", "--pbf", "instances/osm/helsinki.osm.pbf", "--highways", "all", "--out",
                     "target/peers/streets.json", "--force"], check=True, capture_output=True)
@@ -295,8 +299,13 @@ def main():
                 rows.append((name, f"lex eps {eps}", k, a, c, pieces_secs))
                 print(rows[-1], flush=True)
     write(rows)
-    out = "results/bench-peers.md"
-    open(out, "w").write(with_tsplib(open(out).read(), tsplib_section(tsplib_rows())))
+    if only_lex and "\n## TSPLIB closed walks" in old:
+        section = "## TSPLIB closed walks" + old.split("\n## TSPLIB closed walks", 1)[1]
+    else:
+        section = tsplib_section(tsplib_rows())
+    # Read before opening for writing: that truncates the file.
+    lex = open(out).read()
+    open(out, "w").write(with_tsplib(lex, section))
 
 
 def write(rows):
@@ -306,8 +315,8 @@ def write(rows):
              "random mandatory sets. agvplan: `solve --objective lex --no-lp-bound`, the whole process. CP-SAT "
              "(9.11, 2 workers): our model on the terminals' Pareto pieces (see the script), model building and "
              "both stages; the pieces' search (Python) is listed apart and not counted. Limit 120 s per case "
-             "(a CP-SAT status other than OPTIMAL: not proven within it, no answer compared). The run shared "
-             "the 2 cores with a CI build, so both tools' times are inflated: read the ratios.", "",
+             "(a CP-SAT status other than OPTIMAL: not proven within it, no answer compared). The machine is "
+             "noisy: read the ratios.", "",
              "| graph | case | \\|M\\| | agvplan s | agvplan status | CP-SAT s | CP-SAT status | CP-SAT / agvplan | same answer | pieces s |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, case, k, a, c, ps in rows:
@@ -318,7 +327,9 @@ def write(rows):
         same_d = case.endswith("eps 0") is False or (a[0] is not None and abs(a[0] - c[0]) <= 1e-6 * a[0] + 0.01)
         same = "yes" if proven and same_p and same_d else ("-" if not proven else "NO")
         ratio = c[2] / a[2] if a[2] > 0 else float("nan")
-        lines.append(f"| {name} | {case} | {k} | {a[2]:.2f} | {a[3]} | {c[2]:.2f} | {c[3]} | {ratio:.2f} | {same} | {ps:.2f} |")
+        # CP-SAT stopped at its limit: the ratio is only a lower bound.
+        bound = "" if proven else ">= "
+        lines.append(f"| {name} | {case} | {k} | {a[2]:.2f} | {a[3]} | {c[2]:.2f} | {c[3]} | {bound}{ratio:.2f} | {same} | {ps:.2f} |")
     faster = [r for r in rows if r[4][2] < r[3][2] and r[4][3] == "OPTIMAL"]
     lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} cases" + (": " + ", ".join(f"{r[0]} {r[1]} |M|={r[2]}" for r in faster) if faster else "") + "."]
     open("results/bench-peers.md", "w").write("\n".join(lines) + "\n")
