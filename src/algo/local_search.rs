@@ -1,11 +1,13 @@
 //! A good tour fast, for an upper bound: nearest neighbour, then 2-opt and Or-opt moves to a
-//! local optimum, then iterated local search with double-bridge kicks (Martin, Otto and
-//! Felten, 1991). A heuristic: no optimality claim. Costs are a symmetric closure; the order
-//! starts at node 0 and, for a path, ends at a fixed node.
+//! local optimum, then iterated local search with local double-bridge kicks on neighbour
+//! lists ([`super::neighbour_ils`]), then the full moves once more. A heuristic: no
+//! optimality claim. Costs are a symmetric closure; the order starts at node 0 and, for a
+//! path, ends at a fixed node.
 //!
-//! Complexity: `O(n^2)` per improving pass; `kicks` restarts. Deterministic for a given `seed`.
+//! Complexity: `O(n^2)` per improving full pass; `kicks` kicks of a few local moves each.
+//! Deterministic for a given `seed`.
 
-use rand::{Rng, SeedableRng};
+use super::neighbour_ils::improve_cycle;
 
 /// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,8 +31,8 @@ pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f
 }
 
 /// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): nearest
-/// neighbour, 2-opt and Or-opt, then `kicks` double-bridge kicks, stopping early at `until`
-/// (deterministic without it).
+/// neighbour, 2-opt and Or-opt, then `kicks` local double-bridge kicks, stopping early at
+/// `until` (deterministic without it).
 pub fn good_order(
     n: usize,
     ends: Ends,
@@ -44,41 +46,18 @@ pub fn good_order(
     }
     let mut order = nearest_neighbour(n, ends, &cost);
     improve(&mut order, ends, &cost);
-    let mut best_cost = order_cost(&order, ends, &cost);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    // Positions that may move: all but node 0, and all but the path's end.
-    let last_free = match ends {
-        Ends::Cycle => n - 1,
-        Ends::Path { .. } => n - 2,
+    let fixed = match ends {
+        Ends::Cycle => None,
+        // The path's closing step (end, 0) stays: the cycle less it is the path.
+        Ends::Path { end } => Some((end, 0)),
     };
-    if last_free < 4 {
-        return order;
-    }
-    for _ in 0..kicks {
-        if until.is_some_and(|u| std::time::Instant::now() >= u) {
-            break;
-        }
-        let mut cuts = [0usize; 3];
-        for c in &mut cuts {
-            *c = rng.random_range(2..=last_free);
-        }
-        cuts.sort_unstable();
-        if cuts[0] == cuts[1] || cuts[1] == cuts[2] {
-            continue;
-        }
-        // Double bridge on the free segment [1, last_free]: A B C D -> A C B D.
-        let (i, j, k) = (cuts[0], cuts[1], cuts[2]);
-        let mut kicked = order[..i].to_vec();
-        kicked.extend_from_slice(&order[j..k]);
-        kicked.extend_from_slice(&order[i..j]);
-        kicked.extend_from_slice(&order[k..]);
-        improve(&mut kicked, ends, &cost);
-        let c = order_cost(&kicked, ends, &cost);
-        if c < best_cost - 1e-12 * best_cost.abs().max(1.0) {
-            best_cost = c;
-            order = kicked;
+    let mut order = improve_cycle(&order, fixed, &cost, kicks, seed, until);
+    if let Ends::Path { end } = ends {
+        if order.get(1) == Some(&end) {
+            order[1..].reverse(); // 0, end, ..., x -> 0, x, ..., end
         }
     }
+    improve(&mut order, ends, &cost);
     order
 }
 

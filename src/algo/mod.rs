@@ -7,6 +7,7 @@ pub mod indexed_heap;
 pub mod leg_bounds;
 pub mod local_search;
 pub mod max_flow;
+pub mod neighbour_ils;
 pub mod pareto_dijkstra;
 pub mod target_bounds;
 

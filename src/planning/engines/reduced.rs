@@ -10,12 +10,12 @@
 use super::stages::{StageResult, StageSolution, StageSolver};
 use crate::algo::local_search::{good_order, Ends};
 use crate::algo::Lex;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::mission::Mission;
 use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::linear::{LinearModel, Sense};
-use crate::planning::model::tour::{compile, Cut, TourModel};
+use crate::planning::model::tour::{compile, cut_shortfall, Cut, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::{Piece, TerminalGraph};
 use crate::planning::report::StageReport;
@@ -160,9 +160,8 @@ impl<'a> ReducedRun<'a> {
             } else {
                 Ends::Path { end: tg.end }
             };
-            // Each kick re-runs the whole local search (O(n^2) a pass): beyond a few hundred
-            // the tour rarely improves (kroA200: 300, 500 and 2000 kicks give the same tour).
-            let kicks = (5 * n).min(500);
+            // A kick costs the few local moves it triggers (neighbour lists, don't-look bits).
+            let kicks = 200 * n;
             // The heuristic gets at most a third of the time left; the search the rest.
             let until = self.deadline.map(|d| {
                 let now = Instant::now();
@@ -500,10 +499,20 @@ impl StageSolver for ReducedRun<'_> {
         };
         let first = COLUMNS_PER_TERMINAL * tg.nodes.len();
         let outcome = branch_and_cut_restricted(&tg, model, &mut self.cuts, start, &limits, first)?;
-        // The final model, with every cut found; the tour must satisfy all of it.
-        let tour = compile(&tg, objective, &model_caps, &self.cuts);
+        // The final model; the tour must satisfy all of it and every cut found. The cuts are
+        // checked on the tour's pieces: as rows on every column they would cost the time of
+        // compiling thousands of rows of up to n^2/4 terms, after the time limit.
+        let tour = compile(&tg, objective, &model_caps, &[]);
         if let (Some(x), Some(v)) = (&outcome.values, outcome.objective) {
             check_point(&tour.model, x, v)?;
+            let values = tour.piece_values(x);
+            if let Some(i) =
+                (0..self.cuts.len()).find(|&i| cut_shortfall(&tg, &values, &self.cuts[i]) > 1e-6)
+            {
+                return Err(Error::Solver(format!(
+                    "the branch and cut's tour breaks its cut {i}"
+                )));
+            }
         }
         report.status = outcome.status.into();
         report.objective = outcome.objective;
@@ -513,14 +522,15 @@ impl StageSolver for ReducedRun<'_> {
             _ => None,
         };
         report.columns = Some(tour.model.columns.len());
-        report.rows = Some(tour.model.rows.len());
+        report.rows = Some(tour.model.rows.len() + self.cuts.len());
         report.nodes = Some(outcome.nodes);
         // The bound is skipped once time is out (clarabel checks its limit only between
         // iterations): the time limit covers the whole command.
         let time_left = self.remaining().is_none_or(|r| r >= 1.0);
         if self.settings.lp_bound && outcome.status == MilpStatus::Optimal && time_left {
             let lp_started = Instant::now();
-            let lp = lp_relaxation(&tour.model, self.remaining())?;
+            let with_cuts = compile(&tg, objective, &model_caps, &self.cuts);
+            let lp = lp_relaxation(&with_cuts.model, self.remaining())?;
             report.lp_bound = lp.bound().map(|b| b.value);
             report.lp_seconds = Some(lp_started.elapsed().as_secs_f64());
         }

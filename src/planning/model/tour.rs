@@ -141,6 +141,59 @@ pub fn cut_row(tg: &TerminalGraph, piece_cols: &[Option<Col>], cut: &Cut) -> (Li
     (crossing.normalized(), pieces_rhs(tg, cut))
 }
 
+/// A cut as a row on the given pieces only, each `(a, b, column)`: the terms of
+/// [`cut_row`] on those columns (the search leaves out columns fixed at zero for good).
+pub fn cut_terms(
+    tg: &TerminalGraph,
+    pieces: &[(usize, usize, usize)],
+    cut: &Cut,
+) -> (Vec<(usize, f64)>, f64) {
+    let n = tg.nodes.len();
+    let mut coefficient = vec![0.0; pieces.len()];
+    for set in &cut.sets {
+        let mut inside = vec![false; n];
+        for &v in set {
+            inside[v] = true;
+        }
+        for (k, &(a, b, _)) in pieces.iter().enumerate() {
+            if inside[a] != inside[b] {
+                coefficient[k] += 1.0;
+            }
+        }
+    }
+    let mut terms: Vec<(usize, f64)> = pieces
+        .iter()
+        .zip(coefficient)
+        .filter(|(_, c)| *c != 0.0)
+        .map(|(&(_, _, col), c)| (col, c))
+        .collect();
+    terms.sort_by_key(|t| t.0);
+    (terms, pieces_rhs(tg, cut))
+}
+
+/// How far the point with these piece values falls short of `cut` (at most zero when it
+/// meets it), evaluated on the pieces in use only.
+pub fn cut_shortfall(tg: &TerminalGraph, piece_values: &[f64], cut: &Cut) -> f64 {
+    let n = tg.nodes.len();
+    let used: Vec<(usize, f64)> = (0..tg.pieces.len())
+        .filter(|&p| piece_values[p] != 0.0)
+        .map(|p| (p, piece_values[p]))
+        .collect();
+    let mut crossing = 0.0;
+    for set in &cut.sets {
+        let mut inside = vec![false; n];
+        for &v in set {
+            inside[v] = true;
+        }
+        for &(p, v) in &used {
+            if inside[tg.pieces[p].a] != inside[tg.pieces[p].b] {
+                crossing += v;
+            }
+        }
+    }
+    pieces_rhs(tg, cut) - crossing
+}
+
 /// Compiles the tour model with the given objective, caps and subtour cuts.
 pub fn compile(
     tg: &TerminalGraph,

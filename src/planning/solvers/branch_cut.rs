@@ -13,9 +13,9 @@
 //! large-scale symmetric traveling salesman problems", SIAM Review 33 (1991).
 
 use super::highs::MilpStatus;
-use super::tour_lp::{Lp, LpResult};
+use super::tour_lp::{core_columns, Lp, LpResult};
 use crate::error::{Error, Result};
-use crate::planning::model::tour::{component_cuts, cut_row, fractional_cuts, Cut, TourModel};
+use crate::planning::model::tour::{component_cuts, cut_terms, fractional_cuts, Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -27,8 +27,14 @@ const MAX_ROOT_ROUNDS: usize = 2000;
 /// A value within this of an integer counts as integral (tight, so that rounding an
 /// integral LP point cannot move a cap row by more than rounding noise).
 const INTEGRALITY: f64 = 1e-9;
+/// Columns of each terminal in the LP's first core (see [`super::tour_lp`]).
+const CORE_PER_TERMINAL: usize = 10;
+/// Optimal solves a cut's dual must stay zero for before it is purged from the LP.
+const PURGE_AGE: u32 = 200;
+/// Cuts purged at once at least (a rebuild costs the warm basis).
+const PURGE_AT_LEAST: usize = 100;
 /// Columns tried by strong branching at each node.
-const STRONG_CANDIDATES: usize = 6;
+const STRONG_CANDIDATES: usize = 4;
 
 /// What bounds one branch and cut.
 #[derive(Debug, Clone, Copy, Default)]
@@ -106,6 +112,19 @@ pub fn branch_and_cut(
     incumbent: Option<Vec<f64>>,
     limits: &SearchLimits,
 ) -> Result<BranchCutOutcome> {
+    search(tg, tour, cuts, incumbent, limits, Some(CORE_PER_TERMINAL))
+}
+
+/// [`branch_and_cut`] with the LP's first core of `core_per_terminal` columns a terminal
+/// (`None`: every column in the LP from the start).
+fn search(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    cuts: &mut Vec<Cut>,
+    incumbent: Option<Vec<f64>>,
+    limits: &SearchLimits,
+    core_per_terminal: Option<usize>,
+) -> Result<BranchCutOutcome> {
     let SearchLimits {
         deadline,
         threads,
@@ -117,27 +136,47 @@ pub fn branch_and_cut(
         .iter()
         .all(|c| (c - c.round()).abs() <= 1e-9);
     let value = |x: &[f64]| -> f64 { objective_coefs.iter().zip(x).map(|(c, v)| c * v).sum() };
+    let core = core_columns(
+        tg,
+        tour,
+        &objective_coefs,
+        incumbent.as_deref(),
+        core_per_terminal,
+    );
     let mut best: Option<(f64, Vec<f64>)> = incumbent.map(|x| (value(&x), x));
     let prunes = |bound: f64, best: &Option<(f64, Vec<f64>)>| match best {
         None => false,
         Some((ub, _)) if integral_costs => bound > ub - 1.0 + 1e-6,
         Some((ub, _)) => bound >= ub - 1e-9 * ub.abs().max(1.0),
     };
-    let mut lp = Lp::new(tour, threads, deadline)?;
-    let add_cuts = |lp: &mut Lp, cuts: &mut Vec<Cut>, found: Vec<Cut>| -> usize {
-        let mut added = 0;
-        for cut in found {
-            if cuts.contains(&cut) {
-                continue;
+    let mut lp = Lp::new(tour, threads, deadline, core)?;
+    // Whether each cut is in the LP (purged ones are not, until violated again).
+    let mut in_lp = vec![true; cuts.len()];
+    let add_cuts =
+        |lp: &mut Lp, cuts: &mut Vec<Cut>, in_lp: &mut Vec<bool>, found: Vec<Cut>| -> usize {
+            let mut added = 0;
+            let live = if found.is_empty() {
+                Default::default()
+            } else {
+                lp.live_pieces(tg, tour)
+            };
+            for cut in found {
+                let index = match cuts.iter().position(|c| *c == cut) {
+                    Some(i) if in_lp[i] => continue,
+                    Some(i) => i,
+                    None => {
+                        cuts.push(cut);
+                        in_lp.push(false);
+                        cuts.len() - 1
+                    }
+                };
+                let (terms, rhs) = cut_terms(tg, &live, &cuts[index]);
+                lp.add_cut_row(terms, rhs, index);
+                in_lp[index] = true;
+                added += 1;
             }
-            let (expr, rhs) = cut_row(tg, &tour.piece_cols, &cut);
-            let terms: Vec<(usize, f64)> = expr.terms.iter().map(|&(c, a)| (c.0, a)).collect();
-            lp.add_row(terms, rhs);
-            cuts.push(cut);
-            added += 1;
-        }
-        added
-    };
+            added
+        };
     let mut heap = BinaryHeap::new();
     heap.push(Node {
         bound: f64::NEG_INFINITY,
@@ -169,6 +208,13 @@ pub fn branch_and_cut(
             break;
         }
         nodes += 1;
+        // Cuts slack for long are purged once they are a quarter of the rows: each LP solve
+        // costs HiGHS a pass over the whole matrix.
+        if lp.aged_cuts(PURGE_AGE) >= (lp.rows.len() / 4).max(PURGE_AT_LEAST) {
+            for c in lp.purge(PURGE_AGE)? {
+                in_lp[c] = false;
+            }
+        }
         lp.set_bounds(&node.fixes);
         let max_rounds = if node.depth == 0 {
             MAX_ROOT_ROUNDS
@@ -179,11 +225,12 @@ pub fn branch_and_cut(
         // is a tour that meets every row (each round adds a cut it violates, so this ends).
         let mut rounds = 0;
         let solved = loop {
-            let (objective, x, reduced) = match lp.solve()? {
+            let (core_objective, x, core_reduced, duals) = match lp.solve()? {
                 LpResult::Optimal {
                     objective,
                     mut x,
                     reduced,
+                    duals,
                 } => {
                     // Into the node's bounds: HiGHS may step outside them within its tolerance,
                     // and a branch from outside would repeat the node.
@@ -191,12 +238,40 @@ pub fn branch_and_cut(
                         let (lo, hi) = lp.node_bounds(j);
                         *v = v.clamp(lo, hi);
                     }
-                    (objective, x, reduced)
+                    (objective, x, reduced, duals)
                 }
+                // Infeasible on the core: the whole LP decides.
+                LpResult::Infeasible if lp.enter_all()? => continue,
                 LpResult::Infeasible => break None,
                 // The deadline check below keeps the node open.
                 LpResult::TimedOut => break None,
             };
+            // The core's value bounds nothing until the columns outside are priced; before
+            // that it only steers (a core value that prunes is priced first).
+            let pieces = tour.piece_values(&x);
+            let integral = x.iter().all(|v| (v - v.round()).abs() <= INTEGRALITY);
+            let found = if prunes(core_objective, &best) {
+                Vec::new()
+            } else if integral {
+                component_cuts(tg, &pieces)
+            } else if rounds < max_rounds {
+                fractional_cuts(tg, &pieces)
+            } else {
+                Vec::new() // enough rounds here: branch on this point
+            };
+            if add_cuts(&mut lp, cuts, &mut in_lp, found) > 0 {
+                rounds += 1;
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    break None;
+                }
+                continue;
+            }
+            let priced = lp.price(core_objective, &core_reduced, &duals)?;
+            if priced.entered > 0 {
+                continue;
+            }
+            let objective = priced.bound.min(core_objective);
+            let reduced = priced.reduced;
             if node.depth == 0 {
                 root = Some(RootLp {
                     objective,
@@ -207,21 +282,17 @@ pub fn branch_and_cut(
             if prunes(objective, &best) {
                 break None;
             }
-            let pieces = tour.piece_values(&x);
-            let integral = x.iter().all(|v| (v - v.round()).abs() <= INTEGRALITY);
-            let found = if integral {
-                component_cuts(tg, &pieces)
-            } else if rounds < max_rounds {
-                fractional_cuts(tg, &pieces)
-            } else {
-                Vec::new() // enough rounds here: branch on this point
-            };
-            if add_cuts(&mut lp, cuts, found) > 0 {
-                rounds += 1;
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    break None;
+            if !integral && prunes(core_objective, &best) {
+                // Pruned on the core, not on the whole LP: separate this point after all.
+                let found = if rounds < max_rounds {
+                    fractional_cuts(tg, &pieces)
+                } else {
+                    Vec::new()
+                };
+                if add_cuts(&mut lp, cuts, &mut in_lp, found) > 0 {
+                    rounds += 1;
+                    continue;
                 }
-                continue;
             }
             let rounded: Vec<f64> = x.iter().map(|v| v.round()).collect();
             if integral && !lp.meets_rows(&rounded) {
@@ -240,6 +311,15 @@ pub fn branch_and_cut(
                     .collect();
                 let k = ones.len() as f64;
                 lp.add_ranged_row(ones, f64::NEG_INFINITY, k - 1.0);
+                continue;
+            }
+            if integral && !component_cuts(tg, &pieces).is_empty() {
+                // Its subtours were not separated because the core value pruned: do it now.
+                if add_cuts(&mut lp, cuts, &mut in_lp, component_cuts(tg, &pieces)) == 0 {
+                    return Err(Error::Solver(
+                        "an integral LP point breaks a subtour cut that is in the LP".into(),
+                    ));
+                }
                 continue;
             }
             break Some((objective, x, integral, reduced));
@@ -305,8 +385,13 @@ pub fn branch_and_cut(
                 fixes.push((j, clo, chi));
                 lp.set_bounds(&fixes);
                 bounds[side] = match lp.solve()? {
+                    LpResult::Infeasible if lp.has_outside() => objective,
                     LpResult::Infeasible => f64::INFINITY,
-                    LpResult::Optimal { objective: o, .. } => o.max(objective),
+                    LpResult::Optimal {
+                        objective: o,
+                        duals,
+                        ..
+                    } => lp.corrected_bound(o, &duals).max(objective),
                     // Out of time: the parent's bound, still valid.
                     LpResult::TimedOut => objective,
                 };
@@ -361,4 +446,117 @@ pub fn branch_and_cut(
         root,
         node_limited,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::Lex;
+    use crate::mission::Mission;
+    use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
+    use crate::planning::model::tour::compile;
+    use rand::{Rng, SeedableRng};
+
+    /// A complete graph on `n` random points, every node mandatory, with preferences.
+    fn random_tour(seed: u64, n: usize, closed: bool) -> TerminalGraph {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
+            .collect();
+        let mut text = String::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = ((pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1)).round() + 1.0;
+                let p: u32 = rng.random_range(0..5);
+                text.push_str(&format!("v{i} v{j} {d} {p}\n"));
+            }
+        }
+        let g = crate::io::edgelist::parse(&text, None).unwrap();
+        let all: Vec<_> = g.node_ids().collect();
+        let end = if closed { all[0] } else { all[n - 1] };
+        let m = Mission::new(all[0], end, all.clone());
+        TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), g.preference(e)))
+    }
+
+    #[test]
+    fn pricing_reduced_costs_are_highs_reduced_costs() {
+        let tg = random_tour(3, 25, true);
+        let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+        let mut lp = Lp::new(&tour, None, None, None).unwrap();
+        let LpResult::Optimal {
+            objective,
+            reduced,
+            duals,
+            ..
+        } = lp.solve().unwrap()
+        else {
+            panic!("the degree LP of a complete graph is feasible")
+        };
+        let priced = lp.price(objective, &reduced, &duals).unwrap();
+        assert_eq!(priced.entered, 0);
+        for (j, r) in reduced.iter().enumerate() {
+            let mine = lp.costs[j]
+                - lp.rows
+                    .iter()
+                    .zip(&duals)
+                    .flat_map(|((t, _, _), y)| t.iter().filter(|e| e.0 == j).map(move |e| e.1 * y))
+                    .sum::<f64>();
+            assert!(
+                (mine - r).abs() < 1e-6,
+                "column {j}: {mine} against HiGHS's {r}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_small_core_with_pricing_gives_the_optimum_of_every_column() {
+        for seed in 0..10 {
+            let tg = random_tour(seed, 22, seed % 2 == 0);
+            let limits = SearchLimits::default();
+            let mut distance_optimum = None;
+            // A poor first tour (terminals in index order) puts its columns in the core, so the
+            // core LP is feasible and only pricing can find the better columns.
+            let order: Vec<usize> = (0..22).chain(tg.is_closed().then_some(0)).collect();
+            let mut incumbent = Some(
+                order
+                    .windows(2)
+                    .map(|w| (w[0].min(w[1]), w[0].max(w[1])))
+                    .fold(vec![0.0; tg.pieces.len()], |mut x, pair| {
+                        x[tg.pieces.iter().position(|p| (p.a, p.b) == pair).unwrap()] = 1.0;
+                        x
+                    }),
+            );
+            // Distance, then preference under a distance cap (ties, and a dense row).
+            for objective in [StageObjective::Distance, StageObjective::Preference] {
+                let caps: Vec<Cap> = distance_optimum
+                    .map(|d: f64| Cap {
+                        criterion: Criterion::Distance,
+                        value: 1.05 * d,
+                    })
+                    .into_iter()
+                    .collect();
+                let model = |cuts: &[Cut]| compile(&tg, objective, &caps, cuts);
+                let all = search(&tg, &model(&[]), &mut Vec::new(), None, &limits, None).unwrap();
+                let mut cuts = Vec::new();
+                let start = incumbent.take();
+                let core = search(&tg, &model(&[]), &mut cuts, start, &limits, Some(2)).unwrap();
+                assert_eq!(all.status, MilpStatus::Optimal, "seed {seed} {objective:?}");
+                assert_eq!(core.status, all.status, "seed {seed} {objective:?}");
+                let (Some(x), Some(v)) = (core.values, core.objective) else {
+                    panic!("an optimal search has a tour");
+                };
+                assert!(
+                    (v - all.objective.unwrap()).abs() < 1e-9,
+                    "seed {seed} {objective:?}"
+                );
+                crate::planning::solvers::highs::check_point(&model(&cuts).model, &x, v).unwrap();
+                // The root LP bounds the optimum and prices every column.
+                let root = core.root.unwrap();
+                assert!(root.objective <= v + 1e-6);
+                assert_eq!(root.reduced.len(), x.len());
+                distance_optimum.get_or_insert(v);
+                incumbent = Some(x); // within the cap of the next stage
+            }
+        }
+    }
 }

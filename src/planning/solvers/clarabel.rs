@@ -45,8 +45,33 @@ impl LpOutcome {
     }
 }
 
-/// Solves the LP relaxation of `model`.
+/// Solves the LP relaxation of `model`, giving up after `time_limit` seconds.
+///
+/// clarabel checks its own time limit only between iterations, and not while it sets up
+/// (ordering and symbolic factorisation), which on a large model take longer than the limit.
+/// So with a limit the solve runs on a thread of its own and is abandoned when the limit
+/// passes (`NotSolved`): the thread then stops at clarabel's next check.
 pub fn lp_relaxation(model: &LinearModel, time_limit: Option<f64>) -> Result<LpOutcome> {
+    let Some(limit) = time_limit else {
+        return lp_relaxation_here(model, None);
+    };
+    let limit = limit.max(0.0);
+    let model = model.clone();
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        // The receiver is gone when the caller gave up: nothing to report then.
+        let _ = send.send(lp_relaxation_here(&model, Some(limit)));
+    });
+    match receive.recv_timeout(std::time::Duration::from_secs_f64(limit)) {
+        Ok(outcome) => outcome,
+        Err(_) => Ok(LpOutcome::NotSolved(format!(
+            "time limit: not solved within {limit:.1} s"
+        ))),
+    }
+}
+
+/// [`lp_relaxation`] on the calling thread.
+fn lp_relaxation_here(model: &LinearModel, time_limit: Option<f64>) -> Result<LpOutcome> {
     let n = model.columns.len();
     if n == 0 {
         // Nothing to solve (clarabel needs a variable): the zero point decides it.
