@@ -191,13 +191,13 @@ fn timed_json(args: &[&str]) -> (serde_json::Value, f64) {
 
 #[test]
 fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
-    // The reduced engine on a280 (280 mandatory nodes, with a zero-length edge): heuristic,
-    // branch and cut and LP bound all within the limit. The bound asked is 10 % or 1 s; the
-    // test allows 2 s on a shared CI machine, `agvplan bench` measures it exactly.
+    // The reduced engine on pcb442 (442 mandatory nodes; proving it takes minutes): pieces,
+    // heuristic, branch and cut and LP bound all within the limit. The bound asked is 10 % or
+    // 1 s; the test allows 2 s on a shared CI machine, `agvplan bench` measures it exactly.
     let (v, secs) = timed_json(&[
         "solve",
         "--graph",
-        "instances/tsplib/a280.tsp",
+        "instances/tsplib/pcb442.tsp",
         "--start",
         "1",
         "--end",
@@ -205,14 +205,14 @@ fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
         "--mandatory",
         "all",
         "--time-limit",
-        "3",
+        "2",
     ]);
     assert_eq!(v["status"], "time-limit");
-    assert!(
-        v["distance"].as_f64().unwrap() >= 2579.0,
-        "no walk beats the tour optimum here"
-    );
-    assert!(secs < 3.0 + 2.0, "{secs} s under a 3 s limit");
+    let distance = v["distance"].as_f64().expect("the first tour is kept");
+    if let Some(bound) = v["stages"][0]["dual_bound"].as_f64() {
+        assert!(bound <= distance, "bound {bound} above the walk {distance}");
+    }
+    assert!(secs < 2.0 + 2.0, "{secs} s under a 2 s limit");
     // The Pareto DP stopped by its deadline: a feasible plan, not called optimal.
     let (v, secs) = timed_json(&[
         "solve",

@@ -99,6 +99,9 @@ pub fn branch_and_cut_restricted(
                 // Tours outside cost more than z + tau; those inside at least the run's bound.
                 let outside = root.objective + tau;
                 run.dual_bound = Some(run.dual_bound.map_or(root.objective, |b| b.min(outside)));
+                // The run may have stopped before finding a tour as good as the one it was not
+                // given (it uses a column outside the restriction): keep the better.
+                keep_better(&mut run, best, &tour.model.dense_objective());
                 return Ok(whole(run, nodes, root));
             }
             // Infeasible over all columns.
@@ -109,6 +112,17 @@ pub fn branch_and_cut_restricted(
     let root = full.root.clone().unwrap_or(root);
     let nodes = nodes + full.nodes;
     Ok(whole(full, nodes, root))
+}
+
+/// Makes `tour` (column values) the outcome's incumbent if it has none or a worse one.
+fn keep_better(run: &mut BranchCutOutcome, tour: Option<Vec<f64>>, costs: &[f64]) {
+    let Some(x) = tour else { return };
+    let value: f64 = costs.iter().zip(&x).map(|(c, v)| c * v).sum();
+    if run.objective.is_none_or(|v| value < v) {
+        run.objective = Some(value);
+        run.values = Some(x);
+        run.dual_bound = run.dual_bound.map(|b| b.min(value));
+    }
 }
 
 /// An outcome as one of the whole model: all nodes counted, the whole model's root LP.
@@ -148,6 +162,44 @@ mod tests {
         let end = if closed { all[0] } else { all[n - 1] };
         let m = Mission::new(all[0], end, all.clone());
         TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), 0.0))
+    }
+
+    #[test]
+    fn a_search_stopped_early_keeps_the_tour_it_was_given() {
+        for seed in 0..12 {
+            let tg = random_tour(seed, 40, true);
+            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            // Terminals in index order: a poor tour, on columns outside any small restriction.
+            let order: Vec<usize> = (0..40).chain([0]).collect();
+            let mut given = vec![0.0; tg.pieces.len()];
+            for w in order.windows(2) {
+                let pair = (w[0].min(w[1]), w[0].max(w[1]));
+                given[tg.pieces.iter().position(|p| (p.a, p.b) == pair).unwrap()] = 1.0;
+            }
+            let value: f64 = model(&[])
+                .model
+                .dense_objective()
+                .iter()
+                .zip(&given)
+                .map(|(c, v)| c * v)
+                .sum();
+            let limits = SearchLimits {
+                node_limit: Some(1),
+                ..SearchLimits::default()
+            };
+            let mut cuts = Vec::new();
+            let run =
+                branch_and_cut_restricted(&tg, model, &mut cuts, Some(given), &limits, 60).unwrap();
+            let found = run.objective.expect("the given tour at least");
+            assert!(
+                found <= value + 1e-9,
+                "seed {seed}: {found} above the given {value}"
+            );
+            assert!(run.values.is_some());
+            if let Some(b) = run.dual_bound {
+                assert!(b <= found + 1e-9);
+            }
+        }
     }
 
     #[test]
