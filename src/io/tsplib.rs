@@ -96,6 +96,32 @@ enum Section {
     Skip,
 }
 
+/// The node labels of the `FIXED_EDGES_SECTION` pairs, if any (edges a TSPLIB tour must
+/// use). [`parse`] skips the section: a mission is its start, end and mandatory nodes, so a
+/// caller that wants the instance's own problem poses it from these (one fixed edge `(a, b)`
+/// makes the tour a Hamiltonian path from `a` to `b`, as in `linhp318`).
+pub fn fixed_edges(text: &str) -> Vec<(String, String)> {
+    let mut edges = Vec::new();
+    let mut inside = false;
+    for line in text.lines().map(str::trim) {
+        if line.starts_with("FIXED_EDGES_SECTION") {
+            inside = true;
+            continue;
+        }
+        if !inside {
+            continue;
+        }
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            [a, b] if a.parse::<i64>().is_ok() && b.parse::<i64>().is_ok() => {
+                edges.push((a.to_string(), b.to_string()))
+            }
+            _ => break, // -1, EOF or the next section
+        }
+    }
+    edges
+}
+
 /// Parses a TSPLIB95 `.tsp` file into a complete graph.
 pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
     let at = |line: usize| Location::new(file.clone(), Some(line));
@@ -421,5 +447,14 @@ mod tests {
         assert_eq!(g.node_count(), 3);
         let e = parse(&format!("NAME: x\nTYPE: TSPX\n{body}"), None).unwrap_err();
         assert!(e.to_string().contains("TSPX"), "{e}");
+    }
+
+    #[test]
+    fn fixed_edges_are_read_up_to_their_terminator() {
+        let text = "NAME: x\nTYPE: TSP\nDIMENSION: 3\nEDGE_WEIGHT_TYPE: EUC_2D\n\
+                    FIXED_EDGES_SECTION\n1 3\n-1\nNODE_COORD_SECTION\n1 0 0\n2 3 4\n3 6 8\nEOF\n";
+        assert_eq!(fixed_edges(text), vec![("1".to_string(), "3".to_string())]);
+        assert_eq!(parse(text, None).unwrap().node_count(), 3);
+        assert!(fixed_edges("NAME: x\nNODE_COORD_SECTION\n1 0 0\n").is_empty());
     }
 }
