@@ -538,3 +538,24 @@ fn bench_group_writes_markdown() {
         .contains("# Prediction time"));
     agvplan().args(["bench-predict"]).assert().code(2);
 }
+
+#[test]
+fn a_tsplib_file_s_fixed_edges_are_named_as_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("fixed.tsp");
+    let text = "NAME: fixed\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EUC_2D\nFIXED_EDGES_SECTION\n1 3\n-1\nNODE_COORD_SECTION\n1 0 0\n2 3 0\n3 3 4\n4 0 4\nEOF\n";
+    std::fs::write(&p, text).unwrap();
+    on_mission("solve", &p, ["1", "1", "all"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "FIXED_EDGES_SECTION [[\"1\",\"3\"]] is not part of the mission",
+        ));
+    // Without the section, no such note.
+    let q = dir.path().join("plain.tsp");
+    std::fs::write(&q, text.replace("FIXED_EDGES_SECTION\n1 3\n-1\n", "")).unwrap();
+    on_mission("solve", &q, ["1", "1", "all"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("FIXED_EDGES").not());
+}

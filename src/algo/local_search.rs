@@ -7,7 +7,7 @@
 //! Complexity: `O(n^2)` per improving full pass; `kicks` kicks of a few local moves each.
 //! Deterministic for a given `seed`.
 
-use super::neighbour_ils::improve_cycle;
+use super::neighbour_ils::{improve_cycle, nearest_lists};
 
 /// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,13 +30,18 @@ pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f
     c
 }
 
+/// Independent kicked searches [`good_order`] and [`improve_order`] run, from one start, each
+/// with its own seed: on clustered instances one search's result depends on its seed by up
+/// to 2 % (fl417, pr439), the best of several much less.
+pub const SEARCHES: usize = 8;
+
 /// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): nearest
-/// neighbour, 2-opt and Or-opt, then `kicks` local double-bridge kicks, stopping early at
-/// `until` (deterministic without it).
+/// neighbour, 2-opt and Or-opt, then `kicks` local double-bridge kicks, shared by
+/// [`SEARCHES`] searches in parallel, stopping early at `until` (deterministic without it).
 pub fn good_order(
     n: usize,
     ends: Ends,
-    cost: impl Fn(usize, usize) -> f64,
+    cost: impl Fn(usize, usize) -> f64 + Sync,
     kicks: usize,
     seed: u64,
     until: Option<std::time::Instant>,
@@ -46,19 +51,51 @@ pub fn good_order(
     }
     let mut order = nearest_neighbour(n, ends, &cost);
     improve(&mut order, ends, &cost);
+    let lists = nearest_lists(&order, &cost);
+    improve_order(&order, ends, &cost, &lists, kicks, seed, until)
+}
+
+/// The best of [`SEARCHES`] kicked searches from `order` (node 0 first; the path's end last),
+/// `kicks` kicks in all, moves towards the candidates in `lists` (see [`improve_cycle`]),
+/// stopping early at `until`; then the full 2-opt and Or-opt moves. Never worse than `order`.
+/// Deterministic for a given `seed` when `until` does not stop it.
+pub fn improve_order(
+    order: &[usize],
+    ends: Ends,
+    cost: &(impl Fn(usize, usize) -> f64 + Sync),
+    lists: &[Vec<usize>],
+    kicks: usize,
+    seed: u64,
+    until: Option<std::time::Instant>,
+) -> Vec<usize> {
+    use rayon::prelude::*;
     let fixed = match ends {
         Ends::Cycle => None,
         // The path's closing step (end, 0) stays: the cycle less it is the path.
         Ends::Path { end } => Some((end, 0)),
     };
-    let mut order = improve_cycle(&order, fixed, &cost, kicks, seed, until);
-    if let Ends::Path { end } = ends {
-        if order.get(1) == Some(&end) {
-            order[1..].reverse(); // 0, end, ..., x -> 0, x, ..., end
-        }
-    }
-    improve(&mut order, ends, &cost);
-    order
+    let per_search = kicks.div_ceil(SEARCHES);
+    let searched: Vec<(f64, Vec<usize>)> = (0..SEARCHES as u64)
+        .into_par_iter()
+        .map(|i| {
+            let seed = seed.wrapping_mul(SEARCHES as u64).wrapping_add(i);
+            let mut found = improve_cycle(order, fixed, cost, lists, per_search, seed, until);
+            if let Ends::Path { end } = ends {
+                if found.get(1) == Some(&end) {
+                    found[1..].reverse(); // 0, end, ..., x -> 0, x, ..., end
+                }
+            }
+            improve(&mut found, ends, cost);
+            (order_cost(&found, ends, cost), found)
+        })
+        .collect();
+    // The first of the least cost: the same whatever order the threads finish in.
+    let given = (order_cost(order, ends, cost), order.to_vec());
+    std::iter::once(given)
+        .chain(searched)
+        .reduce(|best, next| if next.0 < best.0 { next } else { best })
+        .map(|(_, o)| o)
+        .expect("at least the given order")
 }
 
 fn trivial(n: usize, ends: Ends) -> Vec<usize> {

@@ -199,13 +199,30 @@ impl<C: Fn(usize, usize) -> f64> Cycle<'_, C> {
     }
 }
 
+/// Each node's `NEIGHBOURS` cheapest other nodes of `order`, cheapest first (indexed by
+/// node; empty for nodes not in `order`). `O(n^2 log n)`.
+pub fn nearest_lists(order: &[usize], cost: &impl Fn(usize, usize) -> f64) -> Vec<Vec<usize>> {
+    let size = order.iter().max().map_or(0, |&m| m + 1);
+    let mut lists: Vec<Vec<usize>> = vec![Vec::new(); size];
+    for &v in order {
+        let mut others: Vec<usize> = order.iter().copied().filter(|&u| u != v).collect();
+        others.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)).then(a.cmp(&b)));
+        others.truncate(NEIGHBOURS);
+        lists[v] = others;
+    }
+    lists
+}
+
 /// Improves the cycle `order` by local search and `kicks` kicks (stopping early at `until`),
 /// never removing the edge `fixed`; returns the best cycle, rotated to start where `order`
-/// does. Deterministic for a given `seed` when `until` does not stop it.
+/// does. Moves from a node go towards the nodes of its list in `lists` (indexed by node), which
+/// must be sorted by cost from it ([`nearest_lists`], or any candidates so sorted).
+/// Deterministic for a given `seed` when `until` does not stop it.
 pub fn improve_cycle(
     order: &[usize],
     fixed: Option<(usize, usize)>,
     cost: &impl Fn(usize, usize) -> f64,
+    lists: &[Vec<usize>],
     kicks: usize,
     seed: u64,
     until: Option<std::time::Instant>,
@@ -215,13 +232,6 @@ pub fn improve_cycle(
         return order.to_vec();
     }
     let size = order.iter().max().map_or(0, |&m| m + 1);
-    let mut lists: Vec<Vec<usize>> = vec![Vec::new(); size];
-    for &v in order {
-        let mut others: Vec<usize> = order.iter().copied().filter(|&u| u != v).collect();
-        others.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)).then(a.cmp(&b)));
-        others.truncate(NEIGHBOURS);
-        lists[v] = others;
-    }
     let mut pos = vec![usize::MAX; size];
     for (p, &v) in order.iter().enumerate() {
         pos[v] = p;
@@ -237,7 +247,7 @@ pub fn improve_cycle(
     for &v in order {
         queued[v] = true;
     }
-    cycle.local_search(&lists, &mut queue, &mut queued);
+    cycle.local_search(lists, &mut queue, &mut queued);
     let mut best = cycle.total();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let span = KICK_SPAN.min((n - 2) / 3).max(1);
@@ -247,8 +257,11 @@ pub fn improve_cycle(
         }
         // Swap two adjacent segments: a [b .. c] [d .. e] f -> a [d .. e] [b .. c] f.
         let i = rng.random_range(0..n);
-        let l1 = rng.random_range(1..=span);
-        let l2 = rng.random_range(1..=span);
+        // Every second kick swaps segments anywhere (the classic double bridge): local kicks
+        // alone stay in one basin on clustered instances (fl417, pr439 in TSPLIB).
+        let wide = if kick % 2 == 1 { (n - 2) / 3 } else { span };
+        let l1 = rng.random_range(1..=wide);
+        let l2 = rng.random_range(1..=wide);
         let at = |k: usize| cycle.at(i + k);
         let (a, b, c, d, e, f) = (
             at(0),
@@ -269,7 +282,7 @@ pub fn improve_cycle(
                 queue.push_back(v);
             }
         }
-        cycle.local_search(&lists, &mut queue, &mut queued);
+        cycle.local_search(lists, &mut queue, &mut queued);
         let now = cycle.total();
         // Ties are kept too: on instances with many equal distances the search then drifts
         // across plateaus instead of stalling.
@@ -302,8 +315,9 @@ mod tests {
             .chain((1..n).filter(|&v| v != 7))
             .collect();
         let total = |o: &[usize]| (0..n).map(|k| cost(o[k], o[(k + 1) % n])).sum::<f64>();
-        let local = improve_cycle(&start, None, &cost, 0, 1, None);
-        let kicked = improve_cycle(&start, None, &cost, 5000, 1, None);
+        let lists = nearest_lists(&start, &cost);
+        let local = improve_cycle(&start, None, &cost, &lists, 0, 1, None);
+        let kicked = improve_cycle(&start, None, &cost, &lists, 5000, 1, None);
         assert!(total(&local) < 0.5 * total(&start));
         assert!(
             total(&kicked) < total(&local),
@@ -316,9 +330,12 @@ mod tests {
         sorted.sort_unstable();
         assert_eq!(sorted, (0..n).collect::<Vec<_>>());
         assert_eq!(kicked[0], 0);
-        assert_eq!(kicked, improve_cycle(&start, None, &cost, 5000, 1, None));
+        assert_eq!(
+            kicked,
+            improve_cycle(&start, None, &cost, &lists, 5000, 1, None)
+        );
         // With the edge (0, 7) fixed, it stays in the cycle.
-        let fixed = improve_cycle(&start, Some((7, 0)), &cost, 2000, 1, None);
+        let fixed = improve_cycle(&start, Some((7, 0)), &cost, &lists, 2000, 1, None);
         let has = |o: &[usize]| {
             (0..n).any(|k| {
                 let (a, b) = (o[k], o[(k + 1) % n]);

@@ -51,6 +51,12 @@ impl MissionArgs {
     /// Reads the graph with its metadata (geographic reference) and resolves the mission.
     pub fn load_document(&self) -> anyhow::Result<(GraphDocument, Mission)> {
         let doc = read_graph_document(&self.graph, graph_format(self.format.as_deref())?)?;
+        if let Some(fixed) = doc.metadata.get("fixed_edges") {
+            eprintln!(
+                "note: {}: its FIXED_EDGES_SECTION {fixed} is not part of the mission and is ignored (a mission is --start, --end and --mandatory; a tour with one fixed edge (a, b) is the walk from a to b through every other node)",
+                self.graph.display()
+            );
+        }
         let mission = Mission::from_labels(
             &doc.graph,
             &self.start,

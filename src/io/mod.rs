@@ -61,7 +61,7 @@ pub fn read_graph(path: &Path, format: Option<GraphFormat>) -> Result<Graph> {
 }
 
 /// Reads a graph file with its name and metadata (geographic reference, provenance) where the
-/// format has them.
+/// format has them; a TSPLIB file's fixed edges are its metadata `fixed_edges` (label pairs).
 pub fn read_graph_document(
     path: &Path,
     format: Option<GraphFormat>,
@@ -89,7 +89,19 @@ pub fn read_graph_document(
     match format {
         GraphFormat::Json => json::parse_document(&text, file),
         GraphFormat::EdgeList => plain(edgelist::parse(&text, file)),
-        GraphFormat::Tsplib => plain(tsplib::parse(&text, file)),
+        GraphFormat::Tsplib => {
+            let graph = tsplib::parse(&text, file)?;
+            let mut metadata = std::collections::BTreeMap::new();
+            let fixed = tsplib::fixed_edges(&text);
+            if !fixed.is_empty() {
+                metadata.insert("fixed_edges".into(), serde_json::json!(fixed));
+            }
+            Ok(json::GraphDocument {
+                graph,
+                metadata,
+                ..Default::default()
+            })
+        }
         GraphFormat::Nav2 => nav2::parse(&text, file),
     }
 }

@@ -5,7 +5,8 @@
 //!   objective's point on its front;
 //! - [`scalar_dp`]: shortest paths and Held-Karp, the cross-check;
 //! - [`epsilon_constraint`]: the exact front above the DP's target limit;
-//! - [`probe`]: the paper's greedy probe walk (a heuristic stage).
+//! - [`probe`]: the paper's greedy probe walk (a heuristic stage);
+//! - [`uncapped_tour`]: local-search tours for a stage without caps (the incumbents).
 
 pub(crate) mod bound_set;
 pub(crate) mod epsilon_constraint;
@@ -16,3 +17,4 @@ pub(crate) mod probe;
 pub(crate) mod reduced;
 pub(crate) mod scalar_dp;
 pub(crate) mod stages;
+pub(crate) mod uncapped_tour;

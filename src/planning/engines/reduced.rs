@@ -8,7 +8,7 @@
 //! they stay valid from stage to stage.
 
 use super::stages::{StageResult, StageSolution, StageSolver};
-use crate::algo::local_search::{good_order, Ends};
+use super::uncapped_tour::{available, least_distance_steps, tour_values, PairCosts};
 use crate::algo::Lex;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
@@ -138,45 +138,11 @@ impl<'a> ReducedRun<'a> {
         &self.pareto.as_ref().expect("just built").1
     }
 
-    /// A feasible tour to start from: a local-search tour for a stage without caps (one
-    /// piece per pair, so a plain travelling-salesman problem); with caps, the better of the
-    /// previous stage's order of terminals (least-distance pieces, so distance caps are met
-    /// where possible) and the previous stage's own tour, each improved by piece swaps that
-    /// keep the caps ([`improve_pieces`]).
+    /// A feasible tour to start from for a stage with caps: the better of the previous
+    /// stage's order of terminals (least-distance pieces, so distance caps are met where
+    /// possible) and the previous stage's own tour, each improved by piece swaps that keep the
+    /// caps ([`improve_pieces`]). (Without caps, [`PairCosts`] gives the tour.)
     fn start_tour(&self, tg: &TerminalGraph, tour: &TourModel, caps: &[Cap]) -> Option<Vec<f64>> {
-        let n = tg.nodes.len();
-        let costs = tour.model.dense_objective();
-        if caps.is_empty() {
-            let mut pair_cost = vec![f64::INFINITY; n * n];
-            for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
-                if let Some(c) = col {
-                    let v = &mut pair_cost[p.a * n + p.b];
-                    *v = v.min(costs[c.0]);
-                    pair_cost[p.b * n + p.a] = *v;
-                }
-            }
-            let ends = if tg.is_closed() {
-                Ends::Cycle
-            } else {
-                Ends::Path { end: tg.end }
-            };
-            // A kick costs the few local moves it triggers (neighbour lists, don't-look bits).
-            let kicks = 200 * n;
-            // The heuristic gets at most a third of the time left; the search the rest.
-            let until = self.deadline.map(|d| {
-                let now = Instant::now();
-                now + d.saturating_duration_since(now) / 3
-            });
-            let mut order = good_order(n, ends, |a, b| pair_cost[a * n + b], kicks, 0, until);
-            if tg.is_closed() {
-                order.push(0);
-            }
-            let steps = least_distance_steps(tg, tour, &order)?;
-            let x = tour_values(tour, &steps);
-            // Strictly within every row: a tour that meets a lowered cap only within a
-            // tolerance would be found again (the epsilon-constraint loop would not move).
-            return satisfies_strictly(&tour.model, &x).then_some(x);
-        }
         let mut candidates = Vec::new();
         if let Some(order) = &self.last_order {
             candidates.extend(least_distance_steps(tg, tour, order));
@@ -342,53 +308,12 @@ struct PieceRoot {
     reduced: Vec<f64>,
 }
 
-/// The least-distance piece (then least preference) of each step of `order`, if every step
-/// has a piece in the model.
-fn least_distance_steps(
-    tg: &TerminalGraph,
-    tour: &TourModel,
-    order: &[usize],
-) -> Option<Vec<usize>> {
-    order
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
-            tg.pieces
-                .iter()
-                .enumerate()
-                .filter(|&(i, p)| (p.a, p.b) == (a, b) && available(tour, i))
-                .min_by(|(_, p), (_, q)| {
-                    p.distance
-                        .total_cmp(&q.distance)
-                        .then(p.preference.total_cmp(&q.preference))
-                })
-                .map(|(i, _)| i)
-        })
-        .collect()
-}
-
 /// A piece's cost in `criterion`.
 fn piece_cost(criterion: Criterion, p: &Piece) -> f64 {
     match criterion {
         Criterion::Distance => p.distance,
         Criterion::Preference => p.preference,
     }
-}
-
-/// Whether piece `i` has a column that may be used.
-fn available(tour: &TourModel, i: usize) -> bool {
-    tour.piece_cols[i].is_some_and(|c| tour.model.columns[c.0].upper > 0.0)
-}
-
-/// The column values of a tour given by its steps' pieces.
-fn tour_values(tour: &TourModel, steps: &[usize]) -> Vec<f64> {
-    let mut x = vec![0.0; tour.model.columns.len()];
-    for &p in steps {
-        if let Some(c) = tour.piece_cols[p] {
-            x[c.0] += 1.0;
-        }
-    }
-    x
 }
 
 /// Best-improvement piece swaps on a fixed order of terminals: each round replaces the piece
@@ -491,14 +416,46 @@ impl StageSolver for ReducedRun<'_> {
         };
         report.excluded_pieces = excluded.as_ref().map(|e| e.iter().filter(|&&e| e).count());
         let tour = model(&self.cuts);
-        let start = self.start_tour(&tg, &tour, &model_caps);
+        // A local search gets at most a third of the time left; the search the rest.
+        let until = || {
+            self.deadline.map(|d| {
+                let now = Instant::now();
+                now + d.saturating_duration_since(now) / 3
+            })
+        };
+        let uncapped = model_caps.is_empty().then(|| PairCosts::new(&tg, &tour));
+        let first_order = uncapped.as_ref().map(|p| p.first_order(until()));
+        let start = match (&uncapped, &first_order) {
+            (Some(pairs), Some(order)) => pairs
+                .values(&tg, &tour, order)
+                // Strictly within every row: a tour that meets a lowered cap only within a
+                // tolerance would be found again (the epsilon-constraint loop would not move).
+                .filter(|x| satisfies_strictly(&tour.model, x)),
+            _ => self.start_tour(&tg, &tour, &model_caps),
+        };
+        // After the root LP, the search again with candidates by reduced cost.
+        let polish = |root: &RootLp| -> Option<Vec<f64>> {
+            let (pairs, order) = (uncapped.as_ref()?, first_order.as_ref()?);
+            let better = pairs.polished_order(&tg, &tour, root, order, until());
+            pairs
+                .values(&tg, &tour, &better)
+                .filter(|x| satisfies_strictly(&tour.model, x))
+        };
         let limits = SearchLimits {
             deadline: self.deadline,
             threads: self.settings.threads,
             node_limit: None,
         };
         let first = COLUMNS_PER_TERMINAL * tg.nodes.len();
-        let outcome = branch_and_cut_restricted(&tg, model, &mut self.cuts, start, &limits, first)?;
+        let outcome = branch_and_cut_restricted(
+            &tg,
+            model,
+            &mut self.cuts,
+            start,
+            Some(&polish),
+            &limits,
+            first,
+        )?;
         // The final model; the tour must satisfy all of it and every cut found. The cuts are
         // checked on the tour's pieces: as rows on every column they would cost the time of
         // compiling thousands of rows of up to n^2/4 terms, after the time limit.

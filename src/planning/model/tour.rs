@@ -11,6 +11,7 @@
 //! relaxation (minimum cuts, [`fractional_cuts`]) and by integer solutions (components,
 //! [`component_cuts`]).
 
+use super::blossom::blossom_cuts;
 use super::formulation::{Cap, Criterion, StageObjective};
 use super::linear::{Col, LinExpr, LinearModel, Sense};
 use crate::algo::max_flow::FlowNetwork;
@@ -123,22 +124,18 @@ fn pieces_rhs(tg: &TerminalGraph, cut: &Cut) -> f64 {
 
 /// A cut as a row on the piece columns: crossings `>=` the returned right-hand side.
 pub fn cut_row(tg: &TerminalGraph, piece_cols: &[Option<Col>], cut: &Cut) -> (LinExpr, f64) {
-    let n = tg.nodes.len();
+    let pieces: Vec<(usize, usize, usize)> = tg
+        .pieces
+        .iter()
+        .zip(piece_cols)
+        .filter_map(|(p, col)| col.map(|c| (p.a, p.b, c.0)))
+        .collect();
+    let (terms, rhs) = cut_terms(tg, &pieces, cut);
     let mut crossing = LinExpr::new();
-    for set in &cut.sets {
-        let mut inside = vec![false; n];
-        for &v in set {
-            inside[v] = true;
-        }
-        for (p, col) in tg.pieces.iter().zip(piece_cols) {
-            if let Some(col) = *col {
-                if inside[p.a] != inside[p.b] {
-                    crossing.add(col, 1.0);
-                }
-            }
-        }
+    for (col, coefficient) in terms {
+        crossing.add(Col(col), coefficient);
     }
-    (crossing.normalized(), pieces_rhs(tg, cut))
+    (crossing.normalized(), rhs)
 }
 
 /// A cut as a row on the given pieces only, each `(a, b, column)`: the terms of
@@ -372,100 +369,6 @@ fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
         }
     }
     found.into_iter().map(Cut::subtour).collect()
-}
-
-/// Combs violated at a point that satisfies eq. R1 and R2, by the heuristic of Padberg and
-/// Hong (1980): each handle is a component of the edges with `eps < x < 1 - eps`, its teeth
-/// the edges with `x >= 1 - eps` and one end in it; a node outside shared by two teeth joins
-/// the handle. An odd number `k >= 3` of disjoint teeth gives a comb, kept if the point
-/// violates it (checked on the point, so the thresholds `eps` only steer the search).
-/// Parallel pieces count as one edge.
-pub fn blossom_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
-    let n = tg.nodes.len();
-    let mut pair: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
-    for (p, &v) in tg.pieces.iter().zip(values) {
-        if v > 1e-9 {
-            *pair.entry((p.a, p.b)).or_default() += v;
-        }
-    }
-    if !tg.is_closed() {
-        *pair.entry((0, tg.end)).or_default() += 1.0;
-    }
-    let crossing = |inside: &[bool]| -> f64 {
-        pair.iter()
-            .filter(|(&(a, b), _)| inside[a] != inside[b])
-            .map(|(_, &v)| v)
-            .sum()
-    };
-    let mut found: Vec<Cut> = Vec::new();
-    for eps in [1e-6, 0.1, 0.3] {
-        let mut sets = UnionFind::<usize>::new(n);
-        let mut fractional = vec![false; n];
-        for (&(a, b), &v) in &pair {
-            if v > eps && v < 1.0 - eps {
-                sets.union(a, b);
-                fractional[a] = true;
-                fractional[b] = true;
-            }
-        }
-        let mut handles: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-        for v in (0..n).filter(|&v| fractional[v]) {
-            handles.entry(sets.find_mut(v)).or_default().push(v);
-        }
-        for handle in handles.into_values() {
-            let mut inside = vec![false; n];
-            for &v in &handle {
-                inside[v] = true;
-            }
-            // Teeth; an outside node shared by two teeth joins the handle, until none is.
-            let teeth = loop {
-                let teeth: Vec<(usize, usize)> = pair
-                    .iter()
-                    .filter(|&(&(a, b), &v)| v >= 1.0 - eps && inside[a] != inside[b])
-                    .map(|(&(a, b), _)| if inside[a] { (a, b) } else { (b, a) })
-                    .collect();
-                let mut outside: Vec<usize> = teeth.iter().map(|t| t.1).collect();
-                outside.sort_unstable();
-                let shared: Vec<usize> = outside
-                    .windows(2)
-                    .filter(|w| w[0] == w[1])
-                    .map(|w| w[0])
-                    .collect();
-                if shared.is_empty() {
-                    break teeth;
-                }
-                for v in shared {
-                    inside[v] = true;
-                }
-            };
-            let mut inner: Vec<usize> = teeth.iter().map(|t| t.0).collect();
-            inner.sort_unstable();
-            let disjoint = inner.windows(2).all(|w| w[0] != w[1]);
-            let k = teeth.len();
-            if k < 3 || k % 2 == 0 || !disjoint || inside.iter().all(|&i| i) {
-                continue;
-            }
-            let mut lhs = crossing(&inside);
-            for &(a, b) in &teeth {
-                let mut t = vec![false; n];
-                t[a] = true;
-                t[b] = true;
-                lhs += crossing(&t);
-            }
-            if lhs < 3.0 * k as f64 + 1.0 - 1e-6 {
-                let handle: TerminalSet = (0..n).filter(|&v| inside[v]).collect();
-                let teeth: Vec<TerminalSet> = teeth
-                    .iter()
-                    .map(|&(a, b)| vec![a.min(b), a.max(b)])
-                    .collect();
-                let cut = Cut::comb(handle, teeth);
-                if !found.contains(&cut) {
-                    found.push(cut);
-                }
-            }
-        }
-    }
-    found
 }
 
 #[cfg(test)]

@@ -313,9 +313,14 @@ fn search(
                 lp.add_ranged_row(ones, f64::NEG_INFINITY, k - 1.0);
                 continue;
             }
-            if integral && !component_cuts(tg, &pieces).is_empty() {
+            let subtours = if integral {
+                component_cuts(tg, &pieces)
+            } else {
+                Vec::new()
+            };
+            if !subtours.is_empty() {
                 // Its subtours were not separated because the core value pruned: do it now.
-                if add_cuts(&mut lp, cuts, &mut in_lp, component_cuts(tg, &pieces)) == 0 {
+                if add_cuts(&mut lp, cuts, &mut in_lp, subtours) == 0 {
                     return Err(Error::Solver(
                         "an integral LP point breaks a subtour cut that is in the LP".into(),
                     ));
@@ -451,32 +456,9 @@ fn search(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algo::Lex;
-    use crate::mission::Mission;
     use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
     use crate::planning::model::tour::compile;
-    use rand::{Rng, SeedableRng};
-
-    /// A complete graph on `n` random points, every node mandatory, with preferences.
-    fn random_tour(seed: u64, n: usize, closed: bool) -> TerminalGraph {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let pts: Vec<(f64, f64)> = (0..n)
-            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
-            .collect();
-        let mut text = String::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                let d = ((pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1)).round() + 1.0;
-                let p: u32 = rng.random_range(0..5);
-                text.push_str(&format!("v{i} v{j} {d} {p}\n"));
-            }
-        }
-        let g = crate::io::edgelist::parse(&text, None).unwrap();
-        let all: Vec<_> = g.node_ids().collect();
-        let end = if closed { all[0] } else { all[n - 1] };
-        let m = Mission::new(all[0], end, all.clone());
-        TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), g.preference(e)))
-    }
+    use crate::planning::solvers::test_tours::{index_order_tour, random_tour};
 
     #[test]
     fn pricing_reduced_costs_are_highs_reduced_costs() {
@@ -516,16 +498,7 @@ mod tests {
             let mut distance_optimum = None;
             // A poor first tour (terminals in index order) puts its columns in the core, so the
             // core LP is feasible and only pricing can find the better columns.
-            let order: Vec<usize> = (0..22).chain(tg.is_closed().then_some(0)).collect();
-            let mut incumbent = Some(
-                order
-                    .windows(2)
-                    .map(|w| (w[0].min(w[1]), w[0].max(w[1])))
-                    .fold(vec![0.0; tg.pieces.len()], |mut x, pair| {
-                        x[tg.pieces.iter().position(|p| (p.a, p.b) == pair).unwrap()] = 1.0;
-                        x
-                    }),
-            );
+            let mut incumbent = Some(index_order_tour(&tg));
             // Distance, then preference under a distance cap (ties, and a dense row).
             for objective in [StageObjective::Distance, StageObjective::Preference] {
                 let caps: Vec<Cap> = distance_optimum

@@ -6,4 +6,6 @@ pub(crate) mod branch_cut;
 pub mod clarabel;
 pub mod highs;
 pub(crate) mod restricted;
+#[cfg(test)]
+pub(crate) mod test_tours;
 mod tour_lp;

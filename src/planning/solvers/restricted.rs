@@ -17,6 +17,9 @@ use crate::error::Result;
 use crate::planning::model::tour::{Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 
+/// A heuristic given the root LP: a feasible tour's column values, if it finds one.
+pub type Polish<'a> = &'a dyn Fn(&RootLp) -> Option<Vec<f64>>;
+
 /// Columns per terminal in the first restriction the reduced engine asks for.
 pub(crate) const COLUMNS_PER_TERMINAL: usize = 8;
 /// The restriction grows by this factor (in columns) while it holds no tour.
@@ -26,12 +29,15 @@ const GROWTH: usize = 4;
 /// documentation), the `first` of least reduced cost to begin with (none with at most twice
 /// that many columns); the outcome is that of the whole model, with its root LP. `compile` gives
 /// the model with the cuts found so far (each search adds its cuts to `cuts` and expects
-/// the model it is given to hold every earlier one).
+/// the model it is given to hold every earlier one). `polish`, given the root LP, may return a
+/// feasible tour (column values): the better of it and the root's incumbent goes on.
+#[allow(clippy::too_many_arguments)]
 pub fn branch_and_cut_restricted(
     tg: &TerminalGraph,
     compile: impl Fn(&[Cut]) -> TourModel,
     cuts: &mut Vec<Cut>,
     incumbent: Option<Vec<f64>>,
+    polish: Option<Polish>,
     limits: &SearchLimits,
     first: usize,
 ) -> Result<BranchCutOutcome> {
@@ -52,7 +58,14 @@ pub fn branch_and_cut_restricted(
         return Ok(at_root);
     };
     let mut nodes = at_root.nodes;
+    let costs = tour.model.dense_objective();
+    let value = |x: &[f64]| -> f64 { costs.iter().zip(x).map(|(c, v)| c * v).sum() };
     let mut best = at_root.values.clone();
+    if let Some(polished) = polish.and_then(|p| p(&root)) {
+        if best.as_ref().is_none_or(|b| value(&polished) < value(b)) {
+            best = Some(polished);
+        }
+    }
     let reduced = |j: usize| {
         if root.x[j] <= 1e-9 {
             root.reduced[j].max(0.0)
@@ -101,7 +114,7 @@ pub fn branch_and_cut_restricted(
                 run.dual_bound = Some(run.dual_bound.map_or(root.objective, |b| b.min(outside)));
                 // The run may have stopped before finding a tour as good as the one it was not
                 // given (it uses a column outside the restriction): keep the better.
-                keep_better(&mut run, best, &tour.model.dense_objective());
+                keep_better(&mut run, best, &costs);
                 return Ok(whole(run, nodes, root));
             }
             // Infeasible over all columns.
@@ -138,44 +151,16 @@ fn whole(run: BranchCutOutcome, nodes: usize, root: RootLp) -> BranchCutOutcome 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algo::Lex;
-    use crate::mission::Mission;
     use crate::planning::model::formulation::StageObjective;
     use crate::planning::model::tour::compile;
-    use rand::{Rng, SeedableRng};
-
-    /// A complete graph on `n` random points (integer distances), every node mandatory.
-    fn random_tour(seed: u64, n: usize, closed: bool) -> TerminalGraph {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let pts: Vec<(f64, f64)> = (0..n)
-            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
-            .collect();
-        let mut text = String::new();
-        for i in 0..n {
-            for j in i + 1..n {
-                let d = ((pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1)).round() + 1.0;
-                text.push_str(&format!("v{i} v{j} {d}\n"));
-            }
-        }
-        let g = crate::io::edgelist::parse(&text, None).unwrap();
-        let all: Vec<_> = g.node_ids().collect();
-        let end = if closed { all[0] } else { all[n - 1] };
-        let m = Mission::new(all[0], end, all.clone());
-        TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), 0.0))
-    }
+    use crate::planning::solvers::test_tours::{index_order_tour, random_tour};
 
     #[test]
     fn a_search_stopped_early_keeps_the_tour_it_was_given() {
         for seed in 0..12 {
             let tg = random_tour(seed, 40, true);
             let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
-            // Terminals in index order: a poor tour, on columns outside any small restriction.
-            let order: Vec<usize> = (0..40).chain([0]).collect();
-            let mut given = vec![0.0; tg.pieces.len()];
-            for w in order.windows(2) {
-                let pair = (w[0].min(w[1]), w[0].max(w[1]));
-                given[tg.pieces.iter().position(|p| (p.a, p.b) == pair).unwrap()] = 1.0;
-            }
+            let given = index_order_tour(&tg);
             let value: f64 = model(&[])
                 .model
                 .dense_objective()
@@ -189,7 +174,8 @@ mod tests {
             };
             let mut cuts = Vec::new();
             let run =
-                branch_and_cut_restricted(&tg, model, &mut cuts, Some(given), &limits, 60).unwrap();
+                branch_and_cut_restricted(&tg, model, &mut cuts, Some(given), None, &limits, 60)
+                    .unwrap();
             let found = run.objective.expect("the given tour at least");
             assert!(
                 found <= value + 1e-9,
@@ -200,6 +186,46 @@ mod tests {
                 assert!(b <= found + 1e-9);
             }
         }
+    }
+
+    #[test]
+    fn a_polished_tour_goes_on_as_the_incumbent() {
+        let mut needed = 0;
+        for seed in 0..8 {
+            let tg = random_tour(seed, 40, true);
+            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            let limits = SearchLimits::default();
+            let whole = branch_and_cut(&tg, &model(&[]), &mut Vec::new(), None, &limits).unwrap();
+            let optimum = whole.values.clone().unwrap();
+            // One node a search: the restricted search cannot find the optimum itself.
+            let limits = SearchLimits {
+                node_limit: Some(1),
+                ..SearchLimits::default()
+            };
+            let given = index_order_tour(&tg);
+            let run = |polish: Option<Polish>| {
+                branch_and_cut_restricted(
+                    &tg,
+                    model,
+                    &mut Vec::new(),
+                    Some(given.clone()),
+                    polish,
+                    &limits,
+                    60,
+                )
+                .unwrap()
+            };
+            let without = run(None);
+            let with = run(Some(&|_: &RootLp| Some(optimum.clone())));
+            assert_eq!(with.objective, whole.objective, "seed {seed}");
+            if without.objective != whole.objective {
+                needed += 1;
+            }
+        }
+        assert!(
+            needed > 0,
+            "every search found the optimum without the polish"
+        );
     }
 
     #[test]
@@ -215,7 +241,8 @@ mod tests {
             for first in [0, 60, 150, 300] {
                 let mut cuts = Vec::new();
                 let run =
-                    branch_and_cut_restricted(&tg, model, &mut cuts, None, &limits, first).unwrap();
+                    branch_and_cut_restricted(&tg, model, &mut cuts, None, None, &limits, first)
+                        .unwrap();
                 assert_eq!(run.status, MilpStatus::Optimal, "seed {seed} first {first}");
                 assert_eq!(run.objective, whole.objective, "seed {seed} first {first}");
                 assert!(run.root.is_some());

@@ -262,16 +262,13 @@ impl Lp {
         duals: &[f64],
     ) -> Result<Pricing> {
         let mut rc = self.reduced_costs(duals);
-        let mut bound = objective;
+        let bound = objective + self.outside_correction(&rc);
         let mut entering: Vec<(f64, usize)> = Vec::new();
         for j in 0..rc.len() {
             if self.in_core[j] {
                 rc[j] = reduced[j];
-            } else if !self.fixed_at_zero(j) && rc[j] < 0.0 {
-                bound += rc[j] * self.upper[j];
-                if rc[j] < -PRICING_TOLERANCE {
-                    entering.push((rc[j], j));
-                }
+            } else if !self.fixed_at_zero(j) && rc[j] < -PRICING_TOLERANCE {
+                entering.push((rc[j], j));
             }
         }
         entering.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -290,12 +287,16 @@ impl Lp {
         if !self.has_outside() {
             return objective;
         }
-        let rc = self.reduced_costs(duals);
-        objective
-            + (0..rc.len())
-                .filter(|&j| !self.in_core[j] && !self.fixed_at_zero(j))
-                .map(|j| rc[j].min(0.0) * self.upper[j])
-                .sum::<f64>()
+        objective + self.outside_correction(&self.reduced_costs(duals))
+    }
+
+    /// `sum min(0, rc_j) u_j` over the open columns outside the core: what they could lower
+    /// the core's objective by, at most (the Lagrangian correction of a core bound).
+    fn outside_correction(&self, rc: &[f64]) -> f64 {
+        (0..rc.len())
+            .filter(|&j| !self.in_core[j] && !self.fixed_at_zero(j))
+            .map(|j| rc[j].min(0.0) * self.upper[j])
+            .sum()
     }
 
     /// Brings every column outside the core in; whether there was one.
