@@ -9,10 +9,19 @@
 //! every tour whether or not the edges of `F` share ends (Padberg and Rao's form). Parallel
 //! pieces count as one edge; the closing step of an open walk is an edge of value 1.
 
-use super::tour::{Cut, TerminalSet};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use petgraph::unionfind::UnionFind;
 use std::collections::BTreeMap;
+
+/// A comb with single-edge teeth: its handle and teeth (sets of terminals, sorted); as a cut,
+/// the crossings of all of them sum to at least `3 k + 1` for `k` teeth (eq. R4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Blossom {
+    /// The handle.
+    pub handle: Vec<usize>,
+    /// The teeth, each the two ends of an edge.
+    pub teeth: Vec<Vec<usize>>,
+}
 
 /// The point's value on each terminal pair (parallel pieces summed), with the closing step
 /// of an open walk as a pair of value 1.
@@ -35,7 +44,7 @@ fn violated_comb(
     pair: &BTreeMap<(usize, usize), f64>,
     inside: &[bool],
     teeth: &[(usize, usize)],
-) -> Option<Cut> {
+) -> Option<Blossom> {
     let k = teeth.len();
     if k < 3 || k.is_multiple_of(2) {
         return None;
@@ -53,13 +62,13 @@ fn violated_comb(
     if lhs >= 3.0 * k as f64 + 1.0 - 1e-6 {
         return None;
     }
-    let handle: TerminalSet = (0..inside.len()).filter(|&v| inside[v]).collect();
-    let mut teeth: Vec<TerminalSet> = teeth
+    let handle: Vec<usize> = (0..inside.len()).filter(|&v| inside[v]).collect();
+    let mut teeth: Vec<Vec<usize>> = teeth
         .iter()
         .map(|&(a, b)| vec![a.min(b), a.max(b)])
         .collect();
     teeth.sort_unstable();
-    Some(Cut::comb(handle, teeth))
+    Some(Blossom { handle, teeth })
 }
 
 /// Combs violated at a point that satisfies eq. R1 and R2, by the heuristic of Padberg and
@@ -68,10 +77,10 @@ fn violated_comb(
 /// the handle. An odd number `k >= 3` of disjoint teeth gives a comb, kept if the point
 /// violates it (checked on the point, so the thresholds `eps` only steer the search).
 /// Parallel pieces count as one edge.
-pub fn blossom_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
+pub fn blossoms(tg: &TerminalGraph, values: &[f64]) -> Vec<Blossom> {
     let n = tg.nodes.len();
     let pair = pair_values(tg, values);
-    let mut found: Vec<Cut> = Vec::new();
+    let mut found: Vec<Blossom> = Vec::new();
     for eps in [1e-6, 0.1, 0.3] {
         let mut sets = UnionFind::<usize>::new(n);
         let mut fractional = vec![false; n];
@@ -134,8 +143,8 @@ mod tests {
     use super::*;
     use crate::planning::solvers::test_tours::random_tour;
 
-    /// The crossings of `cut` at the point with these pair values, less its right-hand side.
-    fn slack(cut: &Cut, value: &dyn Fn(usize, usize) -> f64, n: usize) -> f64 {
+    /// The crossings of the blossom's sets at the point with these pair values, less `3 k + 1`.
+    fn slack(cut: &Blossom, value: &dyn Fn(usize, usize) -> f64, n: usize) -> f64 {
         let crossing = |set: &[usize]| -> f64 {
             let mut c = 0.0;
             for a in 0..n {
@@ -147,7 +156,8 @@ mod tests {
             }
             c
         };
-        cut.sets.iter().map(|s| crossing(s)).sum::<f64>() - cut.rhs
+        let k = cut.teeth.len() as f64;
+        crossing(&cut.handle) + cut.teeth.iter().map(|t| crossing(t)).sum::<f64>() - (3.0 * k + 1.0)
     }
 
     #[test]
@@ -168,11 +178,11 @@ mod tests {
             }
         };
         let values: Vec<f64> = tg.pieces.iter().map(|p| prism(p.a, p.b)).collect();
-        let found = blossom_cuts(&tg, &values);
+        let found = blossoms(&tg, &values);
         assert!(!found.is_empty());
         for cut in &found {
             assert!(slack(cut, &prism, 6) < -0.5, "{cut:?}");
-            assert_eq!(cut.sets.len(), 4, "a handle and three teeth: {cut:?}");
+            assert_eq!(cut.teeth.len(), 3, "{cut:?}");
             // Every tour through the 6 nodes meets it (the 120 orders from node 0: each of the
             // 60 cycles both ways).
             let mut order = [1, 2, 3, 4, 5];
@@ -197,7 +207,7 @@ mod tests {
             .iter()
             .map(|p| f64::from(u8::from(p.b == p.a + 1 || (p.a, p.b) == (0, 5))))
             .collect();
-        assert!(blossom_cuts(&tg, &tour).is_empty());
+        assert!(blossoms(&tg, &tour).is_empty());
     }
 
     fn permute(items: &mut [usize], k: usize, visit: &mut dyn FnMut(&[usize])) {

@@ -11,7 +11,7 @@
 //! relaxation (minimum cuts, [`fractional_cuts`]) and by integer solutions (components,
 //! [`component_cuts`]).
 
-use super::blossom::blossom_cuts;
+use super::blossom::blossoms;
 use super::formulation::{Cap, Criterion, StageObjective};
 use super::linear::{Col, LinExpr, LinearModel, Sense};
 use crate::algo::max_flow::FlowNetwork;
@@ -294,11 +294,14 @@ pub fn component_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
 
 /// Cuts violated at a fractional point: first eq. R2, exactly (for each terminal not yet in
 /// a found set, a minimum cut between it and the start, by Dinic's algorithm); if none is
-/// violated (up to `1e-6`), combs by the blossom heuristic ([`blossom_cuts`]).
+/// violated (up to `1e-6`), combs by the blossom heuristic ([`blossoms`]).
 pub fn fractional_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     let subtours = subtour_cuts(tg, values);
     if subtours.is_empty() {
-        blossom_cuts(tg, values)
+        blossoms(tg, values)
+            .into_iter()
+            .map(|b| Cut::comb(b.handle, b.teeth))
+            .collect()
     } else {
         subtours
     }
