@@ -33,14 +33,7 @@ impl PairCosts {
     pub(crate) fn new(tg: &TerminalGraph, tour: &TourModel) -> Self {
         let n = tg.nodes.len();
         let costs = tour.model.dense_objective();
-        let mut cost = vec![f64::INFINITY; n * n];
-        for (i, p) in tg.pieces.iter().enumerate() {
-            if let Some(c) = tour.piece_cols[i].filter(|_| available(tour, i)) {
-                let v = cost[p.a * n + p.b].min(costs[c.0]);
-                cost[p.a * n + p.b] = v;
-                cost[p.b * n + p.a] = v;
-            }
-        }
+        let cost = pair_minimum(tg, tour, |c| costs[c]);
         let ends = if tg.is_closed() {
             Ends::Cycle
         } else {
@@ -72,19 +65,13 @@ impl PairCosts {
         until: Option<Instant>,
     ) -> Vec<usize> {
         let n = self.n;
-        let mut reduced = vec![f64::INFINITY; n * n];
-        for (i, p) in tg.pieces.iter().enumerate() {
-            if let Some(c) = tour.piece_cols[i].filter(|_| available(tour, i)) {
-                let rc = if root.x[c.0] > 1e-9 {
-                    0.0
-                } else {
-                    root.reduced[c.0].max(0.0)
-                };
-                let v = reduced[p.a * n + p.b].min(rc);
-                reduced[p.a * n + p.b] = v;
-                reduced[p.b * n + p.a] = v;
+        let reduced = pair_minimum(tg, tour, |c| {
+            if root.x[c] > 1e-9 {
+                0.0
+            } else {
+                root.reduced[c].max(0.0)
             }
-        }
+        });
         let lists: Vec<Vec<usize>> = (0..n)
             .map(|v| {
                 let mut others: Vec<usize> = (0..n)
@@ -125,6 +112,21 @@ impl PairCosts {
         let steps = least_distance_steps(tg, tour, &order)?;
         Some(tour_values(tour, &steps))
     }
+}
+
+/// The least `value` (of a column) over each terminal pair's usable pieces, as a symmetric
+/// `n x n` matrix (infinite for a pair with none).
+fn pair_minimum(tg: &TerminalGraph, tour: &TourModel, value: impl Fn(usize) -> f64) -> Vec<f64> {
+    let n = tg.nodes.len();
+    let mut least = vec![f64::INFINITY; n * n];
+    for (i, p) in tg.pieces.iter().enumerate() {
+        if let Some(c) = tour.piece_cols[i].filter(|_| available(tour, i)) {
+            let v = least[p.a * n + p.b].min(value(c.0));
+            least[p.a * n + p.b] = v;
+            least[p.b * n + p.a] = v;
+        }
+    }
+    least
 }
 
 /// The least-distance piece (then least preference) of each step of `order`, if every step
