@@ -92,7 +92,7 @@ pub enum Error {
     #[error("BUG: {0}")]
     Internal(String),
     /// An exact method would need more memory than its budget (`--memory-limit`).
-    #[error("memory limit: the exact search would hold {} MB, over the {} MB budget (raise --memory-limit, or drop mandatory nodes)", bytes / 1_000_000, limit / 1_000_000)]
+    #[error("memory limit: the exact search would hold {}, over the {} budget (raise --memory-limit, or drop mandatory nodes)", crate::display::bytes(*bytes), crate::display::bytes(*limit))]
     MemoryLimit {
         /// Bytes held (or needed) when the search stopped.
         bytes: u64,

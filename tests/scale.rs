@@ -83,19 +83,40 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
             q.preference
         );
     }
-    // A solve under the same budget switches to the reduced MILP and still proves the optimum.
+    // A solve under the same budget switches to the reduced MILP, whose branch and cut does
+    // not fit either: it stops with its first walk (validated), not proven.
     let settings = SolveSettings::default()
         .objective(Objective::Lex { eps: 0.05 })
         .memory_limit(1 << 16)
         .lp_bound(false);
     let r = solve(&g, &m, &settings).unwrap();
-    assert_eq!(r.status, SolveStatus::Optimal);
+    assert_eq!(r.status, SolveStatus::MemoryLimit);
+    assert!(r.plan.is_some());
     assert!(
-        r.notes.iter().any(|n| n.contains("memory limit")),
+        r.notes
+            .iter()
+            .any(|n| n.contains("memory limit") && n.contains("branch and cut")),
         "{:?}",
         r.notes
     );
+    // With a budget the DP does not fit in but the branch and cut does (a mission of 14
+    // targets: the DP would hold 12 MB, the branch and cut under 1 MB), the reduced MILP
+    // proves the optimum.
+    let m = mission(
+        &g,
+        &[0, 50, 10, 20, 30, 40, 60, 70, 80, 90, 5, 15, 25, 35, 45, 55],
+    );
     let exact = solve(&g, &m, &settings.memory_limit(1 << 32)).unwrap();
+    assert_eq!(exact.status, SolveStatus::Optimal);
+    let r = solve(&g, &m, &settings.memory_limit(4 << 20)).unwrap();
+    assert_eq!(r.status, SolveStatus::Optimal);
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("the reduced MILP ran instead")),
+        "{:?}",
+        r.notes
+    );
     assert_eq!(r.plan.unwrap().preference, exact.plan.unwrap().preference);
 }
 
@@ -144,7 +165,7 @@ fn memory_limit_on_the_command_line() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains("memory limit: the DP stopped"));
+        .stdout(predicate::str::contains("memory limit: the search stopped"));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(v["status"], "memory-limit");
@@ -168,6 +189,39 @@ fn memory_limit_on_the_command_line() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("not a memory size"));
+}
+
+#[test]
+fn a_branch_and_cut_over_its_memory_limit_stops_with_its_walk_and_says_so() {
+    let args = |limit: &'static str| {
+        [
+            "solve",
+            "--graph",
+            "instances/tsplib/berlin52.tsp",
+            "--start",
+            "1",
+            "--end",
+            "1",
+            "--mandatory",
+            "all",
+            "--no-lp-bound",
+            "--memory-limit",
+            limit,
+        ]
+    };
+    let (v, _) = timed_json(&args("64K"));
+    assert_eq!(v["status"], "memory-limit");
+    assert_eq!(v["stages"][0]["status"], "memory-limit");
+    // The first walk (validated as every plan is), not the optimum's claim.
+    assert!(v["distance"].as_f64().unwrap() >= 7542.0);
+    let notes = v["notes"].to_string();
+    assert!(
+        notes.contains("the branch and cut reached the memory limit (66 kB)"),
+        "{notes}"
+    );
+    let (v, _) = timed_json(&args("1G"));
+    assert_eq!(v["status"], "optimal");
+    assert_eq!(v["distance"], 7542.0);
 }
 
 /// Runs `agvplan ARGS` and returns its JSON report and wall time.

@@ -34,20 +34,27 @@ impl FlowNetwork {
         self.cap.push(0.0);
     }
 
-    /// The maximum `s`-`t` flow (up to `limit`: the search stops once it is reached) and the
-    /// nodes on the source side of a minimum cut (reachable from `s` in the residual network).
-    /// The network's capacities are not changed.
-    pub fn max_flow(&self, s: usize, t: usize, limit: f64) -> (f64, Vec<bool>) {
+    /// The maximum `s`-`t` flow (up to `limit`: the search stops once it is reached) and,
+    /// when it is below `limit`, the nodes on the source side of a minimum cut (reachable
+    /// from `s` in the residual network). The network's capacities are not changed.
+    pub fn max_flow(&self, s: usize, t: usize, limit: f64) -> (f64, Option<Vec<bool>>) {
         const EPS: f64 = 1e-12;
         let mut cap = self.cap.clone();
         let mut flow = 0.0;
         let mut level = vec![usize::MAX; self.n];
+        let mut next = vec![0usize; self.n];
+        let mut queue = std::collections::VecDeque::with_capacity(self.n);
         loop {
-            // BFS levels in the residual network.
-            level.iter_mut().for_each(|l| *l = usize::MAX);
+            // BFS levels in the residual network, up to t's: a node beyond it is on no
+            // shortest augmenting path.
+            level.fill(usize::MAX);
             level[s] = 0;
-            let mut queue = std::collections::VecDeque::from([s]);
+            queue.clear();
+            queue.push_back(s);
             while let Some(u) = queue.pop_front() {
+                if level[u] >= level[t] {
+                    break;
+                }
                 for &e in &self.head[u] {
                     let v = self.to[e];
                     if cap[e] > EPS && level[v] == usize::MAX {
@@ -56,17 +63,21 @@ impl FlowNetwork {
                     }
                 }
             }
-            if level[t] == usize::MAX || flow >= limit {
+            if level[t] == usize::MAX {
+                // t unreached: the search covered everything reachable from s.
                 let reach = level.iter().map(|&l| l != usize::MAX).collect();
-                return (flow, reach);
+                return (flow, Some(reach));
             }
-            let mut next = vec![0usize; self.n];
+            next.fill(0);
             loop {
                 let pushed = self.augment(s, t, f64::INFINITY, &mut cap, &level, &mut next);
                 if pushed <= EPS {
                     break;
                 }
                 flow += pushed;
+            }
+            if flow >= limit {
+                return (flow, None);
             }
         }
     }
@@ -122,7 +133,11 @@ mod tests {
         for (u, v, c) in arcs {
             g.add_arc(u, v, c);
         }
+        // At a limit below it, the flow stops there or above, with no cut.
+        let (f, side) = g.max_flow(0, 5, 10.0);
+        assert!((10.0..=23.0 + 1e-9).contains(&f) && side.is_none());
         let (f, side) = g.max_flow(0, 5, f64::INFINITY);
+        let side = side.expect("below an infinite limit");
         assert!((f - 23.0).abs() < 1e-9);
         assert!(side[0] && !side[5]);
         // The cut's capacity equals the flow.

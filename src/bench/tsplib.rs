@@ -173,6 +173,10 @@ pub fn run_tsplib(
             (SolveStatus::Optimal, Some(_), Some(_)) => "ABOVE the tour optimum: a bug".to_string(),
             (SolveStatus::TimeLimit, Some(_), _) => "time limit: best walk, not proven".to_string(),
             (SolveStatus::TimeLimit, None, _) => "time limit: no walk".to_string(),
+            (SolveStatus::MemoryLimit, Some(_), _) => {
+                "memory limit: best walk, not proven".to_string()
+            }
+            (SolveStatus::MemoryLimit, None, _) => "memory limit: no walk".to_string(),
             _ => "-".to_string(),
         };
         // The proven gap of the last stage: its best walk against its dual bound.

@@ -282,6 +282,7 @@ fn run_instance(
                 status: match report.status {
                     SolveStatus::Optimal => "optimal",
                     SolveStatus::TimeLimit => "time-limit",
+                    SolveStatus::MemoryLimit => "memory-limit",
                     SolveStatus::Infeasible => "infeasible",
                 }
                 .into(),

@@ -50,9 +50,10 @@ pub enum FrontStatus {
     /// non-dominated: the DP's supported points, or the epsilon-constraint loop's points from
     /// the least-preference end); others may be missing.
     TimeLimit,
-    /// The memory budget ran out: the points are the supported ones (each exact and
-    /// non-dominated); any missing point lies strictly inside the box between two neighbours
-    /// (see [`Front::gaps`]).
+    /// The memory budget ran out: in the DP, the points are the supported ones (each exact and
+    /// non-dominated) and any missing point lies strictly inside the box between two
+    /// neighbours (see [`Front::gaps`]); in the epsilon-constraint loop (its branch and cut
+    /// stopped), the points proven by then, as for [`FrontStatus::TimeLimit`].
     MemoryLimit,
 }
 
@@ -241,7 +242,7 @@ impl MarkedFront {
         let partial = match self.front.status {
             FrontStatus::Complete => "",
             FrontStatus::TimeLimit => "time limit: the search stopped; only the points below are proven (each exact), others may be missing. ",
-            FrontStatus::MemoryLimit => "memory limit: the DP stopped; only the supported points below are proven (each exact), the marks are the best of them, and missing points lie in the gaps between neighbours. ",
+            FrontStatus::MemoryLimit => "memory limit: the search stopped; only the points below are proven (each exact), others may be missing (after the DP, only in the gaps between neighbours). ",
         };
         partial.to_string() + &format!(
             "{} non-dominated points (distance {} .. {}, preference {} .. {}); {} Pareto pieces; reduction {:.3} s, DP {:.3} s",

@@ -37,6 +37,9 @@ pub enum SolveStatus {
     Optimal,
     /// A stage stopped at the time limit: the plan (if any) is the best incumbent, not proven.
     TimeLimit,
+    /// A stage stopped at the memory limit: the plan (if any) is the best incumbent, not
+    /// proven.
+    MemoryLimit,
     /// No walk satisfies the mission; `infeasible_reason` says why.
     Infeasible,
 }
@@ -49,6 +52,8 @@ pub enum StageStatus {
     Optimal,
     /// Stopped at the time limit: the objective (if any) is an incumbent, not proven.
     TimeLimit,
+    /// Stopped at the memory limit: the objective (if any) is an incumbent, not proven.
+    MemoryLimit,
     /// No solution satisfies the stage.
     Infeasible,
     /// A heuristic stage (the probe walk): feasible, with no optimality claim.
@@ -96,6 +101,7 @@ impl From<MilpStatus> for StageStatus {
         match s {
             MilpStatus::Optimal => StageStatus::Optimal,
             MilpStatus::TimeLimit => StageStatus::TimeLimit,
+            MilpStatus::MemoryLimit => StageStatus::MemoryLimit,
             MilpStatus::Infeasible => StageStatus::Infeasible,
         }
     }
@@ -220,6 +226,7 @@ impl SolveReport {
         let status = match self.status {
             SolveStatus::Optimal => "optimal (proven)",
             SolveStatus::TimeLimit => "time limit reached (best incumbent, not proven optimal)",
+            SolveStatus::MemoryLimit => "memory limit reached (best incumbent, not proven optimal)",
             SolveStatus::Infeasible => "infeasible",
         };
         let _ = writeln!(s, "status: {status}");

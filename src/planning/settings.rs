@@ -119,8 +119,10 @@ pub struct SolveSettings {
     pub connectivity: ConnectivityChoice,
     /// The probe of [`Objective::Probe`]. Default: greedy.
     pub probe: Probe,
-    /// Bytes the Pareto searches and DP may hold. Default: [`default_memory_limit`]. On
-    /// reaching it, `auto` switches to the reduced MILP; a front stops with the points proven.
+    /// Bytes the Pareto searches and DP may hold, and a branch and cut (its nodes, cuts and
+    /// LP, HiGHS's copy estimated). Default: [`default_memory_limit`]. On
+    /// reaching it, `auto` switches from the DP to the reduced MILP; a branch and cut stops with
+    /// its best tour and bound (status `memory-limit`); a front stops with the points proven.
     pub memory_limit: u64,
 }
 

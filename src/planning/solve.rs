@@ -97,9 +97,9 @@ pub fn solve_cached(
                 // Auto keeps within the memory budget by switching to the reduced MILP.
                 Err(Error::MemoryLimit { bytes, limit }) if settings.engine == Engine::Auto => {
                     report.notes.push(format!(
-                        "the Pareto DP would hold {} MB, over the {} MB memory limit: the reduced MILP ran instead",
-                        bytes / 1_000_000,
-                        limit / 1_000_000
+                        "the Pareto DP would hold {}, over the {} memory limit: the reduced MILP ran instead",
+                        crate::display::bytes(bytes),
+                        crate::display::bytes(limit)
                     ));
                     report.engine = Engine::Reduced;
                     report.stages.clear();

@@ -45,12 +45,17 @@ pub(crate) fn front_by_epsilon_constraint(
         match r.report.status {
             StageStatus::Optimal => Ok(Some(true)),
             StageStatus::Infeasible => Ok(Some(false)),
-            StageStatus::TimeLimit => Ok(None),
+            StageStatus::TimeLimit | StageStatus::MemoryLimit => Ok(None),
             s => Err(Error::Solver(format!(
                 "stage '{}' of the front ended {s:?}: the front would not be exact",
                 r.report.name
             ))),
         }
+    };
+    // Why a stage that was not decided stopped.
+    let stopped = |r: &StageResult| match r.report.status {
+        StageStatus::MemoryLimit => crate::planning::front::FrontStatus::MemoryLimit,
+        _ => crate::planning::front::FrontStatus::TimeLimit,
     };
     loop {
         let distance_cap: Vec<Cap> = if cap.is_finite() {
@@ -70,7 +75,7 @@ pub(crate) fn front_by_epsilon_constraint(
             Some(true) => {}
             Some(false) => break,
             None => {
-                status = crate::planning::front::FrontStatus::TimeLimit;
+                status = stopped(&least);
                 break;
             }
         }
@@ -87,7 +92,7 @@ pub(crate) fn front_by_epsilon_constraint(
         match optimal(&shortest)? {
             Some(true) => {}
             None => {
-                status = crate::planning::front::FrontStatus::TimeLimit;
+                status = stopped(&shortest);
                 break;
             }
             Some(false) => return Err(Error::Solver(

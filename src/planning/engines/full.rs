@@ -138,7 +138,7 @@ impl<'a> MilpRun<'a> {
                     continue;
                 }
                 let (flow, source_side) = net.max_flow(self.mission.start.index(), k.index(), 1.0);
-                if flow < 1.0 - 1e-6 {
+                if let Some(source_side) = source_side.filter(|_| flow < 1.0 - 1e-6) {
                     let far: Vec<NodeId> = (0..n)
                         .filter(|&v| !source_side[v])
                         .map(NodeId::new)

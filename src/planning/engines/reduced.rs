@@ -399,23 +399,20 @@ impl StageSolver for ReducedRun<'_> {
             (Some(a), Some(b)) => Some(a.iter().zip(&b).map(|(x, y)| *x || *y).collect()),
             (a, b) => a.or(b),
         };
-        // The stage's model with the given cuts, the excluded pieces' columns fixed at zero.
-        let model = |cuts: &[Cut]| {
-            let mut tour = compile(&tg, objective, &model_caps, cuts);
-            for (col, _) in tour
-                .piece_cols
-                .iter()
-                .zip(excluded.iter().flatten())
-                .filter(|(_, &e)| e)
-            {
-                if let Some(c) = col {
-                    tour.model.columns[c.0].upper = 0.0;
-                }
+        // The stage's model (the branch and cut adds the cuts), the excluded pieces' columns
+        // fixed at zero.
+        let mut tour = compile(&tg, objective, &model_caps, &[]);
+        for (col, _) in tour
+            .piece_cols
+            .iter()
+            .zip(excluded.iter().flatten())
+            .filter(|(_, &e)| e)
+        {
+            if let Some(c) = col {
+                tour.model.columns[c.0].upper = 0.0;
             }
-            tour
-        };
+        }
         report.excluded_pieces = excluded.as_ref().map(|e| e.iter().filter(|&&e| e).count());
-        let tour = model(&self.cuts);
         // A local search gets at most a third of the time left; the search the rest.
         let until = || {
             self.deadline.map(|d| {
@@ -445,11 +442,12 @@ impl StageSolver for ReducedRun<'_> {
             deadline: self.deadline,
             threads: self.settings.threads,
             node_limit: None,
+            memory_limit: Some(self.settings.memory_limit),
         };
         let first = COLUMNS_PER_TERMINAL * tg.nodes.len();
         let outcome = branch_and_cut_restricted(
             &tg,
-            model,
+            &tour,
             &mut self.cuts,
             start,
             Some(&polish),

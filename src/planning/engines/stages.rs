@@ -175,8 +175,17 @@ fn finish_stages(
         let all_optimal = milp_stages
             .iter()
             .all(|s| s.report.status == StageStatus::Optimal);
+        let memory_limited = milp_stages
+            .iter()
+            .any(|s| s.report.status == StageStatus::MemoryLimit);
         report.status = if all_optimal {
             SolveStatus::Optimal
+        } else if memory_limited {
+            report.notes.push(format!(
+                "the branch and cut reached the memory limit ({}): the plan is its best walk, not proven optimal (raise --memory-limit)",
+                crate::display::bytes(settings.memory_limit)
+            ));
+            SolveStatus::MemoryLimit
         } else {
             SolveStatus::TimeLimit
         };

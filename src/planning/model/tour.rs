@@ -113,7 +113,7 @@ fn closing_step_crosses(tg: &TerminalGraph, set: &[usize]) -> bool {
 }
 
 /// A cut's right-hand side on the pieces: `rhs` less the crossings of the closing step.
-fn pieces_rhs(tg: &TerminalGraph, cut: &Cut) -> f64 {
+pub fn cut_rhs(tg: &TerminalGraph, cut: &Cut) -> f64 {
     let fixed = cut
         .sets
         .iter()
@@ -165,7 +165,7 @@ pub fn cut_terms(
         .map(|(&(_, _, col), c)| (col, c))
         .collect();
     terms.sort_by_key(|t| t.0);
-    (terms, pieces_rhs(tg, cut))
+    (terms, cut_rhs(tg, cut))
 }
 
 /// How far the point with these piece values falls short of `cut` (at most zero when it
@@ -188,7 +188,7 @@ pub fn cut_shortfall(tg: &TerminalGraph, piece_values: &[f64], cut: &Cut) -> f64
             }
         }
     }
-    pieces_rhs(tg, cut) - crossing
+    cut_rhs(tg, cut) - crossing
 }
 
 /// Compiles the tour model with the given objective, caps and subtour cuts.
@@ -357,7 +357,7 @@ fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
             continue;
         }
         let (flow, source_side) = net.max_flow(0, g, 2.0);
-        if flow < 2.0 - 1e-6 {
+        if let Some(source_side) = source_side.filter(|_| flow < 2.0 - 1e-6) {
             let mut set: TerminalSet = (1..members.len())
                 .filter(|&h| !source_side[h])
                 .flat_map(|h| members[h].iter().copied())

@@ -13,12 +13,11 @@
 //! large-scale symmetric traveling salesman problems", SIAM Review 33 (1991).
 
 use super::highs::MilpStatus;
+use super::open_nodes::{Node, OpenNodes};
 use super::tour_lp::{core_columns, Lp, LpResult};
 use crate::error::{Error, Result};
-use crate::planning::model::tour::{component_cuts, cut_terms, fractional_cuts, Cut, TourModel};
+use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::time::Instant;
 
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
@@ -45,6 +44,9 @@ pub struct SearchLimits {
     pub threads: Option<u32>,
     /// Nodes solved at most; a search stopped by it ends `TimeLimit` with `node_limited`.
     pub node_limit: Option<usize>,
+    /// Bytes the search may hold at most ([`search_bytes`]), checked before each node and after
+    /// each round of cuts; a search stopped by it ends `MemoryLimit`.
+    pub memory_limit: Option<u64>,
 }
 
 /// How a branch and cut ended.
@@ -73,38 +75,22 @@ pub struct RootLp {
     pub reduced: Vec<f64>,
 }
 
-#[derive(Debug, Clone)]
-struct Node {
-    bound: f64,
-    depth: usize,
-    id: usize,
-    /// `(column, lower, upper)` bounds set by the branching above this node.
-    fixes: Vec<(usize, f64, f64)>,
+/// Bytes a search holds, estimated: its LP ([`Lp::bytes`], with HiGHS's copy), its open nodes
+/// (`open`) and its cuts.
+fn search_bytes(lp: &Lp, open: u64, cuts: &[Cut]) -> u64 {
+    let cuts: usize = cuts
+        .iter()
+        .map(|c| {
+            let sets: usize = c.sets.iter().map(|s| 24 + 8 * s.len()).sum();
+            std::mem::size_of::<Cut>() + sets
+        })
+        .sum();
+    lp.bytes() + open + cuts as u64
 }
 
-impl PartialEq for Node {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Node {}
-impl PartialOrd for Node {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Node {
-    // A max-heap: least bound first, then the deepest, then the oldest (deterministic).
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.bound
-            .total_cmp(&self.bound)
-            .then(self.depth.cmp(&o.depth))
-            .then(o.id.cmp(&self.id))
-    }
-}
-
-/// Branch and cut on `tour` (compiled with the cuts in `cuts`); cuts found are appended to
-/// `cuts`. `incumbent` is a feasible tour's column values, if one is known.
+/// Branch and cut on `tour` (compiled without cuts) and the cuts in `cuts`, each a row of the
+/// LP from the start; cuts found are appended to `cuts`. `incumbent` is a feasible tour's
+/// column values, if one is known.
 pub fn branch_and_cut(
     tg: &TerminalGraph,
     tour: &TourModel,
@@ -129,7 +115,12 @@ fn search(
         deadline,
         threads,
         node_limit,
+        memory_limit,
     } = *limits;
+    let over_memory = |lp: &Lp, open: u64, cuts: &[Cut]| {
+        memory_limit.is_some_and(|l| search_bytes(lp, open, cuts) > l)
+    };
+    let mut memory_limited = false;
     let objective_coefs = tour.model.dense_objective();
     // With integral costs every tour costs an integer, so a bound above `best - 1` prunes.
     let integral_costs = objective_coefs
@@ -149,17 +140,12 @@ fn search(
         Some((ub, _)) if integral_costs => bound > ub - 1.0 + 1e-6,
         Some((ub, _)) => bound >= ub - 1e-9 * ub.abs().max(1.0),
     };
-    let mut lp = Lp::new(tour, threads, deadline, core)?;
+    let mut lp = Lp::new(tg, tour, cuts, threads, deadline, core)?;
     // Whether each cut is in the LP (purged ones are not, until violated again).
     let mut in_lp = vec![true; cuts.len()];
     let add_cuts =
         |lp: &mut Lp, cuts: &mut Vec<Cut>, in_lp: &mut Vec<bool>, found: Vec<Cut>| -> usize {
             let mut added = 0;
-            let live = if found.is_empty() {
-                Default::default()
-            } else {
-                lp.live_pieces(tg, tour)
-            };
             for cut in found {
                 let index = match cuts.iter().position(|c| *c == cut) {
                     Some(i) if in_lp[i] => continue,
@@ -170,14 +156,13 @@ fn search(
                         cuts.len() - 1
                     }
                 };
-                let (terms, rhs) = cut_terms(tg, &live, &cuts[index]);
-                lp.add_cut_row(terms, rhs, index);
+                lp.add_cut(tg, &cuts[index], index);
                 in_lp[index] = true;
                 added += 1;
             }
             added
         };
-    let mut heap = BinaryHeap::new();
+    let mut heap = OpenNodes::default();
     heap.push(Node {
         bound: f64::NEG_INFINITY,
         depth: 0,
@@ -205,6 +190,12 @@ fn search(
         if deadline.is_some_and(|d| Instant::now() >= d) {
             heap.push(node);
             timed_out = true;
+            break;
+        }
+        if over_memory(&lp, heap.bytes(), cuts) {
+            heap.push(node);
+            timed_out = true;
+            memory_limited = true;
             break;
         }
         nodes += 1;
@@ -262,6 +253,10 @@ fn search(
             if add_cuts(&mut lp, cuts, &mut in_lp, found) > 0 {
                 rounds += 1;
                 if deadline.is_some_and(|d| Instant::now() >= d) {
+                    break None;
+                }
+                if over_memory(&lp, heap.bytes(), cuts) {
+                    memory_limited = true;
                     break None;
                 }
                 continue;
@@ -330,7 +325,7 @@ fn search(
             break Some((objective, x, integral, reduced));
         };
         let Some((objective, x, integral, reduced)) = solved else {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if memory_limited || deadline.is_some_and(|d| Instant::now() >= d) {
                 // Not finished: keep the node open with its parent's bound.
                 heap.push(node);
                 timed_out = true;
@@ -429,13 +424,19 @@ fn search(
         .map(|n| n.bound)
         .filter(|b| !prunes(*b, &best))
         .fold(f64::INFINITY, f64::min);
+    // Stopped by a limit: which one.
+    let stopped = if memory_limited {
+        MilpStatus::MemoryLimit
+    } else {
+        MilpStatus::TimeLimit
+    };
     let (status, dual_bound) = if timed_out && open_bound.is_finite() {
         let b = best
             .as_ref()
             .map_or(open_bound, |(ub, _)| open_bound.min(*ub));
-        (MilpStatus::TimeLimit, Some(b))
+        (stopped, Some(b))
     } else if timed_out && open_bound == f64::NEG_INFINITY {
-        (MilpStatus::TimeLimit, None)
+        (stopped, None)
     } else {
         match &best {
             Some((ub, _)) => (MilpStatus::Optimal, Some(*ub)),
@@ -464,7 +465,7 @@ mod tests {
     fn pricing_reduced_costs_are_highs_reduced_costs() {
         let tg = random_tour(3, 25, true);
         let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-        let mut lp = Lp::new(&tour, None, None, None).unwrap();
+        let mut lp = Lp::new(&tg, &tour, &[], None, None, None).unwrap();
         let LpResult::Optimal {
             objective,
             reduced,
@@ -508,11 +509,11 @@ mod tests {
                     })
                     .into_iter()
                     .collect();
-                let model = |cuts: &[Cut]| compile(&tg, objective, &caps, cuts);
-                let all = search(&tg, &model(&[]), &mut Vec::new(), None, &limits, None).unwrap();
+                let model = || compile(&tg, objective, &caps, &[]);
+                let all = search(&tg, &model(), &mut Vec::new(), None, &limits, None).unwrap();
                 let mut cuts = Vec::new();
                 let start = incumbent.take();
-                let core = search(&tg, &model(&[]), &mut cuts, start, &limits, Some(2)).unwrap();
+                let core = search(&tg, &model(), &mut cuts, start, &limits, Some(2)).unwrap();
                 assert_eq!(all.status, MilpStatus::Optimal, "seed {seed} {objective:?}");
                 assert_eq!(core.status, all.status, "seed {seed} {objective:?}");
                 let (Some(x), Some(v)) = (core.values, core.objective) else {
@@ -522,7 +523,12 @@ mod tests {
                     (v - all.objective.unwrap()).abs() < 1e-9,
                     "seed {seed} {objective:?}"
                 );
-                crate::planning::solvers::highs::check_point(&model(&cuts).model, &x, v).unwrap();
+                crate::planning::solvers::highs::check_point(
+                    &compile(&tg, objective, &caps, &cuts).model,
+                    &x,
+                    v,
+                )
+                .unwrap();
                 // The root LP bounds the optimum and prices every column.
                 let root = core.root.unwrap();
                 assert!(root.objective <= v + 1e-6);
@@ -531,5 +537,47 @@ mod tests {
                 incumbent = Some(x); // within the cap of the next stage
             }
         }
+    }
+
+    #[test]
+    fn a_memory_limit_stops_the_search_with_its_tour_and_bound() {
+        let tg = random_tour(5, 40, true);
+        let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+        let given = index_order_tour(&tg);
+        let free = search(
+            &tg,
+            &tour,
+            &mut Vec::new(),
+            None,
+            &SearchLimits::default(),
+            None,
+        );
+        let free = free.unwrap();
+        assert_eq!(free.status, MilpStatus::Optimal);
+        // Too small for the first LP: the given tour, no bound.
+        let tiny = SearchLimits {
+            memory_limit: Some(1),
+            ..SearchLimits::default()
+        };
+        let run = search(
+            &tg,
+            &tour,
+            &mut Vec::new(),
+            Some(given.clone()),
+            &tiny,
+            None,
+        )
+        .unwrap();
+        assert_eq!(run.status, MilpStatus::MemoryLimit);
+        assert_eq!(run.values, Some(given));
+        assert_eq!(run.nodes, 0);
+        // Room for the LP and every node: the optimum, as without a limit.
+        let ample = SearchLimits {
+            memory_limit: Some(1 << 40),
+            ..SearchLimits::default()
+        };
+        let run = search(&tg, &tour, &mut Vec::new(), None, &ample, None).unwrap();
+        assert_eq!(run.status, MilpStatus::Optimal);
+        assert_eq!(run.objective, free.objective);
     }
 }

@@ -24,6 +24,9 @@ pub enum MilpStatus {
     Optimal,
     /// Stopped by the time limit; an incumbent may exist.
     TimeLimit,
+    /// Stopped by the memory limit ([`SolveSettings::memory_limit`](crate::planning::settings::SolveSettings::memory_limit));
+    /// an incumbent may exist.
+    MemoryLimit,
     /// Proven infeasible.
     Infeasible,
 }

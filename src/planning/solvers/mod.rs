@@ -4,7 +4,10 @@
 
 pub(crate) mod branch_cut;
 pub mod clarabel;
+mod cut_sets;
 pub mod highs;
+mod open_nodes;
+mod pricing;
 pub(crate) mod restricted;
 #[cfg(test)]
 pub(crate) mod test_tours;

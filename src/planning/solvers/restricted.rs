@@ -27,32 +27,31 @@ const GROWTH: usize = 4;
 
 /// [`branch_and_cut`] over the columns of small root reduced cost first (see the module
 /// documentation), the `first` of least reduced cost to begin with (none with at most twice
-/// that many columns); the outcome is that of the whole model, with its root LP. `compile` gives
-/// the model with the cuts found so far (each search adds its cuts to `cuts` and expects
-/// the model it is given to hold every earlier one). `polish`, given the root LP, may return a
-/// feasible tour (column values): the better of it and the root's incumbent goes on.
+/// that many columns); the outcome is that of the whole model, with its root LP. `tour` is the
+/// model without cuts; each search starts with every cut in `cuts` and adds the ones it finds.
+/// `polish`, given the root LP, may return a feasible tour (column values): the better of it
+/// and the root's incumbent goes on.
 #[allow(clippy::too_many_arguments)]
 pub fn branch_and_cut_restricted(
     tg: &TerminalGraph,
-    compile: impl Fn(&[Cut]) -> TourModel,
+    tour: &TourModel,
     cuts: &mut Vec<Cut>,
     incumbent: Option<Vec<f64>>,
     polish: Option<Polish>,
     limits: &SearchLimits,
     first: usize,
 ) -> Result<BranchCutOutcome> {
-    let tour = compile(cuts);
     let open: Vec<usize> = (0..tour.model.columns.len())
         .filter(|&j| tour.model.columns[j].upper > 0.0)
         .collect();
     if open.len() <= 2 * first {
-        return branch_and_cut(tg, &tour, cuts, incumbent, limits);
+        return branch_and_cut(tg, tour, cuts, incumbent, limits);
     }
     let root_limits = SearchLimits {
         node_limit: Some(1),
         ..*limits
     };
-    let at_root = branch_and_cut(tg, &tour, cuts, incumbent, &root_limits)?;
+    let at_root = branch_and_cut(tg, tour, cuts, incumbent, &root_limits)?;
     let (true, Some(root)) = (at_root.node_limited, at_root.root.clone()) else {
         // Decided at the root (or out of time): nothing to restrict.
         return Ok(at_root);
@@ -81,7 +80,7 @@ pub fn branch_and_cut_restricted(
     let mut kept = first;
     let mut tau = sorted[kept.min(sorted.len() - 1)];
     loop {
-        let mut restricted = compile(cuts);
+        let mut restricted = tour.clone();
         for &j in &open {
             if reduced(j) > tau {
                 restricted.model.columns[j].upper = 0.0;
@@ -108,7 +107,7 @@ pub fn branch_and_cut_restricted(
                 kept = (kept.max(1) * GROWTH).min(sorted.len() - 1);
                 tau = sorted[kept];
             }
-            (MilpStatus::TimeLimit, _) => {
+            (MilpStatus::TimeLimit | MilpStatus::MemoryLimit, _) => {
                 // Tours outside cost more than z + tau; those inside at least the run's bound.
                 let outside = root.objective + tau;
                 run.dual_bound = Some(run.dual_bound.map_or(root.objective, |b| b.min(outside)));
@@ -121,7 +120,7 @@ pub fn branch_and_cut_restricted(
             _ => return Ok(whole(run, nodes, root)),
         }
     }
-    let full = branch_and_cut(tg, &compile(cuts), cuts, best, limits)?;
+    let full = branch_and_cut(tg, tour, cuts, best, limits)?;
     let root = full.root.clone().unwrap_or(root);
     let nodes = nodes + full.nodes;
     Ok(whole(full, nodes, root))
@@ -159,9 +158,9 @@ mod tests {
     fn a_search_stopped_early_keeps_the_tour_it_was_given() {
         for seed in 0..12 {
             let tg = random_tour(seed, 40, true);
-            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            let model = &compile(&tg, StageObjective::Distance, &[], &[]);
             let given = index_order_tour(&tg);
-            let value: f64 = model(&[])
+            let value: f64 = model
                 .model
                 .dense_objective()
                 .iter()
@@ -193,9 +192,9 @@ mod tests {
         let mut needed = 0;
         for seed in 0..8 {
             let tg = random_tour(seed, 40, true);
-            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            let model = &compile(&tg, StageObjective::Distance, &[], &[]);
             let limits = SearchLimits::default();
-            let whole = branch_and_cut(&tg, &model(&[]), &mut Vec::new(), None, &limits).unwrap();
+            let whole = branch_and_cut(&tg, model, &mut Vec::new(), None, &limits).unwrap();
             let optimum = whole.values.clone().unwrap();
             // One node a search: the restricted search cannot find the optimum itself.
             let limits = SearchLimits {
@@ -232,9 +231,9 @@ mod tests {
     fn every_first_restriction_gives_the_optimum_of_the_whole_model() {
         for seed in 0..12 {
             let tg = random_tour(seed, 40, seed % 2 == 0);
-            let model = |cuts: &[Cut]| compile(&tg, StageObjective::Distance, &[], cuts);
+            let model = &compile(&tg, StageObjective::Distance, &[], &[]);
             let limits = SearchLimits::default();
-            let whole = branch_and_cut(&tg, &model(&[]), &mut Vec::new(), None, &limits).unwrap();
+            let whole = branch_and_cut(&tg, model, &mut Vec::new(), None, &limits).unwrap();
             assert_eq!(whole.status, MilpStatus::Optimal);
             // From a restriction too small to hold a tour, through one that holds a tour
             // above z + tau, to one that holds the optimum.
@@ -248,7 +247,7 @@ mod tests {
                 assert!(run.root.is_some());
                 let x = run.values.unwrap();
                 crate::planning::solvers::highs::check_point(
-                    &model(&cuts).model,
+                    &compile(&tg, StageObjective::Distance, &[], &cuts).model,
                     &x,
                     run.objective.unwrap(),
                 )

@@ -10,15 +10,23 @@
 //! "The Traveling Salesman Problem: A Computational Study", 2006, ch. 12): on a complete graph
 //! the core has `O(n)` columns instead of `O(n^2)`, and the cut rows are as much sparser.
 
+use super::cut_sets::CutSets;
 use crate::error::{Error, Result};
 use crate::planning::model::linear::Sense;
-use crate::planning::model::tour::TourModel;
+use crate::planning::model::tour::{cut_rhs, Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use highs::HighsModelStatus;
 use std::time::Instant;
 
 /// A row of the LP: terms on columns, lower and upper bound.
 pub(super) type LpRow = (Vec<(usize, f64)>, f64, f64);
+
+/// A row that is a cut: its index in the search's cut list and its sets.
+#[derive(Debug, Clone)]
+pub(super) struct CutRow {
+    pub(super) cut: usize,
+    pub(super) sets: CutSets,
+}
 
 /// The LP of the tour model, kept in one HiGHS instance. Columns fixed at zero for the whole
 /// search are left out of it when it is rebuilt ([`Lp::compact`]).
@@ -42,33 +50,17 @@ pub(super) struct Lp {
     /// Whether each column is in the core (the only columns the HiGHS LP holds).
     pub(super) in_core: Vec<bool>,
     /// HiGHS's handle of each row, in the order of `rows`.
-    row_handles: Vec<highs::Row>,
-    /// The cut (index into the search's cut list) each row is, if it is one: only those
-    /// are purged.
-    pub(super) cut_of: Vec<Option<usize>>,
+    pub(super) row_handles: Vec<highs::Row>,
+    /// The cut each row is, if it is one: only those are purged. A cut row's terms are on
+    /// the core's columns only; its sets give the others' coefficients.
+    pub(super) cut_of: Vec<Option<CutRow>>,
     /// Consecutive optimal solves in which each row's dual was zero.
     age: Vec<u32>,
-    /// The pieces whose columns are not fixed at zero, as `(a, b, column)` (see
-    /// [`Lp::live_pieces`]); `None` after a column is fixed.
-    live: Option<std::rc::Rc<Vec<(usize, usize, usize)>>>,
+    /// The terminals `(a, b)` of each column's piece.
+    pub(super) ends: Vec<(usize, usize)>,
+    /// Terminals of the terminal graph.
+    terminals: usize,
 }
-
-/// What pricing the columns outside the core found at a core optimum.
-pub(super) struct Pricing {
-    /// Columns that entered the core (reduced cost below `-PRICING_TOLERANCE`).
-    pub(super) entered: usize,
-    /// A lower bound on the whole LP: the core optimum plus `min(0, rc_j) u_j` of every
-    /// column outside (equal to it once nothing enters, up to the tolerance).
-    pub(super) bound: f64,
-    /// Reduced cost of every column (HiGHS's for the core, priced for the rest).
-    pub(super) reduced: Vec<f64>,
-}
-
-/// A column outside the core enters when its reduced cost is below minus this (HiGHS's dual
-/// feasibility tolerance); those between it and zero only lower [`Pricing::bound`].
-const PRICING_TOLERANCE: f64 = 1e-7;
-/// Columns entering the core per pricing at most (the most negative first).
-const ENTERING_PER_PRICING: usize = 200;
 
 pub(super) enum LpResult {
     Infeasible,
@@ -126,39 +118,25 @@ pub(super) fn core_columns(
 impl Lp {
     /// The LP of `tour`, holding the columns of `core` (every column without one).
     pub(super) fn new(
+        tg: &TerminalGraph,
         tour: &TourModel,
+        cuts: &[Cut],
         threads: Option<u32>,
         deadline: Option<Instant>,
         core: Option<Vec<bool>>,
     ) -> Result<Lp> {
         let m = &tour.model;
-        // Rows named `subtour_i` and `comb_i` are cut `i` of the list the model was compiled with.
-        let cut_of = m
-            .rows
-            .iter()
-            .map(|row| {
-                let (kind, index) = row.name.rsplit_once('_')?;
-                matches!(kind, "subtour" | "comb").then(|| index.parse().ok())?
-            })
-            .collect::<Vec<Option<usize>>>();
-        let rows = m
-            .rows
-            .iter()
-            .map(|row| {
-                let terms = row.terms.iter().map(|&(c, a)| (c.0, a)).collect();
-                let (lo, hi) = match row.sense {
-                    Sense::Le => (f64::NEG_INFINITY, row.rhs),
-                    Sense::Ge => (row.rhs, f64::INFINITY),
-                    Sense::Eq => (row.rhs, row.rhs),
-                };
-                (terms, lo, hi)
-            })
-            .collect();
+        let mut ends = vec![(0, 0); m.columns.len()];
+        for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
+            if let Some(c) = col {
+                ends[c.0] = (p.a, p.b);
+            }
+        }
         let mut lp = Lp {
             costs: m.dense_objective(),
             lower: m.columns.iter().map(|c| c.lower).collect(),
             upper: m.columns.iter().map(|c| c.upper).collect(),
-            rows,
+            rows: Vec::new(),
             threads,
             model: None,
             local: Vec::new(),
@@ -168,9 +146,10 @@ impl Lp {
             deadline,
             in_core: core.unwrap_or_else(|| vec![true; m.columns.len()]),
             row_handles: Vec::new(),
-            age: vec![0; cut_of.len()],
-            cut_of,
-            live: None,
+            cut_of: Vec::new(),
+            age: Vec::new(),
+            ends,
+            terminals: tg.nodes.len(),
         };
         // A column outside the core is at zero: one that cannot be is in it.
         for j in 0..lp.costs.len() {
@@ -178,12 +157,55 @@ impl Lp {
                 lp.in_core[j] = true;
             }
         }
+        // The cuts' rows go before the caps (where the model compiled with them had them).
+        let caps_from = m
+            .rows
+            .iter()
+            .position(|r| r.name.starts_with("cap_"))
+            .unwrap_or(m.rows.len());
+        for (i, row) in m.rows.iter().enumerate() {
+            if i == caps_from {
+                for (k, cut) in cuts.iter().enumerate() {
+                    lp.push_cut_row(tg, cut, k);
+                }
+            }
+            let terms = row.terms.iter().map(|&(c, a)| (c.0, a)).collect();
+            let (lo, hi) = match row.sense {
+                Sense::Le => (f64::NEG_INFINITY, row.rhs),
+                Sense::Ge => (row.rhs, f64::INFINITY),
+                Sense::Eq => (row.rhs, row.rhs),
+            };
+            lp.rows.push((terms, lo, hi));
+            lp.cut_of.push(None);
+            lp.age.push(0);
+        }
+        if caps_from == m.rows.len() {
+            for (k, cut) in cuts.iter().enumerate() {
+                lp.push_cut_row(tg, cut, k);
+            }
+        }
         lp.rebuild()?;
         Ok(lp)
     }
 
+    /// Appends cut `index`'s row to `rows` (not to HiGHS), with terms on the core's columns.
+    fn push_cut_row(&mut self, tg: &TerminalGraph, cut: &Cut, index: usize) {
+        let sets = CutSets::new(cut, self.terminals);
+        let terms = (0..self.costs.len())
+            .filter(|&j| self.in_core[j] && !self.fixed_at_zero(j))
+            .filter_map(|j| {
+                let (a, b) = self.ends[j];
+                let c = sets.coefficient(a, b);
+                (c != 0.0).then_some((j, c))
+            })
+            .collect();
+        self.rows.push((terms, cut_rhs(tg, cut), f64::INFINITY));
+        self.cut_of.push(Some(CutRow { cut: index, sets }));
+        self.age.push(0);
+    }
+
     /// Whether column `j` is fixed at zero for the whole search.
-    fn fixed_at_zero(&self, j: usize) -> bool {
+    pub(super) fn fixed_at_zero(&self, j: usize) -> bool {
         self.lower[j] == 0.0 && self.upper[j] == 0.0
     }
 
@@ -239,106 +261,6 @@ impl Lp {
         (0..self.costs.len()).any(|j| !self.in_core[j] && !self.fixed_at_zero(j))
     }
 
-    /// Reduced cost `c_j - a_j y` of every column at the row duals `duals`.
-    fn reduced_costs(&self, duals: &[f64]) -> Vec<f64> {
-        let mut rc = self.costs.clone();
-        for ((terms, _, _), &y) in self.rows.iter().zip(duals) {
-            if y != 0.0 {
-                for &(j, a) in terms {
-                    rc[j] -= a * y;
-                }
-            }
-        }
-        rc
-    }
-
-    /// Prices the columns outside the core at a core optimum (`objective`, `reduced` and
-    /// `duals` of [`LpResult::Optimal`]) and brings those of negative reduced cost in (at most
-    /// [`ENTERING_PER_PRICING`], the most negative first).
-    pub(super) fn price(
-        &mut self,
-        objective: f64,
-        reduced: &[f64],
-        duals: &[f64],
-    ) -> Result<Pricing> {
-        let mut rc = self.reduced_costs(duals);
-        let bound = objective + self.outside_correction(&rc);
-        let mut entering: Vec<(f64, usize)> = Vec::new();
-        for j in 0..rc.len() {
-            if self.in_core[j] {
-                rc[j] = reduced[j];
-            } else if !self.fixed_at_zero(j) && rc[j] < -PRICING_TOLERANCE {
-                entering.push((rc[j], j));
-            }
-        }
-        entering.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        entering.truncate(ENTERING_PER_PRICING);
-        let js: Vec<usize> = entering.into_iter().map(|(_, j)| j).collect();
-        self.enter(&js)?;
-        Ok(Pricing {
-            entered: js.len(),
-            bound,
-            reduced: rc,
-        })
-    }
-
-    /// The Lagrangian bound of a core optimum, without pricing anything in.
-    pub(super) fn corrected_bound(&self, objective: f64, duals: &[f64]) -> f64 {
-        if !self.has_outside() {
-            return objective;
-        }
-        objective + self.outside_correction(&self.reduced_costs(duals))
-    }
-
-    /// `sum min(0, rc_j) u_j` over the open columns outside the core: what they could lower
-    /// the core's objective by, at most (the Lagrangian correction of a core bound).
-    fn outside_correction(&self, rc: &[f64]) -> f64 {
-        (0..rc.len())
-            .filter(|&j| !self.in_core[j] && !self.fixed_at_zero(j))
-            .map(|j| rc[j].min(0.0) * self.upper[j])
-            .sum()
-    }
-
-    /// Brings every column outside the core in; whether there was one.
-    pub(super) fn enter_all(&mut self) -> Result<bool> {
-        let js: Vec<usize> = (0..self.costs.len())
-            .filter(|&j| !self.in_core[j] && !self.fixed_at_zero(j))
-            .collect();
-        self.enter(&js)?;
-        Ok(!js.is_empty())
-    }
-
-    /// Adds columns `js` (outside the core) to the core and to the HiGHS LP, with their
-    /// coefficients in every row; the basis is kept (new columns start at their lower bound).
-    fn enter(&mut self, js: &[usize]) -> Result<()> {
-        if js.is_empty() {
-            return Ok(());
-        }
-        let mut slot = vec![usize::MAX; self.costs.len()];
-        for (k, &j) in js.iter().enumerate() {
-            slot[j] = k;
-        }
-        let mut factors: Vec<Vec<(highs::Row, f64)>> = vec![Vec::new(); js.len()];
-        for ((terms, _, _), &row) in self.rows.iter().zip(&self.row_handles) {
-            for &(j, a) in terms {
-                if slot[j] != usize::MAX {
-                    factors[slot[j]].push((row, a));
-                }
-            }
-        }
-        for (&j, f) in js.iter().zip(factors) {
-            let (cost, lo, hi) = (self.costs[j], self.lower[j], self.upper[j]);
-            let col = self
-                .model()
-                .try_add_column(cost, lo..=hi, f)
-                .map_err(|e| Error::Solver(format!("adding a column to the HiGHS LP: {e:?}")))?;
-            self.local[j] = Some(col);
-            self.active.push(j);
-            self.in_core[j] = true;
-        }
-        Ok(())
-    }
-
     /// Rebuilds the LP without the columns fixed at zero, when they are a quarter of it.
     pub(super) fn compact(&mut self) -> Result<()> {
         let zero = self
@@ -388,38 +310,24 @@ impl Lp {
             .map_or((self.lower[j], self.upper[j]), |f| (f.1, f.2))
     }
 
-    /// The pieces of `tour` whose columns are not fixed at zero, as `(a, b, column)`: the
-    /// columns a new row needs terms on.
-    pub(super) fn live_pieces(
-        &mut self,
-        tg: &TerminalGraph,
-        tour: &TourModel,
-    ) -> std::rc::Rc<Vec<(usize, usize, usize)>> {
-        if self.live.is_none() {
-            let live = tg
-                .pieces
-                .iter()
-                .zip(&tour.piece_cols)
-                .filter_map(|(p, c)| c.map(|c| (p.a, p.b, c.0)))
-                .filter(|&(_, _, j)| !self.fixed_at_zero(j))
-                .collect();
-            self.live = Some(std::rc::Rc::new(live));
-        }
-        self.live.clone().expect("just set")
-    }
-
     /// Fixes column `j` at `v` for the whole search.
     pub(super) fn fix(&mut self, j: usize, v: f64) {
-        self.live = None;
         self.lower[j] = v;
         self.upper[j] = v;
         self.set_col_bounds(j, v, v);
     }
 
-    /// Adds cut `cut`'s row `terms >= rhs`.
-    pub(super) fn add_cut_row(&mut self, terms: Vec<(usize, f64)>, rhs: f64, cut: usize) {
-        self.add_ranged_row(terms, rhs, f64::INFINITY);
-        *self.cut_of.last_mut().expect("just added") = Some(cut);
+    /// Adds the row of `cut`, cut `index` of the search's list.
+    pub(super) fn add_cut(&mut self, tg: &TerminalGraph, cut: &Cut, index: usize) {
+        self.push_cut_row(tg, cut, index);
+        let (terms, lo, hi) = self.rows.last().expect("just pushed");
+        let local: Vec<(highs::Col, f64)> = terms
+            .iter()
+            .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
+            .collect();
+        let (lo, hi) = (*lo, *hi);
+        let row = self.model().add_row(lo..=hi, local);
+        self.row_handles.push(row);
     }
 
     /// Cut rows whose dual has been zero for at least `age` optimal solves in a row.
@@ -436,8 +344,8 @@ impl Lp {
         let mut purged = Vec::new();
         let mut keep = Vec::with_capacity(self.rows.len());
         for i in 0..self.rows.len() {
-            match self.cut_of[i] {
-                Some(c) if self.age[i] >= age => purged.push(c),
+            match &self.cut_of[i] {
+                Some(c) if self.age[i] >= age => purged.push(c.cut),
                 _ => keep.push(i),
             }
         }
@@ -447,7 +355,8 @@ impl Lp {
             .iter()
             .map(|&i| slots[i].take().expect("kept once"))
             .collect();
-        self.cut_of = keep.iter().map(|&i| self.cut_of[i]).collect();
+        let mut cut_of = std::mem::take(&mut self.cut_of);
+        self.cut_of = keep.iter().map(|&i| cut_of[i].take()).collect();
         self.age = vec![0; keep.len()];
         self.rebuild()?;
         Ok(purged)
@@ -464,6 +373,29 @@ impl Lp {
         self.rows.push((terms, lo, hi));
         self.cut_of.push(None);
         self.age.push(0);
+    }
+
+    /// Bytes the LP holds, estimated: its rows (terms and cut sets) and arrays by column, and
+    /// HiGHS's copy. HiGHS holds its matrix by column, by row and partitioned (12 bytes a term
+    /// each, and as much again while it checks the model), and its LU factor reserves about
+    /// 236 bytes a term of the basis matrix (`HFactor::setupGeneral`: 1 + 2 + 2/3 + 6 + 6 + 4
+    /// entries for the basis, the Markowitz copies, L, U and the updates), bounded by the
+    /// terms of the whole matrix; and about 50 numbers a row and a column for the simplex.
+    pub(super) fn bytes(&self) -> u64 {
+        let mut terms = 0;
+        let mut in_highs = 0;
+        for ((row, _, _), cut) in self.rows.iter().zip(&self.cut_of) {
+            terms += row.len();
+            in_highs += match cut {
+                Some(_) => row.len(),
+                None => row.iter().filter(|t| self.local[t.0].is_some()).count(),
+            };
+        }
+        let sets: usize = self.cut_of.iter().flatten().map(|c| c.sets.bytes()).sum();
+        let rows = self.rows.len();
+        let own = 16 * terms + sets + 96 * rows + 80 * self.costs.len();
+        let highs = (60 + 236) * in_highs + 50 * 8 * (rows + self.active.len());
+        (own + highs) as u64
     }
 
     /// Whether `x` meets every row within `1e-9` relative, tighter than HiGHS's tolerances.
