@@ -91,6 +91,13 @@ pub enum Error {
     /// An internal invariant was broken. This is a bug in agvplan.
     #[error("BUG: {0}")]
     Internal(String),
+    /// The Pareto searches between terminals (label setting) would hold more than the memory
+    /// budget (`--memory-limit`): no exact engine on terminal pieces can run.
+    #[error("memory limit: the Pareto searches between terminals would hold more than the {} budget (raise --memory-limit, or drop mandatory nodes)", crate::display::bytes(*limit))]
+    PieceMemoryLimit {
+        /// The budget.
+        limit: u64,
+    },
     /// An exact method would need more memory than its budget (`--memory-limit`).
     #[error("memory limit: the exact search would hold {}, over the {} budget (raise --memory-limit, or drop mandatory nodes)", crate::display::bytes(*bytes), crate::display::bytes(*limit))]
     MemoryLimit {
@@ -135,7 +142,7 @@ impl Error {
         match self {
             Error::Solver(_) => ErrorKind::SolverFailure,
             Error::Validation(_) | Error::Internal(_) => ErrorKind::Bug,
-            Error::MemoryLimit { .. } => ErrorKind::Limit,
+            Error::MemoryLimit { .. } | Error::PieceMemoryLimit { .. } => ErrorKind::Limit,
             _ => ErrorKind::BadInput,
         }
     }

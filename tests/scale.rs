@@ -83,22 +83,17 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
             q.preference
         );
     }
-    // A solve under the same budget switches to the reduced MILP, whose branch and cut does
-    // not fit either: it stops with its first walk (validated), not proven.
+    // A solve under the same budget: neither the DP's Pareto searches nor the reduced MILP's
+    // fit, so auto ends on the full MILP (no searches) and still proves the optimum.
     let settings = SolveSettings::default()
         .objective(Objective::Lex { eps: 0.05 })
         .memory_limit(1 << 16)
         .lp_bound(false);
     let r = solve(&g, &m, &settings).unwrap();
-    assert_eq!(r.status, SolveStatus::MemoryLimit);
-    assert!(r.plan.is_some());
-    assert!(
-        r.notes
-            .iter()
-            .any(|n| n.contains("memory limit") && n.contains("branch and cut")),
-        "{:?}",
-        r.notes
-    );
+    assert_eq!(r.status, SolveStatus::Optimal);
+    assert_eq!(r.engine, agvplan::planning::settings::Engine::Full);
+    let exact = solve(&g, &m, &settings.memory_limit(1 << 32)).unwrap();
+    assert_eq!(r.plan.unwrap().preference, exact.plan.unwrap().preference);
     // With a budget the DP does not fit in but the branch and cut does (a mission of 14
     // targets: the DP would hold 12 MB, the branch and cut under 1 MB), the reduced MILP
     // proves the optimum.
@@ -110,6 +105,7 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
     assert_eq!(exact.status, SolveStatus::Optimal);
     let r = solve(&g, &m, &settings.memory_limit(4 << 20)).unwrap();
     assert_eq!(r.status, SolveStatus::Optimal);
+    assert_eq!(r.engine, agvplan::planning::settings::Engine::Reduced);
     assert!(
         r.notes
             .iter()
@@ -118,6 +114,43 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
         r.notes
     );
     assert_eq!(r.plan.unwrap().preference, exact.plan.unwrap().preference);
+}
+
+#[test]
+fn pareto_searches_over_the_budget_switch_auto_to_the_full_milp() {
+    // Under 16 KiB the DP's Pareto searches do not fit, nor do the reduced MILP's (bounded by
+    // the shortest distance): the full MILP needs none and proves the same optimum.
+    let g = street_graph();
+    let m = mission(&g, &[0, 50, 10, 20, 30, 40, 60, 70]);
+    let settings = SolveSettings::default()
+        .objective(Objective::Lex { eps: 0.0 })
+        .lp_bound(false);
+    let free = solve(&g, &m, &settings).unwrap();
+    assert_eq!(free.status, SolveStatus::Optimal);
+    let tight = solve(&g, &m, &settings.memory_limit(1 << 14)).unwrap();
+    assert_eq!(tight.status, SolveStatus::Optimal);
+    assert_eq!(tight.engine, agvplan::planning::settings::Engine::Full);
+    assert!(
+        tight
+            .notes
+            .iter()
+            .any(|n| n.contains("the full MILP ran instead")),
+        "{:?}",
+        tight.notes
+    );
+    let (a, b) = (free.plan.unwrap(), tight.plan.unwrap());
+    assert!((a.distance - b.distance).abs() <= 1e-6 * a.distance);
+    assert_eq!(a.preference, b.preference);
+    // Asked for by name, the reduced engine reports the limit instead.
+    let named = settings
+        .engine(agvplan::planning::settings::Engine::Reduced)
+        .memory_limit(1 << 14);
+    let err = solve(&g, &m, &named).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("Pareto searches between terminals"),
+        "{err}"
+    );
 }
 
 #[test]

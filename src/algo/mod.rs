@@ -4,6 +4,7 @@ pub mod cost;
 pub mod dijkstra;
 pub mod held_karp;
 pub mod indexed_heap;
+pub mod label_budget;
 pub mod leg_bounds;
 pub mod local_search;
 pub mod max_flow;

@@ -12,6 +12,7 @@
 //! bi-objective search algorithm", ICAPS 2020).
 
 use super::indexed_heap::IndexedHeap;
+use super::label_budget::{LabelBudget, OverBudget};
 use super::target_bounds::Pruning;
 pub use super::target_bounds::{PieceBox, SourceBoxes, TargetBounds};
 use crate::graph::{EdgeId, NodeId};
@@ -54,14 +55,28 @@ impl ParetoPaths {
     }
 }
 
+/// Why a search stopped before its end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stopped {
+    /// Its deadline passed.
+    Deadline,
+    /// The searches sharing its budget would hold more than it.
+    Memory(OverBudget),
+}
+
+/// Bytes a kept label costs: the label, its index in its node's list and its costs again.
+const LABEL_BYTES: u64 = (std::mem::size_of::<Label>() + 4 + 16) as u64;
+
 /// Pareto sets from `source`; labels with distance above `max_distance` are not created.
+/// Stops once the searches sharing `budget` hold more than it.
 pub fn pareto_paths(
     adjacency: &[Vec<(NodeId, EdgeId)>],
     source: NodeId,
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
-) -> ParetoPaths {
-    search(adjacency, source, cost, max_distance, None, None).expect("no deadline")
+    budget: &LabelBudget,
+) -> Result<ParetoPaths, Stopped> {
+    search(adjacency, source, cost, max_distance, None, None, budget)
 }
 
 /// As [`pareto_paths`], exact at the `bounds`' targets only, for the pieces in the bounds'
@@ -71,7 +86,8 @@ pub fn pareto_paths(
 /// completion), or outside every box (the label's cost plus its least completion exceeds a
 /// box's limit in some criterion). Comparisons allow `1e-9` relative, so float summation order
 /// cannot drop a wanted cost. Target pruning after Pulse and BOA* (Hernandez et al., ICAPS
-/// 2020). `None` if `until` passes first.
+/// 2020). Stops if `until` passes first, or once the searches sharing `budget` hold more
+/// than it.
 pub fn pareto_paths_to(
     adjacency: &[Vec<(NodeId, EdgeId)>],
     source: NodeId,
@@ -79,8 +95,17 @@ pub fn pareto_paths_to(
     max_distance: f64,
     bounds: &TargetBounds,
     until: Option<std::time::Instant>,
-) -> Option<ParetoPaths> {
-    search(adjacency, source, cost, max_distance, Some(bounds), until)
+    budget: &LabelBudget,
+) -> Result<ParetoPaths, Stopped> {
+    search(
+        adjacency,
+        source,
+        cost,
+        max_distance,
+        Some(bounds),
+        until,
+        budget,
+    )
 }
 
 /// The search: one candidate label per node in the heap (bi-objective Dijkstra, Sedeño-Noda
@@ -93,7 +118,8 @@ fn search(
     max_distance: f64,
     bounds: Option<&TargetBounds>,
     until: Option<std::time::Instant>,
-) -> Option<ParetoPaths> {
+    budget: &LabelBudget,
+) -> Result<ParetoPaths, Stopped> {
     let n = adjacency.len();
     // Arcs out of and into each node (compressed rows) with their costs, and for each arc in
     // the next kept label of its tail still to extend along it: the labels before it are
@@ -141,10 +167,17 @@ fn search(
     };
     heap.push_or_decrease(source.index() as u32, (0.0, 0.0));
     let mut pops: u32 = 0;
+    // Labels already added to the budget.
+    let mut reported = 0;
     while let Some((v, (distance, preference))) = heap.pop() {
         pops = pops.wrapping_add(1);
-        if pops.is_multiple_of(4096) && until.is_some_and(|u| std::time::Instant::now() >= u) {
-            return None;
+        if pops.is_multiple_of(4096) {
+            if until.is_some_and(|u| std::time::Instant::now() >= u) {
+                return Err(Stopped::Deadline);
+            }
+            let new = (labels.len() - reported) as u64;
+            reported = labels.len();
+            budget.add(new * LABEL_BYTES).map_err(Stopped::Memory)?;
         }
         let v = v as usize;
         // The candidate was not dominated at v when chosen, and v kept nothing since.
@@ -207,7 +240,9 @@ fn search(
             heap.push_or_decrease(v as u32, (b.0, b.1));
         }
     }
-    Some(ParetoPaths { source, labels, at })
+    let new = (labels.len() - reported) as u64;
+    budget.add(new * LABEL_BYTES).map_err(Stopped::Memory)?;
+    Ok(ParetoPaths { source, labels, at })
 }
 
 #[cfg(test)]
@@ -360,11 +395,52 @@ mod tests {
                 bounds.boxes = vec![SourceBoxes { source, boxes }];
             }
             for b in [None, Some(&bounds)] {
-                let fast = search(&adjacency, source, cost, max_distance, b, None).unwrap();
+                let unlimited = LabelBudget::unlimited();
+                let fast =
+                    search(&adjacency, source, cost, max_distance, b, None, &unlimited).unwrap();
                 let slow = reference(&adjacency, source, cost, max_distance, b);
                 assert_eq!(fast.labels, slow.labels, "case {case}");
                 assert_eq!(fast.at, slow.at, "case {case}");
             }
         }
+    }
+
+    #[test]
+    fn a_search_stops_once_the_searches_sharing_its_budget_outgrow_it() {
+        let g = crate::graph::generate::random_geometric(300, 4.0, 100.0, 7);
+        let adjacency = g.adjacency();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let costs: Vec<(f64, f64)> = (0..g.edge_count())
+            .map(|_| {
+                (
+                    rng.random_range(1..20) as f64,
+                    rng.random_range(0..20) as f64,
+                )
+            })
+            .collect();
+        let cost = |e: EdgeId| costs[e.index()];
+        let source = NodeId::new(0);
+        let whole = pareto_paths(
+            &adjacency,
+            source,
+            cost,
+            f64::INFINITY,
+            &LabelBudget::unlimited(),
+        );
+        let bytes = whole.unwrap().labels.len() as u64 * LABEL_BYTES;
+        // Exactly its labels fit; a byte less does not, nor does a second search's share.
+        let fits = LabelBudget::new(bytes);
+        assert!(pareto_paths(&adjacency, source, cost, f64::INFINITY, &fits).is_ok());
+        let again = pareto_paths(&adjacency, source, cost, f64::INFINITY, &fits);
+        assert_eq!(
+            again.unwrap_err(),
+            Stopped::Memory(OverBudget { limit: bytes })
+        );
+        let short = LabelBudget::new(bytes - 1);
+        let stopped = pareto_paths(&adjacency, source, cost, f64::INFINITY, &short);
+        assert_eq!(
+            stopped.unwrap_err(),
+            Stopped::Memory(OverBudget { limit: bytes - 1 })
+        );
     }
 }

@@ -95,35 +95,73 @@ pub fn solve_cached(
             let mut cache = cache;
             match solve_pareto(graph, mission, settings, cache.as_deref_mut(), &mut report) {
                 // Auto keeps within the memory budget by switching to the reduced MILP.
-                Err(Error::MemoryLimit { bytes, limit }) if settings.engine == Engine::Auto => {
-                    report.notes.push(format!(
-                        "the Pareto DP would hold {}, over the {} memory limit: the reduced MILP ran instead",
-                        crate::display::bytes(bytes),
-                        crate::display::bytes(limit)
-                    ));
+                Err(e @ (Error::MemoryLimit { .. } | Error::PieceMemoryLimit { .. }))
+                    if settings.engine == Engine::Auto =>
+                {
+                    let limit = crate::display::bytes(settings.memory_limit);
+                    report.notes.push(match e {
+                        Error::MemoryLimit { bytes, .. } => format!(
+                            "the Pareto DP would hold {}, over the {limit} memory limit: the reduced MILP ran instead",
+                            crate::display::bytes(bytes)
+                        ),
+                        _ => format!(
+                            "the Pareto DP's searches between terminals would hold more than the {limit} memory limit: the reduced MILP ran instead"
+                        ),
+                    });
                     report.engine = Engine::Reduced;
                     report.stages.clear();
-                    let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
-                    run_stages(&mut run, graph, mission, settings, &mut report)?;
-                    report.reduction_seconds = Some(run.reduction_seconds);
-                    report.reused_searches = Some(run.reused_searches);
+                    reduced_or_full(graph, mission, settings, deadline, cache, &mut report)?;
                 }
                 other => other?,
             }
         }
-        Engine::Reduced => {
-            let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
-            run_stages(&mut run, graph, mission, settings, &mut report)?;
-            report.reduction_seconds = Some(run.reduction_seconds);
-            report.reused_searches = Some(run.reused_searches);
-        }
-        Engine::Full | Engine::Auto => {
-            let mut run = MilpRun::new(graph, mission, settings, deadline);
-            run_stages(&mut run, graph, mission, settings, &mut report)?
-        }
+        Engine::Reduced => reduced_or_full(graph, mission, settings, deadline, cache, &mut report)?,
+        Engine::Full | Engine::Auto => run_full(graph, mission, settings, deadline, &mut report)?,
     }
     report.solve_seconds = started.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// The reduced MILP; under `auto`, the full MILP instead when the Pareto searches between
+/// terminals would not fit in the memory limit (the full MILP needs none).
+fn reduced_or_full(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    deadline: Option<Instant>,
+    cache: Option<&mut PieceCache>,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let mut run = ReducedRun::new(graph, mission, settings, deadline, cache);
+    match run_stages(&mut run, graph, mission, settings, report) {
+        Err(Error::PieceMemoryLimit { limit }) if settings.engine == Engine::Auto => {
+            report.notes.push(format!(
+                "the Pareto searches between terminals would hold more than the {} memory limit: the full MILP ran instead",
+                crate::display::bytes(limit)
+            ));
+            report.engine = Engine::Full;
+            report.stages.clear();
+            run_full(graph, mission, settings, deadline, report)
+        }
+        other => {
+            other?;
+            report.reduction_seconds = Some(run.reduction_seconds);
+            report.reused_searches = Some(run.reused_searches);
+            Ok(())
+        }
+    }
+}
+
+/// The full MILP on the whole graph.
+fn run_full(
+    graph: &Graph,
+    mission: &Mission,
+    settings: &SolveSettings,
+    deadline: Option<Instant>,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let mut run = MilpRun::new(graph, mission, settings, deadline);
+    run_stages(&mut run, graph, mission, settings, report)
 }
 
 /// An error naming the first edge without a preference, for `what` that needs them all.

@@ -18,7 +18,7 @@
 //! programming approach to sequencing problems", J. SIAM 10 (1962).
 
 use super::bound_set::{may_improve, nadirs, supported_points, SupportedPoints};
-use crate::algo::pareto_dijkstra::ParetoPaths;
+use crate::algo::pareto_dijkstra::{ParetoPaths, Stopped};
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -141,8 +141,10 @@ pub(crate) enum DpOutcome {
     MemoryLimit {
         /// The supported points (each exact and non-dominated), by increasing distance.
         supported: Vec<FrontPoint>,
-        /// Bytes the DP held when it stopped, or would have needed at the start.
-        bytes: u64,
+        /// Bytes the DP held when it stopped, or would have needed at the start; `None` when
+        /// its Pareto searches between terminals stopped (they would hold more than the
+        /// budget).
+        bytes: Option<u64>,
     },
 }
 
@@ -175,16 +177,29 @@ pub(crate) fn front_within(
         corners,
         walk_least: [first.distance, last.preference],
     };
-    let trees = if front.corners.is_empty() {
-        // No walk within the bounds: the DP finds none either.
-        Some(ParetoTrees::compute(graph, mission, bounds.distance))
-    } else {
-        ParetoTrees::compute_in_boxes(graph, mission, bounds.distance, &front, deadline)
-    };
-    let Some(trees) = trees else {
-        return Ok(DpOutcome::TimeLimit {
-            supported: supported.points,
-        });
+    // No corner: no walk within the bounds, and the DP finds none either.
+    let boxes = (!front.corners.is_empty()).then_some(&front);
+    let trees = ParetoTrees::compute_in_boxes(
+        graph,
+        mission,
+        bounds.distance,
+        boxes,
+        deadline,
+        memory_limit,
+    );
+    let trees = match trees {
+        Ok(trees) => trees,
+        Err(Stopped::Deadline) => {
+            return Ok(DpOutcome::TimeLimit {
+                supported: supported.points,
+            })
+        }
+        Err(Stopped::Memory(_)) => {
+            return Ok(DpOutcome::MemoryLimit {
+                supported: supported.points,
+                bytes: None,
+            })
+        }
     };
     front_with_supported(&trees, mission, bounds, memory_limit, deadline, supported)
 }
@@ -253,7 +268,7 @@ fn front_with_supported(
     if fixed > memory_limit {
         return Ok(DpOutcome::MemoryLimit {
             supported: supported.points,
-            bytes: fixed,
+            bytes: Some(fixed),
         });
     }
     // rest[c][mask * k + j]: least cost c (distance, preference, then each weighted sum) from
@@ -356,7 +371,7 @@ fn front_with_supported(
                 if bytes > memory_limit || arena.len() >= u32::MAX as usize {
                     return Ok(DpOutcome::MemoryLimit {
                         supported: supported.points,
-                        bytes,
+                        bytes: Some(bytes),
                     });
                 }
             }

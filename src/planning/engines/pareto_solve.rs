@@ -32,7 +32,10 @@ pub(crate) fn complete(outcome: DpOutcome, limit: u64, bounds: Bounds) -> Result
             pieces: 0,
             status: FrontStatus::TimeLimit,
         }),
-        DpOutcome::MemoryLimit { bytes, .. } => Err(Error::MemoryLimit { bytes, limit }),
+        DpOutcome::MemoryLimit {
+            bytes: Some(bytes), ..
+        } => Err(Error::MemoryLimit { bytes, limit }),
+        DpOutcome::MemoryLimit { bytes: None, .. } => Err(Error::PieceMemoryLimit { limit }),
     }
 }
 
@@ -56,7 +59,7 @@ pub(crate) fn solve_pareto(
     let mut front_within = |b: Bounds| -> Result<Front> {
         let outcome = match cache.as_deref_mut() {
             Some(c) => {
-                let trees = ParetoTrees::cached(graph, mission, c);
+                let trees = ParetoTrees::cached(graph, mission, c, limit)?;
                 reused = Some(trees.reused);
                 front_from_trees(graph, &trees, mission, b, limit, deadline)?
             }

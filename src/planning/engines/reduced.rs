@@ -90,12 +90,17 @@ impl<'a> ReducedRun<'a> {
             .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
     }
 
-    /// The terminal graph a stage needs (built on first use).
-    fn terminal_graph(&mut self, objective: StageObjective, caps: &[Cap]) -> &TerminalGraph {
+    /// The terminal graph a stage needs (built on first use); an error if its Pareto searches
+    /// would hold more than the memory limit.
+    fn terminal_graph(
+        &mut self,
+        objective: StageObjective,
+        caps: &[Cap],
+    ) -> Result<&TerminalGraph> {
         let (g, m) = (self.graph, self.mission);
         if caps.is_empty() {
             if let Some(i) = self.cheapest.iter().position(|(o, _)| *o == objective) {
-                return &self.cheapest[i].1;
+                return Ok(&self.cheapest[i].1);
             }
             let tg = match objective {
                 StageObjective::Distance => {
@@ -110,7 +115,7 @@ impl<'a> ReducedRun<'a> {
             };
             self.reduction_seconds += tg.seconds;
             self.cheapest.push((objective, tg));
-            return &self.cheapest.last().expect("just pushed").1;
+            return Ok(&self.cheapest.last().expect("just pushed").1);
         }
         let bound = caps
             .iter()
@@ -119,9 +124,10 @@ impl<'a> ReducedRun<'a> {
             .fold(f64::INFINITY, f64::min);
         let fits = self.pareto.as_ref().is_some_and(|(b, _)| *b >= bound);
         if !fits {
+            let limit = self.settings.memory_limit;
             let trees = match self.cache.as_deref_mut() {
-                Some(cache) => ParetoTrees::cached(g, m, cache),
-                None => ParetoTrees::compute(g, m, bound),
+                Some(cache) => ParetoTrees::cached(g, m, cache, limit)?,
+                None => ParetoTrees::compute(g, m, bound, limit)?,
             };
             self.reused_searches += trees.reused;
             let searched = if self.cache.is_some() {
@@ -135,7 +141,7 @@ impl<'a> ReducedRun<'a> {
             self.pareto_generation += 1;
             self.previous = None;
         }
-        &self.pareto.as_ref().expect("just built").1
+        Ok(&self.pareto.as_ref().expect("just built").1)
     }
 
     /// A feasible tour to start from for a stage with caps: the better of the previous
@@ -389,7 +395,7 @@ impl StageSolver for ReducedRun<'_> {
             model_caps.extend(prev.caps.iter().cloned());
         }
         // Owned: the search below borrows `self` mutably.
-        let tg = self.terminal_graph(objective, &model_caps).clone();
+        let tg = self.terminal_graph(objective, &model_caps)?.clone();
         let by_pairs = self
             .pair_bounds
             .as_ref()

@@ -12,7 +12,11 @@
 //! that makes an edge cheaper can create new Pareto pieces anywhere, so it empties the cache.
 
 use super::piece_boxes::{piece_boxes, FrontBoxes};
-use crate::algo::pareto_dijkstra::{pareto_paths, pareto_paths_to, ParetoPaths, TargetBounds};
+use crate::algo::label_budget::LabelBudget;
+use crate::algo::pareto_dijkstra::{
+    pareto_paths, pareto_paths_to, ParetoPaths, Stopped, TargetBounds,
+};
+use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use std::collections::{HashMap, HashSet};
@@ -42,27 +46,58 @@ impl ParetoTrees {
     }
 
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
-    /// not created (exact for every walk of distance at most `max_distance`).
-    pub fn compute(graph: &Graph, mission: &Mission, max_distance: f64) -> ParetoTrees {
-        Self::build(graph, mission, max_distance, None, None, None).expect("no deadline")
+    /// not created (exact for every walk of distance at most `max_distance`). An error if the
+    /// searches would hold more than `memory_limit` bytes of labels.
+    pub fn compute(
+        graph: &Graph,
+        mission: &Mission,
+        max_distance: f64,
+        memory_limit: u64,
+    ) -> Result<ParetoTrees> {
+        Self::build(graph, mission, max_distance, None, None, None, memory_limit)
+            .map_err(over_budget)
     }
 
     /// As [`ParetoTrees::compute`], only the pieces of walks below the `front`'s corners
-    /// (the boxes of [`piece_boxes`], leg by leg). `None` if `until` passes first.
+    /// (the boxes of [`piece_boxes`], leg by leg) if there is a front. Stops if `until` passes
+    /// first or the searches would hold more than `memory_limit` bytes of labels.
     pub fn compute_in_boxes(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
-        front: &FrontBoxes,
+        front: Option<&FrontBoxes>,
         until: Option<Instant>,
-    ) -> Option<ParetoTrees> {
-        Self::build(graph, mission, max_distance, Some(front), None, until)
+        memory_limit: u64,
+    ) -> std::result::Result<ParetoTrees, Stopped> {
+        Self::build(
+            graph,
+            mission,
+            max_distance,
+            front,
+            None,
+            until,
+            memory_limit,
+        )
     }
 
     /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
-    /// and storing the new ones there.
-    pub fn cached(graph: &Graph, mission: &Mission, cache: &mut PieceCache) -> ParetoTrees {
-        Self::build(graph, mission, f64::INFINITY, None, Some(cache), None).expect("no deadline")
+    /// and storing the new ones there (the new ones within `memory_limit` bytes of labels).
+    pub fn cached(
+        graph: &Graph,
+        mission: &Mission,
+        cache: &mut PieceCache,
+        memory_limit: u64,
+    ) -> Result<ParetoTrees> {
+        Self::build(
+            graph,
+            mission,
+            f64::INFINITY,
+            None,
+            Some(cache),
+            None,
+            memory_limit,
+        )
+        .map_err(over_budget)
     }
 
     fn build(
@@ -72,8 +107,10 @@ impl ParetoTrees {
         front: Option<&FrontBoxes>,
         mut cache: Option<&mut PieceCache>,
         until: Option<Instant>,
-    ) -> Option<ParetoTrees> {
+        memory_limit: u64,
+    ) -> std::result::Result<ParetoTrees, Stopped> {
         let started = Instant::now();
+        let budget = LabelBudget::new(memory_limit);
         let targets: Vec<NodeId> = mission.targets().collect();
         let needed = mission.terminals();
         let adjacency = graph.adjacency();
@@ -88,14 +125,23 @@ impl ParetoTrees {
             if let Some(front) = front {
                 bounds.boxes = piece_boxes(&bounds, mission, &sources, front);
             }
-            let trees: Option<Vec<_>> = sources
+            let trees: std::result::Result<Vec<_>, Stopped> = sources
                 .par_iter()
                 .map(|&source| {
-                    pareto_paths_to(&adjacency, source, cost, max_distance, &bounds, until)
-                        .map(Arc::new)
+                    let bounds = &bounds;
+                    pareto_paths_to(
+                        &adjacency,
+                        source,
+                        cost,
+                        max_distance,
+                        bounds,
+                        until,
+                        &budget,
+                    )
+                    .map(Arc::new)
                 })
                 .collect();
-            return Some(ParetoTrees {
+            return Ok(ParetoTrees {
                 targets,
                 trees: trees?,
                 reused,
@@ -108,17 +154,23 @@ impl ParetoTrees {
                 if let Some(c) = cache.as_deref_mut() {
                     if let Some(tree) = c.get(source, &needed) {
                         reused += 1;
-                        return tree;
+                        return Ok(tree);
                     }
                 }
-                let tree = Arc::new(pareto_paths(&adjacency, source, cost, max_distance));
+                let tree = Arc::new(pareto_paths(
+                    &adjacency,
+                    source,
+                    cost,
+                    max_distance,
+                    &budget,
+                )?);
                 if let Some(c) = cache.as_deref_mut() {
                     c.insert(tree.clone());
                 }
-                tree
+                Ok(tree)
             })
-            .collect();
-        Some(ParetoTrees {
+            .collect::<std::result::Result<_, Stopped>>()?;
+        Ok(ParetoTrees {
             targets,
             trees,
             reused,
@@ -228,6 +280,14 @@ impl PieceCache {
     }
 }
 
+/// The error of searches without a deadline that stopped (only their budget can stop them).
+fn over_budget(stopped: Stopped) -> Error {
+    match stopped {
+        Stopped::Memory(o) => Error::PieceMemoryLimit { limit: o.limit },
+        Stopped::Deadline => Error::Internal("a search without a deadline passed it".into()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,7 +299,7 @@ mod tests {
         let id = |l: &str| g.find(l).unwrap();
         let m = Mission::new(id("a"), id("a"), vec![id("c"), id("d")]);
         let mut cache = PieceCache::new();
-        let first = ParetoTrees::cached(&g, &m, &mut cache);
+        let first = ParetoTrees::cached(&g, &m, &mut cache, u64::MAX).unwrap();
         assert_eq!((first.reused, cache.len()), (0, 3));
         cache.costlier(&[(id("c"), id("b"))]);
         assert!(cache.get(id("a"), &[id("a"), id("d")]).is_some());
@@ -251,7 +311,9 @@ mod tests {
             &g,
             &Mission::new(id("a"), id("a"), vec![id("d")]),
             &mut cache,
-        );
+            u64::MAX,
+        )
+        .unwrap();
         assert_eq!(again.reused, 2);
         cache.cheaper();
         assert!(cache.is_empty());

@@ -16,8 +16,9 @@ use super::highs::MilpStatus;
 use super::open_nodes::{Node, OpenNodes};
 use super::tour_lp::{core_columns, Lp, LpResult};
 use crate::error::{Error, Result};
-use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TourModel};
+use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TerminalSet, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
@@ -76,13 +77,14 @@ pub struct RootLp {
 }
 
 /// Bytes a search holds, estimated: its LP ([`Lp::bytes`], with HiGHS's copy), its open nodes
-/// (`open`) and its cuts.
+/// (`open`) and its cuts (with their index by sets).
 fn search_bytes(lp: &Lp, open: u64, cuts: &[Cut]) -> u64 {
     let cuts: usize = cuts
         .iter()
         .map(|c| {
             let sets: usize = c.sets.iter().map(|s| 24 + 8 * s.len()).sum();
-            std::mem::size_of::<Cut>() + sets
+            // The sets twice: in the list and as the key of the index by sets.
+            std::mem::size_of::<Cut>() + 2 * sets + 48
         })
         .sum();
     lp.bytes() + open + cuts as u64
@@ -143,14 +145,21 @@ fn search(
     let mut lp = Lp::new(tg, tour, cuts, threads, deadline, core)?;
     // Whether each cut is in the LP (purged ones are not, until violated again).
     let mut in_lp = vec![true; cuts.len()];
-    let add_cuts =
+    // Each cut's index by its sets (they determine its right-hand side).
+    let mut index_of: HashMap<Vec<TerminalSet>, usize> = cuts
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.sets.clone(), i))
+        .collect();
+    let mut add_cuts =
         |lp: &mut Lp, cuts: &mut Vec<Cut>, in_lp: &mut Vec<bool>, found: Vec<Cut>| -> usize {
             let mut added = 0;
             for cut in found {
-                let index = match cuts.iter().position(|c| *c == cut) {
-                    Some(i) if in_lp[i] => continue,
-                    Some(i) => i,
+                let index = match index_of.get(&cut.sets) {
+                    Some(&i) if in_lp[i] => continue,
+                    Some(&i) => i,
                     None => {
+                        index_of.insert(cut.sets.clone(), cuts.len());
                         cuts.push(cut);
                         in_lp.push(false);
                         cuts.len() - 1

@@ -8,11 +8,15 @@
 
 use crate::planning::model::tour::Cut;
 
-/// The sets of one cut, each as a bitset over the terminals.
+/// The sets of one cut, each as a bitset over the terminals, and the smaller side of each
+/// (the set or its complement: the same pieces cross both).
 #[derive(Debug, Clone)]
 pub(super) struct CutSets {
     words: usize,
     bits: Vec<u64>,
+    sides: Vec<Vec<usize>>,
+    /// Whether each side is the set itself (not its complement).
+    side_is_set: Vec<bool>,
 }
 
 impl CutSets {
@@ -20,17 +24,79 @@ impl CutSets {
     pub(super) fn new(cut: &Cut, n: usize) -> CutSets {
         let words = n.div_ceil(64).max(1);
         let mut bits = vec![0u64; words * cut.sets.len()];
+        let mut sides = Vec::with_capacity(cut.sets.len());
+        let mut side_is_set = Vec::with_capacity(cut.sets.len());
         for (s, set) in cut.sets.iter().enumerate() {
             for &v in set {
                 bits[s * words + v / 64] |= 1 << (v % 64);
             }
+            if 2 * set.len() <= n {
+                sides.push(set.clone());
+                side_is_set.push(true);
+            } else {
+                let inside = &bits[s * words..(s + 1) * words];
+                sides.push(
+                    (0..n)
+                        .filter(|&v| inside[v / 64] & (1 << (v % 64)) == 0)
+                        .collect(),
+                );
+                side_is_set.push(false);
+            }
         }
-        CutSets { words, bits }
+        CutSets {
+            words,
+            bits,
+            sides,
+            side_is_set,
+        }
     }
 
     /// Bytes it holds.
     pub(super) fn bytes(&self) -> usize {
-        8 * self.bits.len() + std::mem::size_of::<Self>()
+        8 * self.bits.len()
+            + self.sides.iter().map(|s| 24 + 8 * s.len()).sum::<usize>()
+            + self.side_is_set.len()
+            + std::mem::size_of::<Self>()
+    }
+
+    /// Whether terminal `v` is on set `s`'s smaller side.
+    fn in_side(&self, s: usize, v: usize) -> bool {
+        let inside = self.bits[s * self.words + v / 64] & (1 << (v % 64)) != 0;
+        inside == self.side_is_set[s]
+    }
+
+    /// The terms of the cut's row on the columns `want` accepts, by column: each column's
+    /// coefficient, found from the columns at the terminals of each set's smaller side
+    /// (`incident[v]`: the columns at terminal `v`; `ends[j]`: column `j`'s terminals). Work
+    /// `O(side * degree)` a set, not one test a column.
+    pub(super) fn terms(
+        &self,
+        incident: &[Vec<usize>],
+        ends: &[(usize, usize)],
+        want: impl Fn(usize) -> bool,
+    ) -> Vec<(usize, f64)> {
+        let mut found: Vec<(usize, f64)> = Vec::new();
+        for (s, side) in self.sides.iter().enumerate() {
+            for &v in side {
+                for &j in &incident[v] {
+                    let (a, b) = ends[j];
+                    let other = if a == v { b } else { a };
+                    if !self.in_side(s, other) && want(j) {
+                        found.push((j, 1.0));
+                    }
+                }
+            }
+        }
+        found.sort_unstable_by_key(|t| t.0);
+        // A column crossing several sets (a comb's handle and a tooth) adds up.
+        found.dedup_by(|later, kept| {
+            let same = later.0 == kept.0;
+            if same {
+                kept.1 += later.1;
+            }
+            same
+        });
+        found
     }
 
     /// The coefficient of a piece between terminals `a` and `b` in the cut's row: how many of
@@ -72,5 +138,28 @@ mod tests {
             }
         }
         assert_eq!(sets.coefficient(64, 100), 3.0);
+        // The same coefficients from the smaller sides, on a complete graph's columns.
+        let ends: Vec<(usize, usize)> = (0..130)
+            .flat_map(|a| (a + 1..130).map(move |b| (a, b)))
+            .collect();
+        let mut incident = vec![Vec::new(); 130];
+        for (j, &(a, b)) in ends.iter().enumerate() {
+            incident[a].push(j);
+            incident[b].push(j);
+        }
+        let want = |j: usize| !j.is_multiple_of(3);
+        let expected: Vec<(usize, f64)> = (0..ends.len())
+            .filter(|&j| want(j) && direct(ends[j].0, ends[j].1) != 0.0)
+            .map(|j| (j, direct(ends[j].0, ends[j].1)))
+            .collect();
+        assert_eq!(sets.terms(&incident, &ends, want), expected);
+        // A set larger than half (its complement is the side searched from).
+        let big = Cut::subtour((0..100).collect());
+        let big_sets = CutSets::new(&big, 130);
+        let expected: Vec<(usize, f64)> = (0..ends.len())
+            .filter(|&j| (ends[j].0 < 100) != (ends[j].1 < 100))
+            .map(|j| (j, 1.0))
+            .collect();
+        assert_eq!(big_sets.terms(&incident, &ends, |_| true), expected);
     }
 }

@@ -28,9 +28,6 @@ impl Lp {
     /// at zero, `c_j` less the rows that still have terms on them).
     pub(super) fn reduced_costs(&self, duals: &[f64]) -> Vec<f64> {
         let mut rc = self.costs.clone();
-        let outside: Vec<usize> = (0..self.costs.len())
-            .filter(|&j| !self.in_core[j] && !self.fixed_at_zero(j))
-            .collect();
         for (((terms, _, _), cut), &y) in self.rows.iter().zip(&self.cut_of).zip(duals) {
             if y == 0.0 {
                 continue;
@@ -40,12 +37,9 @@ impl Lp {
             }
             // A cut row's terms are on the core: the columns outside from its sets.
             if let Some(CutRow { sets, .. }) = cut {
-                for &j in &outside {
-                    let (a, b) = self.ends[j];
-                    let c = sets.coefficient(a, b);
-                    if c != 0.0 {
-                        rc[j] -= c * y;
-                    }
+                let outside = |j: usize| !self.in_core[j] && !self.fixed_at_zero(j);
+                for (j, c) in sets.terms(&self.incident, &self.ends, outside) {
+                    rc[j] -= c * y;
                 }
             }
         }

@@ -58,6 +58,8 @@ pub(super) struct Lp {
     age: Vec<u32>,
     /// The terminals `(a, b)` of each column's piece.
     pub(super) ends: Vec<(usize, usize)>,
+    /// The columns at each terminal.
+    pub(super) incident: Vec<Vec<usize>>,
     /// Terminals of the terminal graph.
     terminals: usize,
 }
@@ -127,9 +129,14 @@ impl Lp {
     ) -> Result<Lp> {
         let m = &tour.model;
         let mut ends = vec![(0, 0); m.columns.len()];
+        let mut incident = vec![Vec::new(); tg.nodes.len()];
         for (p, col) in tg.pieces.iter().zip(&tour.piece_cols) {
             if let Some(c) = col {
                 ends[c.0] = (p.a, p.b);
+                incident[p.a].push(c.0);
+                if p.b != p.a {
+                    incident[p.b].push(c.0);
+                }
             }
         }
         let mut lp = Lp {
@@ -149,6 +156,7 @@ impl Lp {
             cut_of: Vec::new(),
             age: Vec::new(),
             ends,
+            incident,
             terminals: tg.nodes.len(),
         };
         // A column outside the core is at zero: one that cannot be is in it.
@@ -191,14 +199,9 @@ impl Lp {
     /// Appends cut `index`'s row to `rows` (not to HiGHS), with terms on the core's columns.
     fn push_cut_row(&mut self, tg: &TerminalGraph, cut: &Cut, index: usize) {
         let sets = CutSets::new(cut, self.terminals);
-        let terms = (0..self.costs.len())
-            .filter(|&j| self.in_core[j] && !self.fixed_at_zero(j))
-            .filter_map(|j| {
-                let (a, b) = self.ends[j];
-                let c = sets.coefficient(a, b);
-                (c != 0.0).then_some((j, c))
-            })
-            .collect();
+        let terms = sets.terms(&self.incident, &self.ends, |j| {
+            self.in_core[j] && !self.fixed_at_zero(j)
+        });
         self.rows.push((terms, cut_rhs(tg, cut), f64::INFINITY));
         self.cut_of.push(Some(CutRow { cut: index, sets }));
         self.age.push(0);
@@ -393,7 +396,7 @@ impl Lp {
         }
         let sets: usize = self.cut_of.iter().flatten().map(|c| c.sets.bytes()).sum();
         let rows = self.rows.len();
-        let own = 16 * terms + sets + 96 * rows + 80 * self.costs.len();
+        let own = 16 * terms + sets + 96 * rows + 96 * self.costs.len();
         let highs = (60 + 236) * in_highs + 50 * 8 * (rows + self.active.len());
         (own + highs) as u64
     }
