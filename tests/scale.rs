@@ -227,20 +227,9 @@ fn memory_limit_on_the_command_line() {
 #[test]
 fn a_branch_and_cut_over_its_memory_limit_stops_with_its_walk_and_says_so() {
     let args = |limit: &'static str| {
-        [
-            "solve",
-            "--graph",
-            "instances/tsplib/berlin52.tsp",
-            "--start",
-            "1",
-            "--end",
-            "1",
-            "--mandatory",
-            "all",
-            "--no-lp-bound",
-            "--memory-limit",
-            limit,
-        ]
+        let mut a = closed_walk("instances/tsplib/berlin52.tsp");
+        a.extend(["--no-lp-bound", "--memory-limit", limit]);
+        a
     };
     let (v, _) = timed_json(&args("64K"));
     assert_eq!(v["status"], "memory-limit");
@@ -255,6 +244,21 @@ fn a_branch_and_cut_over_its_memory_limit_stops_with_its_walk_and_says_so() {
     let (v, _) = timed_json(&args("1G"));
     assert_eq!(v["status"], "optimal");
     assert_eq!(v["distance"], 7542.0);
+}
+
+/// The arguments of `agvplan solve` for a closed walk through every node of `graph` from 1.
+fn closed_walk(graph: &str) -> Vec<&str> {
+    vec![
+        "solve",
+        "--graph",
+        graph,
+        "--start",
+        "1",
+        "--end",
+        "1",
+        "--mandatory",
+        "all",
+    ]
 }
 
 /// Runs `agvplan ARGS` and returns its JSON report and wall time.
@@ -281,19 +285,9 @@ fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
     // The reduced engine on pcb442 (442 mandatory nodes; proving it takes minutes): pieces,
     // heuristic, branch and cut and LP bound all within the limit. The bound asked is 10 % or
     // 1 s; the test allows 2 s on a shared CI machine, `agvplan bench` measures it exactly.
-    let (v, secs) = timed_json(&[
-        "solve",
-        "--graph",
-        "instances/tsplib/pcb442.tsp",
-        "--start",
-        "1",
-        "--end",
-        "1",
-        "--mandatory",
-        "all",
-        "--time-limit",
-        "2",
-    ]);
+    let mut args = closed_walk("instances/tsplib/pcb442.tsp");
+    args.extend(["--time-limit", "2"]);
+    let (v, secs) = timed_json(&args);
     assert_eq!(v["status"], "time-limit");
     let distance = v["distance"].as_f64().expect("the first tour is kept");
     if let Some(bound) = v["stages"][0]["dual_bound"].as_f64() {
