@@ -1,6 +1,7 @@
 //! A good tour fast, for an upper bound: nearest neighbour, then 2-opt and Or-opt moves to a
-//! local optimum, then iterated local search with local double-bridge kicks on neighbour
-//! lists ([`super::neighbour_ils`]), then the full moves once more. A heuristic: no
+//! local optimum, then iterated local search with local double-bridge kicks and
+//! Lin-Kernighan and Or-opt moves on neighbour lists ([`super::neighbour_ils`]), then the full
+//! moves once more. A heuristic: no
 //! optimality claim. Costs are a symmetric closure; the order starts at node 0 and, for a
 //! path, ends at a fixed node.
 //!

@@ -2,7 +2,8 @@
 //! algorithms for geometric traveling salesman problems", ORSA J. Computing 4, 1992; Johnson
 //! and McGeoch, "The traveling salesman problem: a case study in local optimization", 1997).
 //!
-//! 2-opt and Or-opt moves are only tried towards a node's `K` cheapest neighbours, and only
+//! Lin-Kernighan moves (chains of up to eight 2-opt steps) and Or-opt moves are only
+//! tried towards a node's `K` cheapest neighbours, and only
 //! from nodes whose surroundings changed (don't-look bits), so a kick (a random segment swap,
 //! the double bridge of Martin, Otto and Felten, 1991, kept local) costs about the moves it
 //! triggers rather than a full `O(n^2)` pass: thousands of kicks a second where a full pass
@@ -16,6 +17,24 @@ use std::collections::VecDeque;
 const NEIGHBOURS: usize = 10;
 /// Largest segment a kick moves, and the window it is drawn in.
 const KICK_SPAN: usize = 30;
+
+/// Breadth of a Lin-Kernighan chain at each depth (alternatives tried for its next step): every
+/// candidate at the first, as 2-opt tries, then fewer; its length is the chain's depth.
+const LK_BREADTH: [usize; 8] = [5, 3, 1, 1, 1, 1, 1, 1];
+/// The largest of [`LK_BREADTH`].
+const LK_MAX_BREADTH: usize = 5;
+
+/// A Lin-Kernighan chain under way: its flips (to undo), its added and removed edges (each
+/// `(min, max)`, never removed or added again), its best closed gain with the number of flips
+/// reaching it, and the nodes it touched. Kept across moves to reuse its buffers.
+#[derive(Default)]
+struct Chain {
+    flips: Vec<(usize, usize)>,
+    added: Vec<(usize, usize)>,
+    removed: Vec<(usize, usize)>,
+    best: (f64, usize),
+    touched: Vec<usize>,
+}
 
 /// A cycle with positions, its cost function and its fixed edge.
 struct Cycle<'a, C: Fn(usize, usize) -> f64> {
@@ -72,38 +91,124 @@ impl<C: Fn(usize, usize) -> f64> Cycle<'_, C> {
         (self.pos[b] + self.n() - self.pos[a]) % self.n() + 1
     }
 
-    /// The best improving 2-opt move from `a`, applied; the nodes whose edges changed.
-    fn two_opt(&mut self, a: usize, neighbours: &[usize], tol: f64) -> Option<[usize; 4]> {
+    /// The cycle's neighbour of `v` in direction `forward`.
+    fn next(&self, v: usize, forward: bool) -> usize {
+        if forward {
+            self.succ(v)
+        } else {
+            self.pred(v)
+        }
+    }
+
+    /// One Lin-Kernighan move from `t1`: a chain of 2-opt steps, each removing the edge
+    /// `(t1, t2)` closed by the last and adding one towards a neighbour of `t2`, kept while the
+    /// partial gain stays positive, the best closed tour of the chain kept (Lin and Kernighan,
+    /// 1973; the 2-opt-step variant of Johnson and McGeoch, 1997). Applied if it improves by
+    /// more than `tol`, when its touched nodes are left in `chain.touched`. Its first step is
+    /// a 2-opt move.
+    fn lin_kernighan(
+        &mut self,
+        t1: usize,
+        lists: &[Vec<usize>],
+        tol: f64,
+        chain: &mut Chain,
+    ) -> bool {
         for forward in [true, false] {
-            let b = if forward { self.succ(a) } else { self.pred(a) };
-            if !self.removable(a, b) {
+            let t2 = self.next(t1, forward);
+            if !self.removable(t1, t2) {
                 continue;
             }
-            let ab = self.c(a, b);
-            for &c in neighbours {
-                let ac = self.c(a, c);
-                if ac >= ab - tol {
-                    break; // neighbours are sorted: no gain from here on
-                }
-                let d = if forward { self.succ(c) } else { self.pred(c) };
-                if c == b || d == a || !self.removable(c, d) {
-                    continue;
-                }
-                let delta = ac + self.c(b, d) - ab - self.c(c, d);
-                if delta < -tol {
-                    // forward: a b .. c d -> a c .. b d; backward: d c .. b a -> d b .. c a.
-                    if forward {
-                        let len = self.span(b, c);
-                        self.reverse(self.pos[b], len);
-                    } else {
-                        let len = self.span(c, b);
-                        self.reverse(self.pos[c], len);
-                    }
-                    return Some([a, b, c, d]);
-                }
+            chain.flips.clear();
+            chain.added.clear();
+            chain.removed.clear();
+            chain.removed.push((t1.min(t2), t1.max(t2)));
+            chain.touched.clear();
+            chain.touched.extend([t1, t2]);
+            chain.best = (tol, 0);
+            self.lk_steps(t1, t2, self.c(t1, t2), 0, chain, lists);
+            while chain.flips.len() > chain.best.1 {
+                let (i, len) = chain.flips.pop().expect("flips beyond the best");
+                self.reverse(i, len);
+            }
+            if chain.best.1 > 0 {
+                return true;
             }
         }
-        None
+        false
+    }
+
+    /// The chain's steps from `t2` (with `t1`'s edge to it to be removed) at partial gain
+    /// `gain`; whether an improving tour was found (the chain then stops).
+    fn lk_steps(
+        &mut self,
+        t1: usize,
+        t2: usize,
+        gain: f64,
+        depth: usize,
+        chain: &mut Chain,
+        lists: &[Vec<usize>],
+    ) -> bool {
+        let Some(&breadth) = LK_BREADTH.get(depth) else {
+            return false;
+        };
+        let forward = self.succ(t1) == t2;
+        let key = |a: usize, b: usize| (a.min(b), a.max(b));
+        // The `breadth` best steps by partial gain, best first.
+        let mut steps = [(f64::NEG_INFINITY, 0usize, 0usize); LK_MAX_BREADTH];
+        let mut count = 0;
+        for &t3 in &lists[t2] {
+            let partial = gain - self.c(t2, t3);
+            if partial <= 0.0 {
+                break; // sorted lists: no positive partial gain from here on
+            }
+            let t4 = self.next(t3, !forward);
+            if t3 == t1 || t4 == t2 || t3 == t2 || !self.removable(t3, t4) {
+                continue;
+            }
+            if chain.added.contains(&key(t3, t4)) || chain.removed.contains(&key(t2, t3)) {
+                continue;
+            }
+            let step = (partial + self.c(t3, t4), t3, t4);
+            let mut at = count.min(breadth);
+            while at > 0 && steps[at - 1].0 < step.0 {
+                at -= 1;
+            }
+            if at < breadth {
+                let last = (count + 1).min(breadth);
+                steps.copy_within(at..last - 1, at + 1);
+                steps[at] = step;
+                count = last;
+            }
+        }
+        for &(next_gain, t3, t4) in &steps[..count] {
+            let closed = next_gain - self.c(t4, t1);
+            let last_level = depth + 1 == LK_BREADTH.len();
+            if last_level && closed <= chain.best.0 {
+                continue; // no deeper steps: flip only to close better
+            }
+            // forward: t1 t2 .. t4 t3 -> t1 t4 .. t2 t3; backward mirrored.
+            let (i, len) = if forward {
+                (self.pos[t2], self.span(t2, t4))
+            } else {
+                (self.pos[t4], self.span(t4, t2))
+            };
+            self.reverse(i, len);
+            chain.flips.push((i, len));
+            chain.added.push(key(t2, t3));
+            chain.removed.push(key(t3, t4));
+            chain.touched.extend([t3, t4]);
+            if closed > chain.best.0 {
+                chain.best = (closed, chain.flips.len());
+            }
+            if self.lk_steps(t1, t4, next_gain, depth + 1, chain, lists) || chain.best.1 > 0 {
+                return true;
+            }
+            let (i, len) = chain.flips.pop().expect("the flip just made");
+            self.reverse(i, len);
+            chain.added.pop();
+            chain.removed.pop();
+        }
+        false
     }
 
     /// The first improving Or-opt move of a segment of 1-3 nodes starting at `s` (forward),
@@ -172,27 +277,31 @@ impl<C: Fn(usize, usize) -> f64> Cycle<'_, C> {
         }
     }
 
-    /// 2-opt and Or-opt moves from the queued nodes until none improves.
+    /// Lin-Kernighan and Or-opt moves from the queued nodes until none improves.
     fn local_search(
         &mut self,
         lists: &[Vec<usize>],
         queue: &mut VecDeque<usize>,
         queued: &mut [bool],
+        chain: &mut Chain,
     ) {
         while let Some(a) = queue.pop_front() {
             queued[a] = false;
             let scale = self.c(a, self.succ(a)).abs().max(1.0);
             let tol = 1e-10 * scale;
-            let touched: Option<Vec<usize>> = self
-                .two_opt(a, &lists[a], tol)
-                .map(|t| t.to_vec())
-                .or_else(|| self.or_opt(a, lists, tol).map(|t| t.to_vec()));
-            if let Some(touched) = touched {
-                for v in touched.into_iter().chain([a]) {
-                    if !queued[v] {
-                        queued[v] = true;
-                        queue.push_back(v);
-                    }
+            let or_moved: [usize; 6];
+            let touched: &[usize] = if self.lin_kernighan(a, lists, tol, chain) {
+                &chain.touched
+            } else if let Some(t) = self.or_opt(a, lists, tol) {
+                or_moved = t;
+                &or_moved
+            } else {
+                continue;
+            };
+            for &v in touched.iter().chain([&a]) {
+                if !queued[v] {
+                    queued[v] = true;
+                    queue.push_back(v);
                 }
             }
         }
@@ -247,10 +356,12 @@ pub fn improve_cycle(
     for &v in order {
         queued[v] = true;
     }
-    cycle.local_search(lists, &mut queue, &mut queued);
+    let mut chain = Chain::default();
+    cycle.local_search(lists, &mut queue, &mut queued, &mut chain);
     let mut best = cycle.total();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let span = KICK_SPAN.min((n - 2) / 3).max(1);
+    let mut saved_tour = cycle.tour.clone();
     for kick in 0..kicks {
         if kick % 64 == 0 && until.is_some_and(|u| std::time::Instant::now() >= u) {
             break;
@@ -274,7 +385,7 @@ pub fn improve_cycle(
         if !cycle.removable(a, b) || !cycle.removable(c, d) || !cycle.removable(e, f) {
             continue;
         }
-        let (saved_tour, saved_pos) = (cycle.tour.clone(), cycle.pos.clone());
+        saved_tour.copy_from_slice(&cycle.tour);
         cycle.move_segment(b, l1, e, false);
         for v in [a, b, c, d, e, f] {
             if !queued[v] {
@@ -282,15 +393,17 @@ pub fn improve_cycle(
                 queue.push_back(v);
             }
         }
-        cycle.local_search(lists, &mut queue, &mut queued);
+        cycle.local_search(lists, &mut queue, &mut queued, &mut chain);
         let now = cycle.total();
         // Ties are kept too: on instances with many equal distances the search then drifts
         // across plateaus instead of stalling.
         if now <= best + 1e-12 * best.abs().max(1.0) {
             best = best.min(now);
         } else {
-            cycle.tour = saved_tour;
-            cycle.pos = saved_pos;
+            cycle.tour.copy_from_slice(&saved_tour);
+            for (p, &v) in cycle.tour.iter().enumerate() {
+                cycle.pos[v] = p;
+            }
         }
     }
     let start = cycle.pos[order[0]];
@@ -301,13 +414,18 @@ pub fn improve_cycle(
 mod tests {
     use super::*;
 
+    /// `n` points drawn uniformly in a 100 x 100 square.
+    fn random_points(n: usize, seed: u64) -> Vec<(f64, f64)> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
+            .collect()
+    }
+
     #[test]
     fn kicks_improve_a_random_cycle_and_keep_the_fixed_edge() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let n = 120;
-        let pts: Vec<(f64, f64)> = (0..n)
-            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
-            .collect();
+        let pts = random_points(n, 5);
         let cost = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1);
         // Index order, but with 7 right after 0 (the edge fixed below).
         let start: Vec<usize> = [0, 7]
@@ -343,5 +461,44 @@ mod tests {
             })
         };
         assert!(has(&start) && has(&fixed));
+    }
+
+    #[test]
+    fn a_local_optimum_admits_no_improving_two_opt_or_node_move() {
+        let n = 150;
+        let pts = random_points(n, 11);
+        let cost = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1);
+        let start: Vec<usize> = (0..n).collect();
+        // Every node's list holds every other node, so the moves' neighbourhoods are complete.
+        let lists: Vec<Vec<usize>> = (0..n)
+            .map(|v| {
+                let mut others: Vec<usize> = (0..n).filter(|&u| u != v).collect();
+                others.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)));
+                others
+            })
+            .collect();
+        let tour = improve_cycle(&start, None, &cost, &lists, 0, 1, None);
+        let at = |k: usize| tour[k % n];
+        for i in 0..n {
+            for j in i + 2..n {
+                if (j + 1) % n == i {
+                    continue;
+                }
+                let (a, b, c, d) = (at(i), at(i + 1), at(j), at(j + 1));
+                let delta = cost(a, c) + cost(b, d) - cost(a, b) - cost(c, d);
+                assert!(delta > -1e-9, "2-opt improves by {delta} at {i}, {j}");
+            }
+            // Moving node `v` between `u` and `w` elsewhere.
+            let (p, v, q) = (at(i + n - 1), at(i), at(i + 1));
+            let removed = cost(p, v) + cost(v, q) - cost(p, q);
+            for k in 0..n {
+                let (u, w) = (at(k), at(k + 1));
+                if u == v || w == v {
+                    continue;
+                }
+                let added = cost(u, v) + cost(v, w) - cost(u, w);
+                assert!(added - removed > -1e-9, "moving {v} improves");
+            }
+        }
     }
 }

@@ -19,7 +19,7 @@ use std::time::Instant;
 const CANDIDATES: usize = 10;
 
 /// Kicks a search makes, per terminal.
-const KICKS_PER_TERMINAL: usize = 200;
+const KICKS_PER_TERMINAL: usize = 40;
 
 /// The least cost of each terminal pair over its usable pieces, by the model's objective.
 pub(crate) struct PairCosts {
