@@ -34,7 +34,7 @@ const PURGE_AGE: u32 = 200;
 /// Cuts purged at once at least (a rebuild costs the warm basis).
 const PURGE_AT_LEAST: usize = 100;
 /// Columns tried by strong branching at each node.
-const STRONG_CANDIDATES: usize = 4;
+const STRONG_CANDIDATES: usize = 10;
 
 /// What bounds one branch and cut.
 #[derive(Debug, Clone, Copy, Default)]
