@@ -18,8 +18,9 @@ const NEIGHBOURS: usize = 10;
 /// Largest segment a kick moves, and the window it is drawn in.
 const KICK_SPAN: usize = 30;
 
-/// Breadth of a Lin-Kernighan chain at each depth (alternatives tried for its next step): every
-/// candidate at the first, as 2-opt tries, then fewer; its length is the chain's depth.
+/// Breadth of a Lin-Kernighan chain at each depth (alternatives tried for its next step, the
+/// best by partial gain): five at the first, three at the second, then one; its length is the
+/// chain's depth.
 const LK_BREADTH: [usize; 8] = [5, 3, 1, 1, 1, 1, 1, 1];
 /// The largest of [`LK_BREADTH`].
 const LK_MAX_BREADTH: usize = 5;
@@ -180,9 +181,9 @@ impl<C: Fn(usize, usize) -> f64> Cycle<'_, C> {
                 count = last;
             }
         }
+        let last_level = depth + 1 == LK_BREADTH.len();
         for &(next_gain, t3, t4) in &steps[..count] {
             let closed = next_gain - self.c(t4, t1);
-            let last_level = depth + 1 == LK_BREADTH.len();
             if last_level && closed <= chain.best.0 {
                 continue; // no deeper steps: flip only to close better
             }
