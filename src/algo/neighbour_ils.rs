@@ -22,8 +22,18 @@ const KICK_SPAN: usize = 30;
 /// best by partial gain): five at the first, three at the second, then one; its length is the
 /// chain's depth.
 const LK_BREADTH: [usize; 8] = [5, 3, 1, 1, 1, 1, 1, 1];
-/// The largest of [`LK_BREADTH`].
-const LK_MAX_BREADTH: usize = 5;
+/// The largest of [`LK_BREADTH`] (the size of each level's buffer of steps).
+const LK_MAX_BREADTH: usize = {
+    let mut max = 0;
+    let mut i = 0;
+    while i < LK_BREADTH.len() {
+        if LK_BREADTH[i] > max {
+            max = LK_BREADTH[i];
+        }
+        i += 1;
+    }
+    max
+};
 
 /// A Lin-Kernighan chain under way: its flips (to undo), its added and removed edges (each
 /// `(min, max)`, never removed or added again), its best closed gain with the number of flips

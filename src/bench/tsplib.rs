@@ -183,8 +183,17 @@ pub fn run_tsplib(
         let proven_gap = report.stages.iter().rev().find_map(|s| s.mip_gap);
         let gap = match (proven_gap, optimal) {
             (_, true) => "0".to_string(),
-            (Some(g), false) => format!("{:.2} %", 100.0 * g),
+            (Some(g), false) => percent(g),
             (None, false) => "-".to_string(),
+        };
+        let lower_bound = match (optimal, d) {
+            (true, Some(d)) => format!("{d:.0}"),
+            _ => report
+                .stages
+                .iter()
+                .rev()
+                .find_map(|s| s.dual_bound)
+                .map_or("-".into(), |b| format!("{b:.1}")),
         };
         progress(format!(
             "{name} ({n}): {:?} {d:?} in {seconds:.2} s",
@@ -197,7 +206,7 @@ pub fn run_tsplib(
             .reduce(|a, b| a + b);
         let _ = writeln!(
             rows,
-            "| {name} | {n} | {} | {:?} | {} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
+            "| {name} | {n} | {} | {:?} | {} | {lower_bound} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
             format!("{:?}", report.engine).to_lowercase(),
             report.status,
             d.map_or("-".into(), |d| format!("{d:.0}")),
@@ -212,7 +221,8 @@ pub fn run_tsplib(
          start = end = node 1 (an instance with one fixed edge `(a, b)`, linhp318: from a to b, its problem being \
          the Hamiltonian path), every node mandatory, engine {:?} (auto: dp up to 16 targets, reduced above), \
          connectivity {:?}; time limit {:.0} s per instance up to {} nodes, {:.0} s above. Time is the whole \
-         solve, wall clock. `gap` is the proven relative gap of the best walk (0 when optimal). The tour \
+         solve, wall clock. `lower bound` is the search's proven bound (the walk when optimal), `gap` the proven relative gap of the best walk \
+         to it (0 when optimal; two significant digits below 0.1 %). The tour \
          optimum is the published one (`optima.txt`; for linhp318 the path's); a walk may be shorter, never longer.\n\n\
          Proven optimal: {proven_small} of {small} instances up to {} nodes, {proven} of {} in all \
          ({within} within their limit).\n",
@@ -226,9 +236,20 @@ pub fn run_tsplib(
         bench.small_nodes,
         instances.len()
     );
-    out.push_str("| instance | nodes | engine | status | closed walk | gap | tour optimum | limit | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("| instance | nodes | engine | status | closed walk | lower bound | gap | tour optimum | limit | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     out.push_str(&rows);
     Ok(out)
+}
+
+/// A relative gap as a percentage: two decimals from 0.1 %, two significant digits below (so
+/// that a gap of 0.003 % does not read as 0.00 %).
+fn percent(gap: f64) -> String {
+    let p = 100.0 * gap;
+    if p >= 0.1 || p <= 0.0 {
+        return format!("{p:.2} %");
+    }
+    let decimals = (1.0 - p.log10().floor()) as usize;
+    format!("{p:.decimals$} %")
 }
 
 /// Replaces the section of `markdown` that starts with the line `heading` (up to the next
@@ -264,7 +285,16 @@ pub fn replace_section(markdown: &str, heading: &str, section: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::replace_section;
+    use super::{percent, replace_section};
+
+    #[test]
+    fn small_gaps_keep_two_significant_digits() {
+        assert_eq!(percent(0.0289), "2.89 %");
+        assert_eq!(percent(0.001), "0.10 %");
+        assert_eq!(percent(0.00049), "0.049 %");
+        assert_eq!(percent(0.0000312), "0.0031 %");
+        assert_eq!(percent(0.0), "0.00 %");
+    }
 
     #[test]
     fn a_section_is_replaced_up_to_the_next_heading_of_its_level() {
