@@ -173,3 +173,37 @@ fn distance_optimal_walk_revisits_a_node() {
         );
     }
 }
+
+/// The epsilon-constraint front's last step caps the distance just below the shortest walk
+/// (a piece used twice, there and back). HiGHS, checking feasibility on its scaled LP, called
+/// that LP optimal at the point that breaks the cap by 2e-6; the branch and cut stopped with an
+/// error. It now solves such a node without scaling at HiGHS's tightest tolerance.
+#[test]
+fn a_cap_just_below_a_doubled_piece_is_infeasible_not_an_error() {
+    let (g, ids) = graph(
+        8,
+        &[
+            (0, 1, 4.0, 0.0),
+            (0, 2, 9.0, 0.0),
+            (0, 3, 1.0, 0.0),
+            (1, 3, 1.0, 1.0),
+            (1, 4, 1.0, 0.0),
+            (1, 7, 1.0, 3.0),
+            (2, 5, 1.0, 0.0),
+            (2, 6, 1.0, 0.0),
+            (2, 7, 9.0, 0.0),
+        ],
+    );
+    let m = Mission::new(ids[7], ids[7], vec![ids[1]]);
+    let points = |method| {
+        agvplan::planning::pareto_front_by(&g, &m, method)
+            .unwrap()
+            .points
+            .iter()
+            .map(|p| (p.distance, p.preference))
+            .collect::<Vec<_>>()
+    };
+    let eps = points(agvplan::planning::FrontMethod::EpsilonConstraint);
+    assert_eq!(eps, points(agvplan::planning::FrontMethod::Dp));
+    assert_eq!(eps.first(), Some(&(2.0, 6.0)));
+}

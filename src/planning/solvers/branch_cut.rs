@@ -5,13 +5,14 @@
 //! At every node the LP is solved and the cuts it violates are added (exact subtour
 //! separation by minimum cuts, then combs by the blossom heuristic) until it violates none;
 //! the node is pruned when its bound reaches the incumbent, an integral tour becomes the
-//! incumbent, and otherwise the most fractional column is branched on. Nodes are taken best
+//! incumbent, and otherwise it branches on a column ([`super::branching`]). Nodes are taken best
 //! bound first. Cuts are globally valid, so each one found stays in the LP for every node.
 //! This is what a MILP solver without lazy constraints cannot do: HiGHS's own search would
 //! accept integer points with subtours and need a new solve per round of cuts.
 //! Reference: Padberg and Rinaldi, "A branch-and-cut algorithm for the resolution of
 //! large-scale symmetric traveling salesman problems", SIAM Review 33 (1991).
 
+use super::branching::{self, Branch, Pseudocosts};
 use super::highs::MilpStatus;
 use super::open_nodes::{Node, OpenNodes};
 use super::tour_lp::{core_columns, Lp, LpResult};
@@ -33,8 +34,6 @@ const CORE_PER_TERMINAL: usize = 10;
 const PURGE_AGE: u32 = 200;
 /// Cuts purged at once at least (a rebuild costs the warm basis).
 const PURGE_AT_LEAST: usize = 100;
-/// Columns tried by strong branching at each node.
-const STRONG_CANDIDATES: usize = 10;
 
 /// What bounds one branch and cut.
 #[derive(Debug, Clone, Copy, Default)]
@@ -186,6 +185,7 @@ fn search(
     let mut fixed_for: Option<f64> = None;
     let mut timed_out = false;
     let mut node_limited = false;
+    let mut pseudocosts = Pseudocosts::new(objective_coefs.len());
     while let Some(node) = heap.pop() {
         if prunes(node.bound, &best) {
             continue;
@@ -215,6 +215,7 @@ fn search(
                 in_lp[c] = false;
             }
         }
+        lp.set_strict(false)?;
         lp.set_bounds(&node.fixes);
         let max_rounds = if node.depth == 0 {
             MAX_ROOT_ROUNDS
@@ -303,9 +304,14 @@ fn search(
                 // A tour HiGHS accepts within its tolerance but that breaks a row (a cap)
                 // beyond rounding: exclude just that tour and solve the node again.
                 if rounded.iter().any(|&v| v != 0.0 && v != 1.0) {
-                    return Err(Error::Solver(
-                        "an integral LP point with a column at 2 breaks a row beyond HiGHS's tolerance".into(),
-                    ));
+                    // No single row excludes just this point: solve the node strictly.
+                    if lp.strict() {
+                        return Err(Error::Solver(
+                            "an integral LP point with a column at 2 breaks a row beyond HiGHS's strictest tolerance".into(),
+                        ));
+                    }
+                    lp.set_strict(true)?;
+                    continue;
                 }
                 let ones: Vec<(usize, f64)> = rounded
                     .iter()
@@ -374,44 +380,11 @@ fn search(
         if integral {
             continue;
         }
-        // Strong branching: of the columns farthest from an integer, the one whose weaker
-        // child LP bound rises most (each child LP is a valid bound for that child).
-        let mut candidates: Vec<(usize, f64)> = x
-            .iter()
-            .enumerate()
-            .map(|(j, &v)| (j, v))
-            .filter(|(_, v)| (v - v.round()).abs() > INTEGRALITY)
-            .collect();
-        let dist = |v: f64| (v - v.floor() - 0.5).abs();
-        candidates.sort_by(|a, b| dist(a.1).total_cmp(&dist(b.1)).then(a.0.cmp(&b.0)));
-        candidates.truncate(STRONG_CANDIDATES);
-        let mut chosen: Option<(f64, usize, f64, [f64; 2])> = None;
-        for &(j, xj) in &candidates {
-            let (lo, hi) = lp.bounds_under(&node.fixes, j);
-            let mut bounds = [objective; 2];
-            for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
-                let mut fixes = node.fixes.clone();
-                fixes.push((j, clo, chi));
-                lp.set_bounds(&fixes);
-                bounds[side] = match lp.solve()? {
-                    LpResult::Infeasible if lp.has_outside() => objective,
-                    LpResult::Infeasible => f64::INFINITY,
-                    LpResult::Optimal {
-                        objective: o,
-                        duals,
-                        ..
-                    } => lp.corrected_bound(o, &duals).max(objective),
-                    // Out of time: the parent's bound, still valid.
-                    LpResult::TimedOut => objective,
-                };
-            }
-            let gain = |b: f64| (b - objective).max(1e-6 * objective.abs().max(1.0));
-            let score = gain(bounds[0]).min(1e30) * gain(bounds[1]).min(1e30);
-            if chosen.is_none_or(|c| score > c.0) {
-                chosen = Some((score, j, xj, bounds));
-            }
-        }
-        let (_, j, xj, child_bounds) = chosen.expect("a fractional point has a fractional column");
+        let Branch {
+            column: j,
+            value: xj,
+            child_bounds,
+        } = branching::choose(&mut lp, &node.fixes, &x, objective, &mut pseudocosts)?;
         let (lo, hi) = lp.bounds_under(&node.fixes, j);
         for (side, (clo, chi)) in [(xj.ceil(), hi), (lo, xj.floor())].into_iter().enumerate() {
             if child_bounds[side] == f64::INFINITY || prunes(child_bounds[side], &best) {

@@ -3,6 +3,7 @@
 //! own branch and cut on the tour model (internal).
 
 pub(crate) mod branch_cut;
+mod branching;
 pub mod clarabel;
 mod cut_sets;
 pub mod highs;

@@ -56,6 +56,9 @@ pub(super) struct Lp {
     pub(super) cut_of: Vec<Option<CutRow>>,
     /// Consecutive optimal solves in which each row's dual was zero.
     age: Vec<u32>,
+    /// Whether HiGHS solves without scaling and at its tightest feasibility tolerance
+    /// ([`Lp::set_strict`]).
+    strict: bool,
     /// The terminals `(a, b)` of each column's piece.
     pub(super) ends: Vec<(usize, usize)>,
     /// The columns at each terminal.
@@ -155,6 +158,7 @@ impl Lp {
             row_handles: Vec::new(),
             cut_of: Vec::new(),
             age: Vec::new(),
+            strict: false,
             ends,
             incident,
             terminals: tg.nodes.len(),
@@ -242,6 +246,9 @@ impl Lp {
                 .try_set_option("threads", t as i32)
                 .map_err(|e| Error::Solver(format!("setting HiGHS threads: {e:?}")))?;
         }
+        if self.strict {
+            set_strictness(&mut model, true)?;
+        }
         self.row_handles.clear();
         for (terms, lo, hi) in &self.rows {
             let local: Vec<(highs::Col, f64)> = terms
@@ -256,6 +263,23 @@ impl Lp {
         self.model = Some(model);
         self.changed.clear();
         self.node_fixes.clear();
+        Ok(())
+    }
+
+    /// Whether HiGHS solves without scaling and at its tightest primal feasibility tolerance.
+    /// HiGHS checks feasibility on its scaled LP: an LP infeasible by a little (a cap just
+    /// below the only walk's length) can come back optimal, with an integral point that breaks
+    /// a row by more than rounding. Solved strictly, it is decided.
+    pub(super) fn strict(&self) -> bool {
+        self.strict
+    }
+
+    /// Solves strictly from now on, or as usual (see [`Lp::strict`]).
+    pub(super) fn set_strict(&mut self, strict: bool) -> Result<()> {
+        if self.strict != strict {
+            self.strict = strict;
+            set_strictness(self.model(), strict)?;
+        }
         Ok(())
     }
 
@@ -490,4 +514,14 @@ impl Lp {
         self.model = Some(highs::Model::from(solved));
         Ok(Some(result))
     }
+}
+
+/// HiGHS's scaling and primal feasibility tolerance: off and `1e-10` when `strict`, its
+/// defaults otherwise.
+fn set_strictness(model: &mut highs::Model, strict: bool) -> Result<()> {
+    let (scale, tolerance) = if strict { (0, 1e-10) } else { (2, 1e-7) };
+    model
+        .try_set_option("simplex_scale_strategy", scale)
+        .and_then(|_| model.try_set_option("primal_feasibility_tolerance", tolerance))
+        .map_err(|e| Error::Solver(format!("setting HiGHS's strictness: {e:?}")))
 }
