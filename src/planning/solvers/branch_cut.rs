@@ -15,7 +15,7 @@
 use super::branching::{self, Branch, Pseudocosts};
 use super::highs::MilpStatus;
 use super::open_nodes::{Node, OpenNodes};
-use super::tour_lp::{core_columns, Lp, LpResult};
+use super::tour_lp::{core_columns, Lp, LpResult, INTEGRALITY};
 use crate::error::{Error, Result};
 use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TerminalSet, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
@@ -25,9 +25,6 @@ use std::time::Instant;
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
 const MAX_NODE_ROUNDS: usize = 30;
 const MAX_ROOT_ROUNDS: usize = 2000;
-/// A value within this of an integer counts as integral (tight, so that rounding an
-/// integral LP point cannot move a cap row by more than rounding noise).
-const INTEGRALITY: f64 = 1e-9;
 /// Columns of each terminal in the LP's first core (see [`super::tour_lp`]).
 const CORE_PER_TERMINAL: usize = 10;
 /// Optimal solves a cut's dual must stay zero for before it is purged from the LP.

@@ -17,7 +17,7 @@
 //! Pseudocosts only steer the choice: a child's bound is a solved LP's (or its parent's),
 //! never an estimate.
 
-use super::tour_lp::{Lp, LpResult};
+use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::error::Result;
 
 /// Columns strong-branched at one node at most.
@@ -26,8 +26,6 @@ pub(super) const STRONG_CANDIDATES: usize = 10;
 pub(super) const RELIABLE: u32 = 4;
 /// Strong-branched candidates in a row without a better score after which the search stops.
 pub(super) const LOOKAHEAD: usize = 4;
-/// A value within this of an integer is integral (as in the branch and cut).
-const INTEGRALITY: f64 = 1e-9;
 
 /// Per column, the summed bound gains per unit of change and their count, up and down.
 #[derive(Debug, Clone)]
@@ -160,19 +158,10 @@ pub(super) fn choose(
             }
         }
     }
-    let fallback = || {
-        // Every candidate unreliable and past the strong-branching budget cannot happen (the
-        // first candidates are strong-branched); the most fractional column is still a branch.
-        let &(j, v, _) = candidates
-            .first()
-            .expect("a fractional point has a fractional column");
-        Branch {
-            column: j,
-            value: v,
-            child_bounds: [objective; 2],
-        }
-    };
-    Ok(chosen.map_or_else(fallback, |c| c.1))
+    // The first candidate is always scored: strong-branched, or reliable.
+    Ok(chosen
+        .expect("a fractional point has a fractional column")
+        .1)
 }
 
 /// The two children's LP bounds of branching on column `j` at value `v` (up child first):

@@ -18,6 +18,10 @@ use crate::planning::reduction::terminal_graph::TerminalGraph;
 use highs::HighsModelStatus;
 use std::time::Instant;
 
+/// A value within this of an integer counts as integral (tight, so that rounding an
+/// integral LP point cannot move a cap row by more than rounding noise).
+pub(super) const INTEGRALITY: f64 = 1e-9;
+
 /// A row of the LP: terms on columns, lower and upper bound.
 pub(super) type LpRow = (Vec<(usize, f64)>, f64, f64);
 
