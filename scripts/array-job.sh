@@ -7,6 +7,9 @@
 #   sbatch --array=1-4 scripts/array-job.sh          # the shards, in parallel
 #   sbatch --dependency=afterok:JOBID scripts/array-job.sh merge
 #
+# One protocol per job: PROTOCOL=new-map (default) or same-map; its outputs go to
+# results/PROTOCOL/.
+#
 #SBATCH --job-name=agvplan-experiment
 #SBATCH --cpus-per-task=2
 #SBATCH --time=00:30:00
@@ -14,11 +17,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 A=target/release/agvplan
 SHARDS=${SHARDS:-4}
+PROTOCOL=${PROTOCOL:-new-map}
+OUT=results/$PROTOCOL
 if [ "${1:-}" = merge ]; then
   files=()
-  for i in $(seq 1 "$SHARDS"); do files+=("results/runs-shard-$i-of-$SHARDS.csv"); done
-  "$A" merge "${files[@]}" --force
+  for i in $(seq 1 "$SHARDS"); do files+=("$OUT/runs-shard-$i-of-$SHARDS.csv"); done
+  "$A" merge "${files[@]}" --out-dir "$OUT" --force
 else
   i=${SLURM_ARRAY_TASK_ID:-${PBS_ARRAY_INDEX:-${SGE_TASK_ID:?run as an array job, or set SLURM_ARRAY_TASK_ID}}}
-  "$A" experiment --shard "$i/$SHARDS" --threads "${SLURM_CPUS_PER_TASK:-2}" --quiet --force
+  "$A" experiment --protocol "$PROTOCOL" --shard "$i/$SHARDS" --threads "${SLURM_CPUS_PER_TASK:-2}" --quiet --force
 fi

@@ -22,7 +22,20 @@ for learner in mlp logistic; do
       --out results/model-$learner$suffix.json --metrics results/metrics-$learner$suffix.json --force
   done
 done
+# The new-map protocol's learners: the same missions' count over the world's eight training
+# maps (never the benchmark map).
+run $A simulate --graph instances/jacksboro.json --training-maps --out target/new-map-dataset.csv --force
+mkdir -p results/new-map
+for learner in mlp logistic; do
+  for features in paper extended; do
+    suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
+    run $A train --quiet --model $learner --features $features --data target/new-map-dataset.csv \
+      --out results/new-map/model-$learner$suffix.json \
+      --metrics results/new-map/metrics-$learner$suffix.json --force
+  done
+done
 run $A bench predict --model results/model-mlp.json --out results/bench-predict.md
 run $A benchmark-instances --force
+# Both protocols (results/new-map/, results/same-map/), their tables joined in results/.
 run $A experiment --quiet --force
 echo "reproduce.sh: $(( $(date +%s) - start )) s after the build" | tee -a "$log"

@@ -103,11 +103,14 @@ fn paths_in(code: &str) -> Vec<Vec<String>> {
     out
 }
 
-/// The planning files each planning file depends on (module declarations and re-exports of
-/// `mod.rs` files left out: they are the folders' table of contents).
-fn planning_imports() -> BTreeMap<PathBuf, BTreeSet<PathBuf>> {
+/// The files of `dirs` (below `src/`) each of them depends on (module declarations and
+/// re-exports of `mod.rs` files left out: they are the folders' table of contents).
+fn imports_among(dirs: &[&str]) -> BTreeMap<PathBuf, BTreeSet<PathBuf>> {
     let mut files = Vec::new();
-    rust_files(&src().join("planning"), &mut files);
+    for d in dirs {
+        rust_files(&src().join(d), &mut files);
+    }
+    let inside = |f: &Path| dirs.iter().any(|d| f.starts_with(src().join(d)));
     let mut graph = BTreeMap::new();
     for file in files.iter().filter(|f| !f.ends_with("mod.rs")) {
         let here = module_of(file);
@@ -133,7 +136,7 @@ fn planning_imports() -> BTreeMap<PathBuf, BTreeSet<PathBuf>> {
                 }
             }
             if let Some(f) = found {
-                if f != *file && f.starts_with(src().join("planning")) && !f.ends_with("mod.rs") {
+                if f != *file && inside(&f) && !f.ends_with("mod.rs") {
                     deps.insert(f);
                 }
             }
@@ -158,7 +161,7 @@ fn the_import_parser_reads_grouped_and_relative_paths() {
 
 #[test]
 fn planning_files_import_no_circle() {
-    let graph = planning_imports();
+    let graph = imports_among(&["planning"]);
     assert!(graph.len() > 20, "planning files: {}", graph.len());
     let engines = src().join("planning/engines/full.rs");
     assert!(
@@ -166,6 +169,27 @@ fn planning_files_import_no_circle() {
         "the parser sees the stage contract: {:?}",
         graph[&engines]
     );
+    assert_no_circle(&graph);
+}
+
+#[test]
+fn learning_simulation_and_experiment_files_import_no_circle() {
+    let graph = imports_among(&["learn", "sim", "terrain", "experiments"]);
+    assert!(graph.len() >= 30, "files: {}", graph.len());
+    // The simulator is below the learners: it never imports them.
+    for (file, deps) in &graph {
+        if file.starts_with(src().join("sim")) {
+            let up: Vec<_> = deps
+                .iter()
+                .filter(|d| d.starts_with(src().join("learn")))
+                .collect();
+            assert!(up.is_empty(), "{} imports {up:?}", file.display());
+        }
+    }
+    assert_no_circle(&graph);
+}
+
+fn assert_no_circle(graph: &BTreeMap<PathBuf, BTreeSet<PathBuf>>) {
     // Depth-first search for a back edge.
     fn visit(
         v: &PathBuf,
@@ -198,7 +222,7 @@ fn planning_files_import_no_circle() {
     let mut state = BTreeMap::new();
     for v in graph.keys() {
         if !state.contains_key(v) {
-            if let Some(cycle) = visit(v, &graph, &mut state, &mut Vec::new()) {
+            if let Some(cycle) = visit(v, graph, &mut state, &mut Vec::new()) {
                 let names: Vec<String> = cycle
                     .iter()
                     .map(|p| p.strip_prefix(src()).unwrap().display().to_string())

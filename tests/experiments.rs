@@ -62,6 +62,7 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
     };
     let learners = Learners {
         list: vec![learner("NN", &nn), learner("LR", &lr)],
+        teacher: agvplan::sim::FailureModel::default(),
     };
     let methods = methods(&learners);
     let bench = generate(&graph, "procedural", 2, 5);

@@ -3,8 +3,9 @@
 
 use agvplan::io::json::GraphDocument;
 use agvplan::io::{read_graph_document, GraphFormat};
-use agvplan::learn::costs::{CostKind, PreferenceSource};
+use agvplan::learn::costs::CostKind;
 use agvplan::learn::onnx::OnnxOutput;
+use agvplan::learn::source::PreferenceSource;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};

@@ -40,6 +40,10 @@ pub struct TerrainArgs {
     max_slope: f64,
     #[arg(long, default_value_t = WaypointParams::default().seed)]
     seed: u64,
+    /// Loose-ground model parameters (JSON; missing ones keep their defaults), e.g.
+    /// `{"hidden_share": 1}` for loose ground that nothing observable announces.
+    #[arg(long)]
+    loose_ground: Option<PathBuf>,
     /// Graph JSON to write (`-`: standard output).
     #[arg(long)]
     out: PathBuf,
@@ -71,6 +75,10 @@ pub fn terrain(args: TerrainArgs) -> anyhow::Result<ExitCode> {
         waypoints: args.waypoints,
         max_slope: args.max_slope,
         seed: args.seed,
+        loose_ground: match &args.loose_ground {
+            Some(p) => agvplan::terrain::fields::LooseGround::load(p)?,
+            None => Default::default(),
+        },
         ..Default::default()
     };
     let (terrain, doc) = agvplan::terrain::build(&source, &params)?;
@@ -134,6 +142,11 @@ pub struct SimulateArgs {
     /// Random missions per weather class for the intervention calibration summary.
     #[arg(long, default_value_t = DEFAULT_CALIBRATION_MISSIONS)]
     calibration: usize,
+    /// Simulate on the world's eight training maps instead (the new-map protocol's data: other
+    /// windows of the shipped DEM and procedural terrains, with --graph's loose-ground model),
+    /// the missions spread evenly over them.
+    #[arg(long)]
+    training_maps: bool,
     /// Overwrite --out if it exists.
     #[arg(long)]
     force: bool,
@@ -142,7 +155,8 @@ pub struct SimulateArgs {
 /// Simulates missions and writes the dataset; prints the feasible rates and the calibration.
 pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
     check_writable(&args.out, args.force)?;
-    let graph = read_graph(&args.graph, None)?;
+    let doc = agvplan::io::read_graph_document(&args.graph, None)?;
+    let graph = doc.graph.clone();
     let teacher = FailureModel::default();
     let params = DatasetParams {
         missions: args.missions,
@@ -150,7 +164,14 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
         ..DatasetParams::default()
     };
     let started = std::time::Instant::now();
-    let rows = run_missions(&graph, &teacher, &params)?;
+    let rows = if args.training_maps {
+        use agvplan::experiments::world;
+        let maps = world::training_maps(world::loose_ground_of(&doc)?);
+        eprintln!("simulating on {} training maps", maps.len());
+        world::simulate_maps(&world::build_all(&maps)?, &teacher, &params)?
+    } else {
+        run_missions(&graph, &teacher, &params)?
+    };
     write_csv(&args.out, &rows)?;
     let summary = FeasibilitySummary::of(&rows);
     eprintln!(

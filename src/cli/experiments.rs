@@ -3,12 +3,13 @@
 use super::progress::Bar;
 use agvplan::experiments::benchmark::{generate, DEFAULT_PER_GROUP};
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig};
+use agvplan::experiments::protocol::{write_joined_tables, Protocol};
 use agvplan::experiments::runs::Shard;
 use agvplan::io::files::write_new;
 use agvplan::io::read_graph;
 use anyhow::Context;
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// `agvplan benchmark-instances`.
@@ -53,10 +54,15 @@ pub struct ExperimentArgs {
     graph: PathBuf,
     #[arg(long, default_value_os_t = ExperimentConfig::default().instances)]
     instances: PathBuf,
-    /// A learner, `NAME=MODEL`; repeat for more (the first is the paper's network). Default:
-    /// NN, LR, NN-ext and LR-ext from results/.
+    /// A learner, `NAME=MODEL`; repeat for more (the first is the paper's network). With
+    /// learners named, one experiment on them runs into --out-dir (no protocol).
     #[arg(long = "learner")]
     learners: Vec<String>,
+    /// Without --learner: `both` (default), `new-map` or `same-map`. Each protocol runs its
+    /// learners (NN and LR on both feature sets; new-map from results/new-map/, same-map
+    /// from results/) into --out-dir/PROTOCOL, then the tables of both are joined in --out-dir.
+    #[arg(long, default_value = "both")]
+    protocol: String,
     /// Learners' metrics (for the calibration plot); skipped when absent.
     #[arg(long, default_value_os_t = ExperimentConfig::default().metrics[0].clone())]
     nn_metrics: PathBuf,
@@ -87,42 +93,66 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
             .build_global()
             .context("setting up threads")?;
     }
-    let config = ExperimentConfig {
+    let custom = !args.learners.is_empty();
+    let base = ExperimentConfig {
         graph: args.graph,
         instances: args.instances,
-        learners: if args.learners.is_empty() {
-            ExperimentConfig::default().learners
-        } else {
-            args.learners
-                .iter()
-                .map(|l| match l.split_once('=') {
-                    Some((n, p)) if !n.is_empty() && !p.is_empty() => {
-                        Ok((n.to_string(), PathBuf::from(p)))
-                    }
-                    _ => anyhow::bail!("--learner '{l}' must be NAME=MODEL"),
-                })
-                .collect::<anyhow::Result<_>>()?
-        },
+        learners: args
+            .learners
+            .iter()
+            .map(|l| match l.split_once('=') {
+                Some((n, p)) if !n.is_empty() && !p.is_empty() => {
+                    Ok((n.to_string(), PathBuf::from(p)))
+                }
+                _ => anyhow::bail!("--learner '{l}' must be NAME=MODEL"),
+            })
+            .collect::<anyhow::Result<_>>()?,
         metrics: [args.nn_metrics, args.lr_metrics],
         out_dir: args.out_dir,
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
         force: args.force,
+        ceilings: true,
     };
-    let bar = Bar::new(!args.quiet, "{bar:40} {pos}/{len} instances {elapsed}");
-    let outcome = run_experiment(&config, &bar)?;
-    bar.finish();
-    println!(
-        "{} runs of {} instances in {:.1} s -> {}",
-        outcome.runs,
-        outcome.instances,
-        outcome.seconds,
-        outcome.runs_file.display()
-    );
-    for p in &outcome.written {
-        println!("wrote {}", p.display());
+    let configs = if custom {
+        vec![base.clone()]
+    } else {
+        let protocols = match args.protocol.as_str() {
+            "both" if base.shard.is_some() => {
+                anyhow::bail!("--shard runs one protocol: add --protocol new-map or same-map")
+            }
+            "both" => Protocol::ALL.to_vec(),
+            one => vec![Protocol::parse(one)?],
+        };
+        protocols
+            .iter()
+            .map(|p| p.config(&base, Path::new(RESULTS)))
+            .collect::<agvplan::Result<Vec<_>>>()?
+    };
+    for config in &configs {
+        let bar = Bar::new(!args.quiet, "{bar:40} {pos}/{len} instances {elapsed}");
+        let outcome = run_experiment(config, &bar)?;
+        bar.finish();
+        println!(
+            "{} runs of {} instances in {:.1} s -> {}",
+            outcome.runs,
+            outcome.instances,
+            outcome.seconds,
+            outcome.runs_file.display()
+        );
+        for p in &outcome.written {
+            println!("wrote {}", p.display());
+        }
+    }
+    if !custom && base.shard.is_none() {
+        for p in write_joined_tables(&base.out_dir, base.force)? {
+            println!("wrote {}", p.display());
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// Where the shipped model files live.
+const RESULTS: &str = "results";
 
 /// `agvplan merge`.
 #[derive(Args)]
@@ -169,12 +199,13 @@ pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<ExitCode> {
     use agvplan::experiments::calibration::calibrate;
     use agvplan::io::files::write_bytes;
     use agvplan::sim::FailureModel;
-    let graph = read_graph(&args.graph, None)?;
+    let doc = agvplan::io::read_graph_document(&args.graph, None)?;
+    let loose_ground = agvplan::experiments::world::loose_ground_of(&doc)?;
     let teacher = match &args.teacher {
         Some(p) => FailureModel::load(p)?,
         None => FailureModel::default(),
     };
-    let c = calibrate(&graph, &teacher, !args.no_learners)?;
+    let c = calibrate(&doc.graph, loose_ground, &teacher, !args.no_learners)?;
     let text = c.to_markdown();
     write_bytes(&args.out, text.as_bytes())?;
     if let Some(j) = &args.json {

@@ -10,23 +10,33 @@
 //! - headroom: with the true failure probabilities, the least-risk walk within +30 % of the
 //!   PCO distance (lex, eps 0.3) cuts the expected interventions by at least 85 / 75 / 35 %;
 //! - random faults (glitches) are at most 10 % of fine-weather interventions;
-//! - learnability: the network on the paper's five features is at least 5 points above the
-//!   majority class and at most 92 % accurate (validation), logistic regression at least 3
-//!   points below it.
+//! - information ceilings (`super::ceilings`): on a map it has never seen, a perfect learner on
+//!   the paper's five features captures at least 50 / 40 / 20 % of the oracle's cut at +30 %,
+//!   one on the extended features at least 80 / 70 / 30 % (the paper's network cut
+//!   interventions by 94 / 83 / 39 %, so its world's risk was largely visible through its
+//!   features), and the hidden residual of loose ground leaves the oracle at least 5 points
+//!   above the extended ceiling in every class.
 //!
-//! The teacher is calibrated to these targets, never to a planner's or learner's result in the
-//! experiment; the learners are trained with their default settings.
+//! The teacher and the loose-ground model are calibrated to these targets, never to a
+//! planner's or learner's result in the experiment. The learners' accuracies are reported, not
+//! targets: the learners are measured with their default settings.
 
 use super::benchmark::{generate, DEFAULT_PER_GROUP};
+use super::ceilings::{ceiling_name, Ceilings};
+use super::runs::Learners;
+use super::tradeoff::{self, BUDGETS};
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::learn::costs::{apply_oracle, CostKind};
+use crate::learn::data::FeatureSet;
 use crate::learn::logistic::LogisticParams;
 use crate::learn::mlp::MlpParams;
 use crate::learn::train::{train, LearnerKind};
+use crate::learn::Predict;
 use crate::planning::{solve, Objective, SolveSettings};
 use crate::sim::dataset::{planned_walk, simulate, DatasetParams};
 use crate::sim::{EdgeConditions, FailureModel, Teacher, WeatherClass};
+use crate::terrain::fields::LooseGround;
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -42,6 +52,40 @@ pub const HEADROOM_EPS: f64 = 0.3;
 pub const PCO_DISTANCE_RANGE: [f64; 2] = [3500.0, 6000.0];
 /// Largest share of fine-weather expected interventions from random faults.
 pub const GLITCH_SHARE_MAX: f64 = 0.10;
+/// Least share of the oracle's cut at +30 % that the paper features' new-map ceiling captures,
+/// per class.
+pub const PAPER_CEILING_TARGETS: [f64; 3] = [0.5, 0.4, 0.2];
+/// Least share of the oracle's cut at +30 % that the extended features' ceiling captures.
+pub const EXTENDED_CEILING_TARGETS: [f64; 3] = [0.8, 0.7, 0.3];
+/// Least gap, in shares of the oracle's cut at +30 %, between the oracle and the extended
+/// ceiling: what the hidden residual keeps from every learner.
+pub const RESIDUAL_GAP_MIN: f64 = 0.05;
+/// The budget at which the ceilings are targets.
+pub const CEILING_BUDGET: f64 = 0.3;
+
+/// The information ceilings of one weather class: the share of the oracle's cut that planning
+/// on each feature set's Bayes predictor captures, at each distance budget.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CeilingFigures {
+    /// The class.
+    pub class: WeatherClass,
+    /// The budgets ([`BUDGETS`]).
+    pub budgets: Vec<f64>,
+    /// The paper features' ceiling at each budget (`None` where the oracle cuts nothing).
+    pub paper: Vec<Option<f64>>,
+    /// The extended features' ceiling at each budget.
+    pub extended: Vec<Option<f64>>,
+}
+
+impl CeilingFigures {
+    fn at(values: &[Option<f64>], budget: f64) -> f64 {
+        BUDGETS
+            .iter()
+            .position(|b| *b == budget)
+            .and_then(|k| values.get(k).copied().flatten())
+            .unwrap_or(f64::NAN)
+    }
+}
 
 /// The figures of one weather class.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -81,6 +125,10 @@ pub struct LearnabilityFigures {
     pub network_accuracy: f64,
     /// Logistic regression's validation accuracy.
     pub logistic_accuracy: f64,
+    /// Accuracy on every row of the paper ceiling's prediction (feasible when above 0.5).
+    pub paper_ceiling_accuracy: f64,
+    /// The same for the extended ceiling.
+    pub extended_ceiling_accuracy: f64,
 }
 
 /// One target, measured.
@@ -101,6 +149,12 @@ pub struct Check {
 pub struct Calibration {
     /// Per weather class.
     pub classes: Vec<ClassFigures>,
+    /// The information ceilings per class.
+    pub ceilings: Vec<CeilingFigures>,
+    /// Edges of the training maps the paper ceiling is estimated on.
+    pub ceiling_population: usize,
+    /// The world's loose-ground model.
+    pub loose_ground: LooseGround,
     /// Learnability, if measured.
     pub learnability: Option<LearnabilityFigures>,
     /// Every target with its verdict.
@@ -180,16 +234,55 @@ pub fn class_figures(
     Ok(out)
 }
 
+/// The ceilings of each weather class on the benchmark protocol (`per_class` missions each,
+/// seed 1): the trade-off curves of planning on the ceilings, against the oracle's.
+pub fn ceiling_figures(
+    graph: &Graph,
+    ceilings: &Ceilings,
+    per_class: usize,
+) -> Result<Vec<CeilingFigures>> {
+    let mut bench = generate(graph, "calibration", per_class, 1);
+    bench
+        .instances
+        .retain(|i| WeatherClass::parse(&i.group).is_some());
+    let learners = Learners {
+        list: ceilings.learners(),
+        teacher: *ceilings.teacher(),
+    };
+    let rows = tradeoff::run(graph, &bench, &learners, super::runs::Shard::ALL)?;
+    Ok(WeatherClass::ALL
+        .into_iter()
+        .map(|class| {
+            let curve = |set| {
+                BUDGETS
+                    .iter()
+                    .map(|&b| tradeoff::captured(&rows, class.name(), ceiling_name(set), b))
+                    .collect()
+            };
+            CeilingFigures {
+                class,
+                budgets: BUDGETS.to_vec(),
+                paper: curve(FeatureSet::Paper),
+                extended: curve(FeatureSet::Extended),
+            }
+        })
+        .collect())
+}
+
 /// Simulates the default dataset and trains both learners with their defaults; their
-/// validation accuracies.
-pub fn learnability(graph: &Graph, teacher: &FailureModel) -> Result<LearnabilityFigures> {
+/// validation accuracies, and the ceilings' accuracies on every row.
+pub fn learnability(
+    graph: &Graph,
+    teacher: &FailureModel,
+    ceilings: &Ceilings,
+) -> Result<LearnabilityFigures> {
     let rows = simulate(graph, teacher, &DatasetParams::default())?;
     let seed = MlpParams::default().seed;
     let fit = |kind| {
         train(
             &rows,
             kind,
-            crate::learn::data::FeatureSet::Paper,
+            FeatureSet::Paper,
             seed,
             &MlpParams::default(),
             &LogisticParams::default(),
@@ -198,24 +291,42 @@ pub fn learnability(graph: &Graph, teacher: &FailureModel) -> Result<Learnabilit
     };
     let (_, nn) = fit(LearnerKind::Mlp)?;
     let (_, lr) = fit(LearnerKind::Logistic)?;
+    let all: Vec<usize> = (0..rows.len()).collect();
+    let accuracy = |model: &dyn Predict, set| -> Result<f64> {
+        let samples = crate::learn::Samples::from_rows(&rows, &all, set)?;
+        let p = model.predict_feasible(&samples.x);
+        let right = p
+            .iter()
+            .zip(&samples.y)
+            .filter(|(p, y)| u8::from(**p > 0.5) == **y)
+            .count();
+        Ok(right as f64 / rows.len().max(1) as f64)
+    };
     Ok(LearnabilityFigures {
         rows: rows.len(),
         majority: nn.validation.majority_rate,
         network_accuracy: nn.validation.accuracy,
         logistic_accuracy: lr.validation.accuracy,
+        paper_ceiling_accuracy: accuracy(&ceilings.paper, FeatureSet::Paper)?,
+        extended_ceiling_accuracy: accuracy(&ceilings.extended, FeatureSet::Extended)?,
     })
 }
 
-/// Measures every target; `with_learners` adds the learnability figures (a dataset and two
-/// trainings, a few seconds).
+/// Measures every target of the world of `teacher` and `loose_ground` on `graph` (its
+/// benchmark map); the ceilings are estimated on the world's training maps
+/// ([`super::world::training_maps`]). `with_learners` adds the learnability figures (a dataset
+/// and two trainings, a few seconds).
 pub fn calibrate(
     graph: &Graph,
+    loose_ground: LooseGround,
     teacher: &FailureModel,
     with_learners: bool,
 ) -> Result<Calibration> {
     let classes = class_figures(graph, teacher, DEFAULT_PER_GROUP)?;
+    let ceilings = Ceilings::of_world(*teacher, loose_ground)?;
+    let ceiling_classes = ceiling_figures(graph, &ceilings, DEFAULT_PER_GROUP)?;
     let learnability = with_learners
-        .then(|| learnability(graph, teacher))
+        .then(|| learnability(graph, teacher, &ceilings))
         .transpose()?;
     let mut checks = Vec::new();
     let mut check = |name: String, measured: f64, target: String, met: bool| {
@@ -258,28 +369,38 @@ pub fn calibrate(
             fine.glitch_share <= GLITCH_SHARE_MAX,
         );
     }
-    if let Some(l) = &learnability {
+    for (k, c) in ceiling_classes.iter().enumerate() {
+        let class = c.class.name();
+        let paper = CeilingFigures::at(&c.paper, CEILING_BUDGET);
+        let extended = CeilingFigures::at(&c.extended, CEILING_BUDGET);
         check(
-            "network accuracy - majority rate (validation)".into(),
-            l.network_accuracy - l.majority,
-            ">= 0.05".into(),
-            l.network_accuracy - l.majority >= 0.05,
+            format!(
+                "{class}: new-map ceiling, paper features (share of the oracle's cut at +30 %)"
+            ),
+            paper,
+            format!(">= {:.2}", PAPER_CEILING_TARGETS[k]),
+            paper >= PAPER_CEILING_TARGETS[k],
         );
         check(
-            "network accuracy (validation)".into(),
-            l.network_accuracy,
-            "<= 0.92".into(),
-            l.network_accuracy <= 0.92,
+            format!(
+                "{class}: new-map ceiling, extended features (share of the oracle's cut at +30 %)"
+            ),
+            extended,
+            format!(">= {:.2}", EXTENDED_CEILING_TARGETS[k]),
+            extended >= EXTENDED_CEILING_TARGETS[k],
         );
         check(
-            "network - logistic regression accuracy (validation)".into(),
-            l.network_accuracy - l.logistic_accuracy,
-            ">= 0.03".into(),
-            l.network_accuracy - l.logistic_accuracy >= 0.03,
+            format!("{class}: oracle above the extended ceiling (share of its cut at +30 %)"),
+            1.0 - extended,
+            format!(">= {RESIDUAL_GAP_MIN:.2}"),
+            1.0 - extended >= RESIDUAL_GAP_MIN,
         );
     }
     Ok(Calibration {
         classes,
+        ceilings: ceiling_classes,
+        ceiling_population: ceilings.paper.population_size(),
+        loose_ground,
         learnability,
         checks,
     })
@@ -325,12 +446,50 @@ impl Calibration {
             }
             s.push('\n');
         }
+        let _ = writeln!(
+            s,
+            "\nInformation ceilings: the share of the oracle's cut (PCO minus walk over PCO minus \
+             oracle, mean expected interventions) captured by planning on the Bayes predictor \
+             `E[p | F]` of each feature set `F`, on a map the predictor has never seen \
+             (`src/experiments/ceilings.rs`; the paper ceiling estimated on the {} edges of the \
+             eight training maps). Loose ground's hidden share is {:.2} \
+             (`src/terrain/fields.rs`).\n",
+            self.ceiling_population, self.loose_ground.hidden_share
+        );
+        s.push_str("| weather | features |");
+        for b in BUDGETS {
+            let _ = write!(s, " +{:.0} % |", 100.0 * b);
+        }
+        s.push_str("\n|---|---|");
+        s.push_str(&"---|".repeat(BUDGETS.len()));
+        s.push('\n');
+        for c in &self.ceilings {
+            for (name, values) in [("paper", &c.paper), ("extended", &c.extended)] {
+                let _ = write!(s, "| {} | {name} |", c.class.name());
+                for v in values {
+                    match v {
+                        Some(x) => {
+                            let _ = write!(s, " {:.0} % |", 100.0 * x);
+                        }
+                        None => s.push_str(" - |"),
+                    }
+                }
+                s.push('\n');
+            }
+        }
         if let Some(l) = &self.learnability {
             let _ = writeln!(
                 s,
-                "\nLearnability (default dataset, {} rows; validation split): majority class \
-                 {:.3}, network {:.3}, logistic regression {:.3} (the paper: 0.79 and 0.71).",
-                l.rows, l.majority, l.network_accuracy, l.logistic_accuracy
+                "\nLearnability (default dataset, {} rows): on the validation split, majority \
+                 class {:.3}, network {:.3}, logistic regression {:.3} (the paper: 0.79 and 0.71); \
+                 on every row, the paper ceiling's prediction {:.3} and the extended ceiling's \
+                 {:.3}. Reported, not targets.",
+                l.rows,
+                l.majority,
+                l.network_accuracy,
+                l.logistic_accuracy,
+                l.paper_ceiling_accuracy,
+                l.extended_ceiling_accuracy
             );
         }
         s.push_str("\n| target | measured | wanted | met |\n|---|---|---|---|\n");

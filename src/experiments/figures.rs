@@ -66,6 +66,7 @@ pub fn pareto_fronts(
                 .collect(),
             color: PALETTE[k % PALETTE.len()],
             line: true,
+            dashed: false,
         });
     }
     let title = format!(
@@ -161,12 +162,14 @@ pub fn calibration(
                 points: pts(network),
                 color: RGBColor(40, 100, 200),
                 line: true,
+                dashed: false,
             },
             Series {
                 name: "logistic regression",
                 points: pts(logistic),
                 color: RGBColor(230, 140, 20),
                 line: true,
+                dashed: false,
             },
         ],
         diagonal: true,

@@ -2,9 +2,12 @@
 
 pub mod benchmark;
 pub mod calibration;
+pub mod ceilings;
 pub mod figures;
 pub mod pipeline;
+pub mod protocol;
 pub mod runs;
 pub mod stats;
 pub mod tables;
 pub mod tradeoff;
+pub mod world;

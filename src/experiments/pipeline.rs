@@ -3,13 +3,14 @@
 //! the tables, the solve times and the pictures.
 
 use super::benchmark::Benchmark;
+use super::ceilings::Ceilings;
 use super::runs::{self, Learner, Learners, RunRow, Shard};
 use super::{figures, tables, tradeoff};
 use crate::error::{Error, Result};
 use crate::io::files::{check_writable, write_bytes, write_new};
-use crate::io::read_graph;
 use crate::learn::metrics::ReliabilityBin;
 use crate::learn::model_file::AnyModel;
+use crate::sim::FailureModel;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -34,6 +35,9 @@ pub struct ExperimentConfig {
     pub shard: Option<Shard>,
     /// Overwrite existing outputs. Default false.
     pub force: bool,
+    /// Add the world's information ceilings to the trade-off curves (when the graph is a
+    /// waypoint graph that names its loose-ground model). Default true.
+    pub ceilings: bool,
 }
 
 impl Default for ExperimentConfig {
@@ -57,6 +61,7 @@ impl Default for ExperimentConfig {
             out_dir: "results".into(),
             shard: None,
             force: false,
+            ceilings: true,
         }
     }
 }
@@ -97,7 +102,8 @@ pub fn run_experiment(
     config: &ExperimentConfig,
     progress: &dyn Progress,
 ) -> Result<ExperimentOutcome> {
-    let graph = read_graph(&config.graph, None)?;
+    let doc = crate::io::read_graph_document(&config.graph, None)?;
+    let graph = doc.graph.clone();
     let bench = Benchmark::load(&config.instances)?;
     if config.learners.is_empty() {
         return Err(Error::setting("learners", "name at least one learner"));
@@ -118,6 +124,7 @@ pub fn run_experiment(
                 features: f.feature_set(),
             })
             .collect(),
+        teacher: FailureModel::default(),
     };
     let shard = config.shard.unwrap_or(Shard::ALL);
     let dir = &config.out_dir;
@@ -132,11 +139,36 @@ pub fn run_experiment(
         ),
     };
     check_writable(&runs_file, config.force)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::Write {
+        path: dir.clone(),
+        source: e,
+    })?;
     let instances = shard.size_of(bench.instances.len());
     progress.start(instances);
     let started = Instant::now();
     let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| progress.advance())?;
-    let curves = tradeoff::run(&graph, &bench, &learners, shard)?;
+    // The trade-off curves add the world's information ceilings, where the graph says which
+    // world it is (a waypoint graph of `agvplan terrain`).
+    let ceilings = match (config.ceilings, super::world::loose_ground_of(&doc)) {
+        (true, Ok(loose)) => Some(Ceilings::of_world(FailureModel::default(), loose)?),
+        _ => None,
+    };
+    let mut curve_learners = Learners {
+        list: learners
+            .list
+            .iter()
+            .map(|l| Learner {
+                name: l.name.clone(),
+                model: l.model,
+                features: l.features,
+            })
+            .collect(),
+        teacher: learners.teacher,
+    };
+    if let Some(c) = &ceilings {
+        curve_learners.list.extend(c.learners());
+    }
+    let curves = tradeoff::run(&graph, &bench, &curve_learners, shard)?;
     let seconds = started.elapsed().as_secs_f64();
     let curves_file = tradeoff_file_of(&runs_file);
     runs::write_rows(&runs_file, &rows)?;

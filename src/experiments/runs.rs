@@ -57,10 +57,13 @@ pub struct Learner<'a> {
     pub features: FeatureSet,
 }
 
-/// The learners the methods use; the first is the paper's network.
+/// The learners the methods use; the first is the paper's network. The teacher is the
+/// oracle's source and the simulator every walk is evaluated under.
 pub struct Learners<'a> {
     /// In table order.
     pub list: Vec<Learner<'a>>,
+    /// The world's teacher.
+    pub teacher: FailureModel,
 }
 
 impl Learners<'_> {
@@ -186,12 +189,7 @@ pub(crate) fn graph_for(
             let l = &learners.list[k];
             apply_model(&mut g, l.model, l.features, weather, CostKind::Expected)?
         }
-        Source::Oracle => apply_oracle(
-            &mut g,
-            &FailureModel::default(),
-            weather,
-            CostKind::Expected,
-        )?,
+        Source::Oracle => apply_oracle(&mut g, &learners.teacher, weather, CostKind::Expected)?,
     }
     Ok(g)
 }
@@ -218,17 +216,17 @@ pub(crate) fn evaluate_walk(
     graph: &Graph,
     instance: &Instance,
     walk: &[crate::graph::NodeId],
+    teacher: &FailureModel,
 ) -> Result<(u32, f64, f64)> {
-    let teacher = FailureModel::default();
     let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed);
-    let (sampled, expected) = interventions(graph, &teacher, walk, instance.weather, &mut rng)?;
+    let (sampled, expected) = interventions(graph, teacher, walk, instance.weather, &mut rng)?;
     let mut total = 0u64;
     for k in 1..=SIMULATIONS {
         let mut rng = ChaCha8Rng::seed_from_u64(instance.simulation_seed.wrapping_add(k));
         total += u64::from(
             interventions(
                 graph,
-                &teacher as &dyn Teacher,
+                teacher as &dyn Teacher,
                 walk,
                 instance.weather,
                 &mut rng,
@@ -269,7 +267,8 @@ fn run_instance(
                 instance.id, method.name
             ))
         })?;
-        let (sampled, mean100, expected) = evaluate_walk(graph, instance, &plan.walk)?;
+        let (sampled, mean100, expected) =
+            evaluate_walk(graph, instance, &plan.walk, &learners.teacher)?;
         out.push((
             RunRow {
                 instance: instance.id,

@@ -88,7 +88,8 @@ fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result
                 },
             )
             .map_err(Error::Validation)?;
-            let (sampled, mean100, expected) = evaluate_walk(graph, instance, &p.walk)?;
+            let (sampled, mean100, expected) =
+                evaluate_walk(graph, instance, &p.walk, &learners.teacher)?;
             out.push(TradeoffRow {
                 instance: instance.id,
                 group: instance.group.clone(),
@@ -200,6 +201,16 @@ fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
     out
 }
 
+/// The share of the oracle's cut that `learner`'s walks capture at `budget` in `class` (PCO
+/// minus learner over PCO minus oracle, mean expected interventions); `None` when the class has
+/// no rows for it or the oracle cuts nothing.
+pub fn captured(rows: &[TradeoffRow], class: &str, learner: &str, budget: f64) -> Option<f64> {
+    cells(rows, class)
+        .into_iter()
+        .find(|(n, b, _)| n == learner && *b == budget)
+        .and_then(|(_, _, c)| c.captured)
+}
+
 /// The trade-off table (Markdown and CSV) per weather class.
 pub fn tables(rows: &[TradeoffRow]) -> (String, String) {
     let mut md = String::from("# Trade-off curves: interventions against the distance budget\n\n");
@@ -274,6 +285,7 @@ pub fn plots(dir: &Path, rows: &[TradeoffRow]) -> Result<Vec<PathBuf>> {
                     .collect(),
                 color: PALETTE[k % PALETTE.len()],
                 line: true,
+                dashed: name.starts_with(super::ceilings::CEILING_PREFIX),
             })
             .collect();
         let title = format!("{class} weather: interventions within a distance budget");

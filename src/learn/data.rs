@@ -1,6 +1,6 @@
 //! Feature matrices and their standardisation.
 
-use crate::sim::dataset::Row;
+use crate::sim::dataset::{Row, EXTENDED_COLUMNS};
 use ndarray::{Array1, Array2, Axis};
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +64,36 @@ impl FeatureSet {
     }
 }
 
+/// The features of `set` of a dataset row, in the set's column order; an error when the row
+/// lacks an extended column.
+pub fn row_features(row: &Row, set: FeatureSet) -> crate::Result<Vec<f64>> {
+    let mut v = vec![
+        f64::from(row.rain),
+        f64::from(row.fog),
+        f64::from(row.wind),
+        row.max_slope,
+        row.distance,
+    ];
+    if set == FeatureSet::Extended {
+        let extra = [
+            row.wetness,
+            row.vegetation,
+            row.exposure,
+            row.roughness,
+            row.stream,
+        ];
+        for (name, x) in EXTENDED_COLUMNS.iter().zip(extra) {
+            v.push(x.ok_or_else(|| {
+                crate::Error::setting(
+                    "features",
+                    format!("the extended features need the dataset column '{name}'"),
+                )
+            })?);
+        }
+    }
+    Ok(v)
+}
+
 /// Features `x` (one row per traversal) and labels `y` (1 = feasible).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Samples {
@@ -80,7 +110,7 @@ impl Samples {
         let mut x = Array2::zeros((indices.len(), set.names().len()));
         let mut y = Vec::with_capacity(indices.len());
         for (k, &i) in indices.iter().enumerate() {
-            for (j, v) in rows[i].features(set)?.iter().enumerate() {
+            for (j, v) in row_features(&rows[i], set)?.iter().enumerate() {
                 x[[k, j]] = *v;
             }
             y.push(rows[i].label);

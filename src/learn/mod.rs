@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod mlp;
 pub mod model_file;
 pub mod onnx;
+pub mod source;
 pub mod train;
 
 pub use data::Samples;

@@ -16,6 +16,8 @@ pub struct Series<'a> {
     pub color: RGBColor,
     /// Join the points with a line (a front, a curve) or not (marked points).
     pub line: bool,
+    /// Draw the line dashed (a bound beside measured curves, such as a ceiling).
+    pub dashed: bool,
 }
 
 /// An x-y chart with a legend; `diagonal` adds the line `y = x` (for calibration curves).
@@ -89,7 +91,14 @@ fn draw<DB: DrawingBackend>(
         } else {
             (11 - 2 * i as i32).max(4)
         };
-        if s.line {
+        if s.line && s.dashed {
+            c.draw_series(DashedLineSeries::new(
+                s.points.clone(),
+                8,
+                6,
+                color.stroke_width(2),
+            ))?;
+        } else if s.line {
             c.draw_series(LineSeries::new(s.points.clone(), color.stroke_width(2)))?;
         }
         c.draw_series(

@@ -17,6 +17,7 @@ pub fn write_front_chart(path: &Path, marked: &MarkedFront) -> Result<()> {
         points: vec![km(p)],
         color,
         line: false,
+        dashed: false,
     };
     let chart = Chart {
         title: "Pareto front: distance vs preference",
@@ -28,6 +29,7 @@ pub fn write_front_chart(path: &Path, marked: &MarkedFront) -> Result<()> {
                 points: marked.front.points.iter().map(km).collect(),
                 color: RGBColor(60, 60, 60),
                 line: true,
+                dashed: false,
             },
             marker(
                 "distance only (PCO)",

@@ -6,7 +6,6 @@ use super::weather::{Weather, WeatherClass};
 use crate::error::{Error, Location, Result};
 use crate::graph::generate::random_nodes;
 use crate::graph::{Graph, NodeId};
-use crate::learn::data::FeatureSet;
 use crate::mission::Mission;
 use crate::planning::engines::scalar_dp::scalar_dp;
 use crate::planning::Objective;
@@ -49,39 +48,10 @@ pub struct Row {
     pub stream: Option<f64>,
 }
 
-/// The extended columns of a dataset, in [`crate::learn::data::EXTENDED_FEATURES`] order.
-const EXTENDED_COLUMNS: [&str; 5] = ["wetness", "vegetation", "exposure", "roughness", "stream"];
-
-impl Row {
-    /// The features of `set`, in its column order.
-    pub fn features(&self, set: FeatureSet) -> Result<Vec<f64>> {
-        let mut v = vec![
-            f64::from(self.rain),
-            f64::from(self.fog),
-            f64::from(self.wind),
-            self.max_slope,
-            self.distance,
-        ];
-        if set == FeatureSet::Extended {
-            let extra = [
-                self.wetness,
-                self.vegetation,
-                self.exposure,
-                self.roughness,
-                self.stream,
-            ];
-            for (name, x) in EXTENDED_COLUMNS.iter().zip(extra) {
-                v.push(x.ok_or_else(|| {
-                    Error::setting(
-                        "features",
-                        format!("the extended features need the dataset column '{name}'"),
-                    )
-                })?);
-            }
-        }
-        Ok(v)
-    }
-}
+/// The optional columns of a dataset, the edge attributes of the extended feature set, in its
+/// column order.
+pub const EXTENDED_COLUMNS: [&str; 5] =
+    ["wetness", "vegetation", "exposure", "roughness", "stream"];
 
 /// Parameters of a dataset. Defaults: 6000 missions, 1 to 10 mandatory nodes, 30 % randomised
 /// walks, seed 1.

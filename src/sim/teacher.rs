@@ -8,7 +8,8 @@
 //!
 //! - **traction** on steep slopes of loose ground, worse in rain on wet soil: the critical
 //!   slope `theta_c = theta_0 - traction_loose l - traction_rain s((r - rain_soak) / 0.06)
-//!   (0.5 + wetness)` (the soil soaks through above a rain threshold), with
+//!   (0.5 + wetness) (rain_firm + (1 - rain_firm) l)` (the soil soaks through above a rain
+//!   threshold, loose soil most), with
 //!   `l = (loose - loose_from) / (1 - loose_from)` clamped to `[0, 1]`, `p = s((max_slope - theta_c) / traction_width)`;
 //! - **ford**: a stream crossing is deeper the larger its catchment and after rain:
 //!   `p = ford_max s((ln stream - ln(ford_catchment) + ford_rain r) / ford_width)`;
@@ -90,17 +91,21 @@ pub trait Teacher {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FailureModel {
-    /// Critical slope in dry weather on firm ground, degrees (default 28.5).
+    /// Critical slope in dry weather on firm ground, degrees (default 28).
     pub theta_0: f64,
-    /// Degrees of critical slope lost on the loosest ground (default 40).
+    /// Degrees of critical slope lost on the loosest ground (default 25).
     pub traction_loose: f64,
-    /// Loose-ground percentile from which the ground starts to give (default 0.89).
+    /// Loose ground (0..1, [`crate::terrain::fields::LooseGround`]) from which the ground
+    /// starts to give (default 0.765).
     pub loose_from: f64,
     /// Degrees of critical slope lost on soaked soil of wetness 0.5 (default 7).
     pub traction_rain: f64,
     /// Rain (0..1) above which the soil is soaked (default 0.53).
     pub rain_soak: f64,
-    /// Width of the traction transition, degrees (default 0.8).
+    /// Share of [`FailureModel::traction_rain`] that firm ground loses too; the loosest ground
+    /// loses all of it (default 0.6).
+    pub rain_firm: f64,
+    /// Width of the traction transition, degrees (default 0.4).
     pub traction_width: f64,
     /// Largest ford failure probability (default 0: off in the calibrated world, see the
     /// README).
@@ -123,7 +128,7 @@ pub struct FailureModel {
     /// Share of [`FailureModel::fog_max`] that dense vegetation costs in clear air: the
     /// vehicle cannot tell brush from obstacles (default 0).
     pub thicket: f64,
-    /// Fog (0..1) that blinds the LIDAR in dense vegetation (default 0.54).
+    /// Fog (0..1) that blinds the LIDAR in dense vegetation (default 0.58).
     pub fog_clear: f64,
     /// Width of the perception transition (default 0.04).
     pub fog_width: f64,
@@ -150,12 +155,13 @@ pub struct FailureModel {
 impl Default for FailureModel {
     fn default() -> Self {
         Self {
-            theta_0: 28.5,
-            traction_loose: 40.0,
-            loose_from: 0.89,
+            theta_0: 28.0,
+            traction_loose: 25.0,
+            loose_from: 0.765,
             traction_rain: 7.0,
             rain_soak: 0.53,
-            traction_width: 0.8,
+            rain_firm: 0.6,
+            traction_width: 0.4,
             ford_max: 0.0,
             ford_catchment: 1.8,
             ford_rain: 4.0,
@@ -165,7 +171,7 @@ impl Default for FailureModel {
             mud_width: 0.03,
             fog_max: 0.9,
             thicket: 0.0,
-            fog_clear: 0.54,
+            fog_clear: 0.58,
             fog_width: 0.04,
             wind_max: 0.3,
             wind_threshold: 0.85,
@@ -202,11 +208,7 @@ impl FailureModel {
             f64::from(weather.wind) / 10.0,
         );
         let km = e.distance / 1000.0;
-        let looseness = ((e.loose - self.loose_from) / (1.0 - self.loose_from)).clamp(0.0, 1.0);
-        let theta_c = self.theta_0
-            - self.traction_loose * looseness
-            - self.traction_rain * sigmoid((r - self.rain_soak) / 0.06) * (0.5 + e.wetness);
-        let traction = sigmoid((e.max_slope - theta_c) / self.traction_width);
+        let traction = sigmoid(self.traction_logit(e, r, e.loose));
         let ford = self.ford_max
             * sigmoid(
                 (e.stream.max(1e-6).ln() - self.ford_catchment.ln() + self.ford_rain * r)
@@ -226,6 +228,67 @@ impl FailureModel {
         let glitch = 1.0 - (-self.glitch_rate * km).exp();
         [traction, ford, mud, perception, wind, timeout, glitch]
     }
+
+    /// The traction mechanism's logit on loose ground `loose`, rain `r` in `0..1`:
+    /// `(max_slope - theta_c) / traction_width`.
+    fn traction_logit(&self, e: &EdgeConditions, r: f64, loose: f64) -> f64 {
+        let looseness = ((loose - self.loose_from) / (1.0 - self.loose_from)).clamp(0.0, 1.0);
+        let soaked = sigmoid((r - self.rain_soak) / 0.06) * (0.5 + e.wetness);
+        let theta_c = self.theta_0
+            - self.traction_loose * looseness
+            - self.traction_rain * soaked * (self.rain_firm + (1.0 - self.rain_firm) * looseness);
+        (e.max_slope - theta_c) / self.traction_width
+    }
+
+    /// The mean traction probability when `loose` is uniform on `[lo, hi]` (the rest of `e`
+    /// fixed), exactly: the logit is piecewise linear in `loose` (flat below
+    /// [`FailureModel::loose_from`] and above 1), and the integral of the logistic function of
+    /// a linear function is a softplus.
+    pub fn mean_traction(&self, e: &EdgeConditions, weather: Weather, lo: f64, hi: f64) -> f64 {
+        let r = f64::from(weather.rain) / 10.0;
+        let at = |l: f64| sigmoid(self.traction_logit(e, r, l));
+        if hi - lo < 1e-12 {
+            return at(lo);
+        }
+        let lf = self.loose_from;
+        let mut total = 0.0;
+        // Flat below loose_from and above 1.
+        total += (hi.min(lf) - lo).max(0.0) * at(lo.min(lf));
+        total += (hi - lo.max(1.0)).max(0.0) * at(1.0);
+        let (a, b) = (lo.max(lf), hi.min(1.0));
+        if b > a {
+            // logit = x0 + k (l - lf) on [lf, 1]; the integral of s(x) dx is softplus(x).
+            let x0 = self.traction_logit(e, r, lf);
+            let k = (self.traction_logit(e, r, 1.0) - x0) / (1.0 - lf);
+            if k.abs() < 1e-12 {
+                return at(lo);
+            }
+            total += (softplus(x0 + k * (b - lf)) - softplus(x0 + k * (a - lf))) / k;
+        }
+        total / (hi - lo)
+    }
+
+    /// The expected failure probability when `loose` is uniform on `[lo, hi]` and every other
+    /// attribute is as in `e`: only traction depends on loose ground, so
+    /// `1 - (1 - mean traction) prod_(other mechanisms) (1 - p_i)`.
+    pub fn failure_over_loose(
+        &self,
+        e: &EdgeConditions,
+        weather: Weather,
+        lo: f64,
+        hi: f64,
+    ) -> f64 {
+        let others: f64 = self.mechanisms(e, weather)[1..]
+            .iter()
+            .map(|p| 1.0 - p)
+            .product();
+        1.0 - (1.0 - self.mean_traction(e, weather, lo, hi)) * others
+    }
+}
+
+/// `ln(1 + e^x)`, without overflow.
+fn softplus(x: f64) -> f64 {
+    x.max(0.0) + (-x.abs()).exp().ln_1p()
 }
 
 const CAUSES: [Cause; 7] = [
@@ -262,5 +325,56 @@ impl Teacher for FailureModel {
             }
         }
         first.map_or(Outcome::Feasible, Outcome::Intervention)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(max_slope: f64) -> EdgeConditions {
+        EdgeConditions {
+            distance: 800.0,
+            max_slope,
+            wetness: 0.6,
+            vegetation: 0.2,
+            exposure: 0.7,
+            roughness: 4.0,
+            loose: 0.0,
+            stream: 0.5,
+        }
+    }
+
+    #[test]
+    fn mean_traction_is_the_integral_over_loose_ground() {
+        let m = FailureModel::default();
+        for (slope, lo, hi, rain) in [
+            (18.0, 0.5, 0.9, 0),
+            (22.0, 0.7, 1.0, 6),
+            (10.0, 0.0, 1.0, 9),
+            (24.9, 0.89, 0.95, 3),
+            (5.0, 0.2, 0.4, 0),
+        ] {
+            let e = edge(slope);
+            let w = Weather::new(rain, 2, 2).unwrap();
+            let n = 200_000;
+            let numeric: f64 = (0..n)
+                .map(|i| {
+                    let l = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
+                    m.mechanisms(&EdgeConditions { loose: l, ..e }, w)[0]
+                })
+                .sum::<f64>()
+                / n as f64;
+            let exact = m.mean_traction(&e, w, lo, hi);
+            assert!(
+                (exact - numeric).abs() < 1e-7,
+                "{slope} {lo} {hi}: {exact} vs {numeric}"
+            );
+        }
+        // A point range is the mechanism itself.
+        let e = edge(21.0);
+        let w = Weather::new(0, 0, 0).unwrap();
+        let at = m.mechanisms(&EdgeConditions { loose: 0.97, ..e }, w)[0];
+        assert!((m.mean_traction(&e, w, 0.97, 0.97) - at).abs() < 1e-15);
     }
 }

@@ -31,8 +31,8 @@ pub struct EdgeConditions {
     pub exposure: f64,
     /// Standard deviation of segment slopes, degrees.
     pub roughness: f64,
-    /// The loosest ground the edge crosses: the largest loose-ground percentile along it, 0..1
-    /// (loose spots from [`crate::terrain::waypoints::LOOSE_GROUND`]).
+    /// Loose ground where the edge is steepest, 0..1: on a terrain graph, its observable
+    /// susceptibility plus a hidden residual ([`crate::terrain::fields::LooseGround`]).
     pub loose: f64,
     /// Largest upslope area of a stream the edge crosses, km² (0.007 km², one cell, where it
     /// crosses none).

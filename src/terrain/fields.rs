@@ -8,14 +8,140 @@
 //! - `vegetation` in `[0, 1]`: seeded fractal noise (stands of a few hundred metres), denser where it is wet and sparser on
 //!   exposed ridges.
 //! - `slope` in degrees (central differences), used for roughness along edges.
-//! - `loose` in `[0, 1]`: seeded fine-grained noise (spots of a few tens of metres), ranked to
-//!   its percentile: loose soil and scree, where a slope gives way sooner.
+//! - `loose_residual` in `[0, 1]`: seeded fine-grained noise (spots of a few tens of metres),
+//!   ranked to its percentile: the part of loose ground that nothing observable announces.
 //! - `catchment` in km²: the D8 upslope area draining through each cell. Stream channels are
 //!   the cells of large catchment; a ford is deeper the larger the stream it crosses.
+//!
+//! # Loose ground: drawn conditionally on what can be seen
+//!
+//! Loose ground is where a slope gives way sooner (the teacher's traction mechanism). In the
+//! field it is not spread at random: scree collects on and below steep, broken slopes, and sand
+//! and gravel lie in stream channels. [`LooseGround`] models that. Each edge gets
+//!
+//! `loose = (1 - h) S + h u`,
+//!
+//! - `S` in `[0, 1]`, the *susceptibility*, a function of the edge's observable terrain only:
+//!   `S = 1 - (1 - scree)(1 - channel)`, with `scree = s((max_slope - scree_slope) / scree_width
+//!   + (roughness - scree_roughness) / roughness_width)` (steep *and* broken ground) and
+//!   `channel = s((ln stream - ln channel_catchment) / channel_width)` (the edge crosses a
+//!   channel large enough to carry gravel), `s` the logistic function;
+//! - `u` in `[0, 1]`, the *hidden residual*: `loose_residual` sampled at the edge's steepest
+//!   point. It is a percentile of seeded noise, independent of the terrain, so over the edges
+//!   of a world it is uniform on `[0, 1]` and independent of every observable attribute;
+//! - `h` = [`LooseGround::hidden_share`], the share of loose ground that is hidden. At `h = 0`
+//!   loose ground is a function of the observable terrain; at `h = 1` it is pure noise (the
+//!   world before this model), which a learner can only memorise, edge by edge, on the map it
+//!   was trained on.
+//!
+//! Because `u` is uniform and independent of the observables, the expected failure probability
+//! of an edge given its observable attributes integrates `loose` over `[(1 - h) S, (1 - h) S +
+//! h]`; `crate::experiments::ceilings` computes the information ceilings that way.
 
 use super::procedural::fractal_noise_from;
 use super::Terrain;
 use ndarray::Array2;
+use serde::{Deserialize, Serialize};
+
+/// The generative model of loose ground (see the module documentation): observable
+/// susceptibility plus a hidden residual of share [`LooseGround::hidden_share`]. A file may give
+/// any subset of the parameters (`agvplan terrain --loose-ground FILE`, JSON); the rest keep
+/// their defaults. The defaults are calibrated to the design targets `agvplan calibrate` prints.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LooseGround {
+    /// Share `h` of loose ground that nothing observable announces, 0..1 (default 0.19).
+    pub hidden_share: f64,
+    /// Steepest slope, degrees, at which broken ground of [`LooseGround::scree_roughness`] is
+    /// scree half the time (default 19).
+    pub scree_slope: f64,
+    /// Width of the scree transition in slope, degrees (default 2.5).
+    pub scree_width: f64,
+    /// Roughness (standard deviation of segment slopes, degrees) of broken ground (default 5).
+    pub scree_roughness: f64,
+    /// Width of the scree transition in roughness, degrees (default 1.5).
+    pub roughness_width: f64,
+    /// Catchment, km², of a channel that carries gravel half the time (default 1.5).
+    pub channel_catchment: f64,
+    /// Width of the channel transition, `ln` km² (default 0.5).
+    pub channel_width: f64,
+}
+
+impl Default for LooseGround {
+    fn default() -> Self {
+        Self {
+            hidden_share: 0.19,
+            scree_slope: 19.0,
+            scree_width: 2.5,
+            scree_roughness: 5.0,
+            roughness_width: 1.5,
+            channel_catchment: 1.5,
+            channel_width: 0.5,
+        }
+    }
+}
+
+fn logistic(x: f64) -> f64 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+impl LooseGround {
+    /// Reads a model from a JSON file of parameters (missing ones keep their defaults); the
+    /// hidden share must lie in `[0, 1]` and the widths be positive.
+    pub fn load(path: &std::path::Path) -> crate::Result<Self> {
+        let text = crate::io::files::read_text(path)?;
+        let model: Self = serde_json::from_str(&text).map_err(|e| crate::Error::Parse {
+            location: crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
+            message: format!("not a loose-ground model: {e}"),
+        })?;
+        model.check()?;
+        Ok(model)
+    }
+
+    /// Checks the parameters: `hidden_share` in `[0, 1]`, positive widths and catchment.
+    pub fn check(&self) -> crate::Result<()> {
+        if !(0.0..=1.0).contains(&self.hidden_share) {
+            return Err(crate::Error::setting(
+                "hidden_share",
+                format!("{} is not in [0, 1]", self.hidden_share),
+            ));
+        }
+        let positive = [
+            ("scree_width", self.scree_width),
+            ("roughness_width", self.roughness_width),
+            ("channel_catchment", self.channel_catchment),
+            ("channel_width", self.channel_width),
+        ];
+        for (name, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(crate::Error::setting(name, format!("{v} must be positive")));
+            }
+        }
+        Ok(())
+    }
+
+    /// The susceptibility `S` of an edge, 0..1, from its observable terrain.
+    pub fn susceptibility(&self, max_slope: f64, roughness: f64, stream: f64) -> f64 {
+        let scree = logistic(
+            (max_slope - self.scree_slope) / self.scree_width
+                + (roughness - self.scree_roughness) / self.roughness_width,
+        );
+        let channel =
+            logistic((stream.max(1e-9).ln() - self.channel_catchment.ln()) / self.channel_width);
+        1.0 - (1.0 - scree) * (1.0 - channel)
+    }
+
+    /// The range `[lo, hi]` of `loose` over the hidden residual, for susceptibility `s`.
+    pub fn range(&self, s: f64) -> [f64; 2] {
+        let lo = (1.0 - self.hidden_share) * s;
+        [lo, lo + self.hidden_share]
+    }
+
+    /// `loose = (1 - h) S + h u` for susceptibility `s` and hidden residual `u`.
+    pub fn compose(&self, s: f64, residual: f64) -> f64 {
+        (1.0 - self.hidden_share) * s + self.hidden_share * residual
+    }
+}
 
 /// The hidden fields of a terrain.
 #[derive(Debug, Clone)]
@@ -28,8 +154,10 @@ pub struct HiddenFields {
     pub exposure: Array2<f64>,
     /// Vegetation density, 0..1, per cell.
     pub vegetation: Array2<f64>,
-    /// Loose ground, 0..1 (percentile), per cell.
-    pub loose: Array2<f64>,
+    /// The hidden residual of loose ground, 0..1 (percentile), per cell.
+    pub loose_residual: Array2<f64>,
+    /// How loose ground is composed from the observable terrain and the residual.
+    pub loose_ground: LooseGround,
     /// Upslope area draining through each cell, km².
     pub catchment: Array2<f64>,
 }
@@ -98,8 +226,8 @@ pub fn flow_accumulation(t: &Terrain) -> Array2<f64> {
     acc
 }
 
-/// Computes every hidden field; `seed` drives the vegetation noise.
-pub fn hidden_fields(t: &Terrain, seed: u64) -> HiddenFields {
+/// Computes every hidden field; `seed` drives the vegetation and loose-ground noise.
+pub fn hidden_fields(t: &Terrain, seed: u64, loose_ground: LooseGround) -> HiddenFields {
     let slope = slope_degrees(t);
     let acc = flow_accumulation(t);
     let width = t.cell_x.min(t.cell_y);
@@ -125,7 +253,7 @@ pub fn hidden_fields(t: &Terrain, seed: u64) -> HiddenFields {
         (0.6 * noise[[r, c]] + 0.3 * wetness[[r, c]] + 0.1 * (1.0 - exposure[[r, c]]))
             .clamp(0.0, 1.0)
     });
-    let loose = percentile(&fractal_noise_from(rows, cols, 64, 3, seed ^ 0x6c6f_6f73));
+    let loose_residual = percentile(&fractal_noise_from(rows, cols, 64, 3, seed ^ 0x6c6f_6f73));
     let cell_km2 = t.cell_x * t.cell_y / 1e6;
     let catchment = acc.mapv(|a| a * cell_km2);
     HiddenFields {
@@ -133,7 +261,8 @@ pub fn hidden_fields(t: &Terrain, seed: u64) -> HiddenFields {
         wetness,
         exposure,
         vegetation,
-        loose,
+        loose_residual,
+        loose_ground,
         catchment,
     }
 }

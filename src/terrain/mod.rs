@@ -142,7 +142,7 @@ pub fn build(
             procedural::fractal_terrain(*size, 30.0, 300.0, params.seed)
         }
     };
-    let fields = fields::hidden_fields(&terrain, params.seed);
+    let fields = fields::hidden_fields(&terrain, params.seed, params.loose_ground);
     let mut doc = waypoints::waypoint_graph(&terrain, &fields, params)?;
     if let TerrainSource::Dem { path, window } = source {
         // Where the report and the maps find the terrain again.

@@ -6,7 +6,7 @@
 //! teacher reads (see [`conditions_from_tags`]).
 
 use super::conditions::{EdgeConditions, HIDDEN_ATTRIBUTES};
-use super::fields::{hidden_fields, HiddenFields};
+use super::fields::{hidden_fields, HiddenFields, LooseGround};
 use super::waypoints::profile;
 use super::Terrain;
 use crate::error::{Error, Result};
@@ -309,7 +309,7 @@ impl<'a> DemSampler<'a> {
         })?;
         Ok(Self {
             terrain,
-            fields: hidden_fields(terrain, seed),
+            fields: hidden_fields(terrain, seed, LooseGround::default()),
             georef,
         })
     }

@@ -3,7 +3,7 @@
 //! each edge's visible features and hidden attributes computed from its terrain profile.
 
 use super::conditions::{EdgeConditions, HIDDEN_ATTRIBUTES};
-use super::fields::HiddenFields;
+use super::fields::{HiddenFields, LooseGround};
 use super::Terrain;
 use crate::error::{Error, Result};
 use crate::graph::{Edge, Graph, GraphBuilder};
@@ -28,6 +28,8 @@ pub struct WaypointParams {
     pub max_slope: f64,
     /// Seed of the sampling and of the hidden fields.
     pub seed: u64,
+    /// How loose ground depends on the observable terrain (default [`LooseGround::default`]).
+    pub loose_ground: LooseGround,
 }
 
 impl Default for WaypointParams {
@@ -38,6 +40,7 @@ impl Default for WaypointParams {
             link_factor: 2.6,
             max_slope: 25.0,
             seed: 1,
+            loose_ground: LooseGround::default(),
         }
     }
 }
@@ -128,8 +131,8 @@ pub const FIRM_CATCHMENT: f64 = 0.3;
 /// Largest exposure (percentile) at a waypoint: none sits on a crest.
 pub const OPEN_EXPOSURE: f64 = 0.9;
 
-/// Percentile of the loose-ground field from which the ground counts as loose (a tenth of the
-/// area, in spots of a few tens of metres): no waypoint sits there.
+/// Percentile of the loose-ground residual field from which no waypoint is placed (a tenth of
+/// the area, in spots of a few tens of metres): waypoints sit where the vehicle has stood.
 pub const LOOSE_GROUND: f64 = 0.9;
 
 /// Whether the segment `a -> b`, sampled every half cell, passes by a cell without data.
@@ -157,8 +160,9 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
     };
     let (mut distance, mut max_slope) = (0.0, 0.0f64);
     let mut slopes = Vec::with_capacity(n);
-    let (mut wet, mut dense, mut loose, mut exposure, mut stream) =
-        (0.0, 0usize, 0.0f64, 0.0f64, 0.0f64);
+    let (mut wet, mut dense, mut exposure, mut stream) = (0.0, 0usize, 0.0f64, 0.0f64);
+    // The hidden residual of loose ground where the edge is steepest (see `fields`).
+    let mut residual = t.sample(&fields.loose_residual, a[0], a[1]);
     let mut prev = at(0);
     let mut prev_z = t.elevation_at(prev[0], prev[1]);
     for i in 0..=n {
@@ -167,7 +171,6 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
         if t.sample(&fields.vegetation, p[0], p[1]) >= DENSE_VEGETATION {
             dense += 1;
         }
-        loose = loose.max(t.sample(&fields.loose, p[0], p[1]));
         stream = stream.max(t.sample_max(&fields.catchment, p[0], p[1]));
         exposure = exposure.max(t.sample(&fields.exposure, p[0], p[1]));
         if i > 0 {
@@ -176,6 +179,10 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
             let rise = z - prev_z;
             distance += run.hypot(rise);
             let s = rise.abs().atan2(run).to_degrees();
+            if s > max_slope || i == 1 {
+                let mid = [0.5 * (p[0] + prev[0]), 0.5 * (p[1] + prev[1])];
+                residual = t.sample(&fields.loose_residual, mid[0], mid[1]);
+            }
             max_slope = max_slope.max(s);
             slopes.push(s);
             prev = p;
@@ -184,13 +191,16 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
     }
     let mean = slopes.iter().sum::<f64>() / slopes.len() as f64;
     let var = slopes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / slopes.len() as f64;
+    let roughness = var.sqrt();
+    let model = &fields.loose_ground;
+    let loose = model.compose(model.susceptibility(max_slope, roughness, stream), residual);
     EdgeConditions {
         distance,
         max_slope,
         wetness: wet / (n + 1) as f64,
         vegetation: dense as f64 / (n + 1) as f64,
         exposure,
-        roughness: var.sqrt(),
+        roughness,
         loose,
         stream,
     }
@@ -221,7 +231,7 @@ pub fn waypoint_graph(
     // in a dense stand, in a stream channel or on a crest. Edges still cross such ground.
     let firm = |p: [f64; 2]| {
         !t.is_missing_near(p[0], p[1])
-            && t.sample(&fields.loose, p[0], p[1]) < LOOSE_GROUND
+            && t.sample(&fields.loose_residual, p[0], p[1]) < LOOSE_GROUND
             && t.sample(&fields.vegetation, p[0], p[1]) < DENSE_VEGETATION
             && t.sample_max(&fields.catchment, p[0], p[1]) < FIRM_CATCHMENT
             && t.sample(&fields.exposure, p[0], p[1]) < OPEN_EXPOSURE
