@@ -15,7 +15,7 @@ run $A terrain --out instances/jacksboro.json --map results/jacksboro-map.png --
 # Exits 1 (and stops this script) if the world misses one of its design targets.
 run $A calibrate --out results/calibration.md --json results/calibration.json
 run $A simulate --graph instances/jacksboro.json --out target/default-dataset.csv --force
-for learner in mlp logistic; do
+for learner in mlp logistic forest; do
   for features in paper extended; do
     suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
     run $A train --quiet --model $learner --features $features --data target/default-dataset.csv \
@@ -26,7 +26,7 @@ done
 # maps (never the benchmark map).
 run $A simulate --graph instances/jacksboro.json --training-maps --out target/new-map-dataset.csv --force
 mkdir -p results/new-map
-for learner in mlp logistic; do
+for learner in mlp logistic forest; do
   for features in paper extended; do
     suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
     run $A train --quiet --model $learner --features $features --data target/new-map-dataset.csv \
@@ -34,7 +34,8 @@ for learner in mlp logistic; do
       --metrics results/new-map/metrics-$learner$suffix.json --force
   done
 done
-run $A bench predict --model results/model-mlp.json --out results/bench-predict.md
+run $A bench predict --model results/model-mlp.json --model results/model-forest.json \
+  --model results/model-forest-extended.json --out results/bench-predict.md
 run $A benchmark-instances --force
 # Both protocols (results/new-map/, results/same-map/), their tables joined in results/.
 run $A experiment --quiet --force

@@ -153,3 +153,97 @@ fn report_selects_points_in_a_real_browser() {
     assert!(png.len() > 10_000, "a screenshot of the page");
     std::fs::write(repo("results/report-screenshot.png"), png).unwrap();
 }
+
+/// A label that is markup and script, where a report writes labels.
+const HOSTILE: &str = "</script><img src=x onerror=document.title=\"PWNED\"><b>w0</b>";
+
+#[test]
+fn labels_that_are_markup_run_no_script_and_render_as_text() {
+    let Some(browser_path) = chromium() else {
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            panic!("CI=true but no Chromium found");
+        }
+        eprintln!("\n*** SKIPPED: no Chromium ***\n");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // The shipped graph with its start node relabelled, under a file name that is markup too.
+    let shipped = std::fs::read_to_string(repo("instances/jacksboro.json")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&shipped).unwrap();
+    let quoted = |v: &serde_json::Value| v.as_str() == Some("w0");
+    for n in doc["nodes"].as_array_mut().unwrap() {
+        if quoted(&n["label"]) {
+            n["label"] = HOSTILE.into();
+        }
+    }
+    for e in doc["edges"].as_array_mut().unwrap() {
+        for end in ["u", "v"] {
+            if quoted(&e[end]) {
+                e[end] = HOSTILE.into();
+            }
+        }
+    }
+    // The DEM path is relative to the repository.
+    let graph = dir.path().join("<i>map<i>.json");
+    std::fs::write(&graph, doc.to_string()).unwrap();
+    let html = dir.path().join("hostile.html");
+    Command::cargo_bin("agvplan")
+        .unwrap()
+        .current_dir(repo(""))
+        .arg("report")
+        .arg("--graph")
+        .arg(&graph)
+        .args(["--start", HOSTILE, "--end", "w10", "--mandatory", "w50"])
+        .args(["--oracle", "--weather", "6,2,3", "--out"])
+        .arg(&html)
+        .assert()
+        .success();
+    let page = std::fs::read_to_string(&html).unwrap();
+    // The data block holds the labels as JSON strings (with `</` escaped); nowhere else may
+    // the label appear as markup.
+    let start = page.find("<script id=\"report-data\"").unwrap();
+    let end = start + page[start..].find("</script>").unwrap();
+    assert!(
+        !page[start..end].contains("</script"),
+        "the data block ends early"
+    );
+    let outside = format!("{}{}", &page[..start], &page[end..]);
+    assert!(
+        !outside.contains("<img src=x"),
+        "the label is written as markup"
+    );
+    assert!(
+        page.contains("Content-Security-Policy"),
+        "the report declares its policy"
+    );
+    let options = LaunchOptions::default_builder()
+        .path(Some(browser_path))
+        .sandbox(false)
+        .build()
+        .unwrap();
+    let browser = Browser::new(options).expect("launch Chromium");
+    let tab = browser.new_tab().unwrap();
+    tab.navigate_to(&format!("file://{}", html.display()))
+        .unwrap()
+        .wait_until_navigated()
+        .unwrap();
+    tab.wait_for_element("body[data-ready='1']")
+        .expect("the report's own script still runs");
+    assert_ne!(
+        text(&tab, "document.title"),
+        "PWNED",
+        "the label's script ran"
+    );
+    assert_eq!(
+        text(
+            &tab,
+            "String(document.querySelectorAll('img, b, i').length)"
+        ),
+        "0",
+        "the label or file name rendered as markup"
+    );
+    assert!(
+        text(&tab, "document.querySelector('p').textContent").contains(HOSTILE),
+        "the label shows as text"
+    );
+}

@@ -118,15 +118,27 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
             (table, a.out)
         }
         BenchCommand::Predict(a) => {
-            let file = ModelFile::load(&a.model)?;
-            let table = bench_prediction(
-                &file.model,
-                file.feature_set(),
-                file.model.kind(),
-                a.edges,
-                a.repeats,
-            )?;
-            (table, a.out)
+            let files = a
+                .models
+                .iter()
+                .map(|p| ModelFile::load(p))
+                .collect::<agvplan::Result<Vec<_>>>()?;
+            let names: Vec<String> = files
+                .iter()
+                .map(|f| format!("{} ({} features)", f.model.kind(), f.feature_set().name()))
+                .collect();
+            let models: Vec<_> = files
+                .iter()
+                .zip(&names)
+                .map(|(f, n)| {
+                    (
+                        n.as_str(),
+                        &f.model as &dyn agvplan::learn::Predict,
+                        f.feature_set(),
+                    )
+                })
+                .collect();
+            (bench_prediction(&models, a.edges, a.repeats)?, a.out)
         }
     };
     write_bytes(&out, table.as_bytes())?;
@@ -212,9 +224,9 @@ pub struct TsplibArgs {
 /// `agvplan bench predict`.
 #[derive(Args)]
 pub struct PredictArgs {
-    /// Model file.
-    #[arg(long)]
-    model: PathBuf,
+    /// Model file; repeat for more (a row each).
+    #[arg(long = "model", required = true)]
+    models: Vec<PathBuf>,
     #[arg(long, default_value_t = DEFAULT_EDGES)]
     edges: usize,
     #[arg(long, default_value_t = DEFAULT_REPEATS)]

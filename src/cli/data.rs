@@ -4,6 +4,7 @@ use super::progress::Bar;
 use agvplan::io::files::{check_writable, write_bytes};
 use agvplan::io::read_graph;
 use agvplan::learn::data::FeatureSet;
+use agvplan::learn::forest::ForestParams;
 use agvplan::learn::logistic::LogisticParams;
 use agvplan::learn::metrics::Scores;
 use agvplan::learn::mlp::MlpParams;
@@ -211,6 +212,8 @@ pub enum LearnerArg {
     Mlp,
     /// Logistic regression (linfa), the baseline.
     Logistic,
+    /// A random forest (scikit-learn's RandomForestClassifier, grown here).
+    Forest,
 }
 
 /// `--features` of `train`.
@@ -260,6 +263,19 @@ pub struct TrainArgs {
     /// Logistic regression: L2 weight.
     #[arg(long, default_value_t = LogisticParams::default().alpha)]
     alpha: f64,
+    /// Forest: trees.
+    #[arg(long, default_value_t = ForestParams::default().trees)]
+    trees: usize,
+    /// Forest: fewest training rows in a leaf.
+    #[arg(long, default_value_t = ForestParams::default().min_samples_leaf)]
+    min_samples_leaf: usize,
+    /// Forest: features tried at a split (default: the square root of their count).
+    #[arg(long)]
+    max_features: Option<usize>,
+    /// Write the split: a CSV of each dataset row's index and its split (train, validation,
+    /// test), so another learner can be fitted and scored on the same rows.
+    #[arg(long)]
+    split_out: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -278,6 +294,14 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     let kind = match args.model {
         LearnerArg::Mlp => LearnerKind::Mlp,
         LearnerArg::Logistic => LearnerKind::Logistic,
+        LearnerArg::Forest => LearnerKind::Forest,
+    };
+    let forest = ForestParams {
+        trees: args.trees,
+        min_samples_leaf: args.min_samples_leaf,
+        max_features: args.max_features,
+        seed: args.seed,
+        ..ForestParams::default()
     };
     let mlp = MlpParams {
         hidden: args.hidden.clone(),
@@ -304,9 +328,28 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         FeaturesArg::Paper => FeatureSet::Paper,
         FeaturesArg::Extended => FeatureSet::Extended,
     };
-    let (file, metrics) = fit(&rows, kind, set, args.seed, &mlp, &logistic, &mut progress)?;
+    let params = agvplan::learn::train::LearnerParams {
+        mlp,
+        logistic,
+        forest,
+    };
+    let (file, metrics) = fit(&rows, kind, set, args.seed, &params, &mut progress)?;
     bar.finish();
     write_bytes(&args.out, file.to_json().as_bytes())?;
+    if let Some(p) = &args.split_out {
+        let parts =
+            agvplan::sim::dataset::split_by_mission(&rows, agvplan::learn::train::SPLIT, args.seed);
+        let mut text = String::from("row,split\n");
+        let mut tagged: Vec<(usize, &str)> = Vec::new();
+        for (rows, name) in parts.iter().zip(["train", "validation", "test"]) {
+            tagged.extend(rows.iter().map(|&r| (r, name)));
+        }
+        tagged.sort_unstable();
+        for (r, name) in tagged {
+            text.push_str(&format!("{r},{name}\n"));
+        }
+        write_bytes(p, text.as_bytes())?;
+    }
     if let Some(m) = &args.metrics {
         write_bytes(
             m,

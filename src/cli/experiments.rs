@@ -59,7 +59,7 @@ pub struct ExperimentArgs {
     #[arg(long = "learner")]
     learners: Vec<String>,
     /// Without --learner: `both` (default), `new-map` or `same-map`. Each protocol runs its
-    /// learners (NN and LR on both feature sets; new-map from results/new-map/, same-map
+    /// learners (NN, LR and Forest on both feature sets; new-map from results/new-map/, same-map
     /// from results/) into --out-dir/PROTOCOL, then the tables of both are joined in --out-dir.
     #[arg(long, default_value = "both")]
     protocol: String,

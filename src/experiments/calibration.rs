@@ -29,7 +29,6 @@ use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::learn::costs::{apply_oracle, CostKind};
 use crate::learn::data::FeatureSet;
-use crate::learn::logistic::LogisticParams;
 use crate::learn::mlp::MlpParams;
 use crate::learn::train::{train, LearnerKind};
 use crate::learn::Predict;
@@ -284,8 +283,7 @@ pub fn learnability(
             kind,
             FeatureSet::Paper,
             seed,
-            &MlpParams::default(),
-            &LogisticParams::default(),
+            &crate::learn::train::LearnerParams::default(),
             &mut |_, _, _| {},
         )
     };

@@ -25,11 +25,13 @@ pub enum Protocol {
 }
 
 /// The learners of each protocol, by name and the model file's stem (`model-STEM.json`).
-pub const LEARNERS: [(&str, &str); 4] = [
+pub const LEARNERS: [(&str, &str); 6] = [
     ("NN", "mlp"),
     ("LR", "logistic"),
+    ("Forest", "forest"),
     ("NN-ext", "mlp-extended"),
     ("LR-ext", "logistic-extended"),
+    ("Forest-ext", "forest-extended"),
 ];
 
 impl Protocol {

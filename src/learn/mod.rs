@@ -1,9 +1,10 @@
-//! Learners of autonomous feasibility: the paper's neural network and the logistic-regression
-//! baseline, their scores, model files, and the edge preference costs they give.
+//! Learners of autonomous feasibility: the paper's neural network, the logistic-regression
+//! baseline and a random forest, their scores, model files, and the edge preference costs they give.
 
 pub mod costs;
 pub mod data;
 pub mod exchange;
+pub mod forest;
 pub mod logistic;
 pub mod metrics;
 pub mod mlp;

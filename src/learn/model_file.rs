@@ -2,6 +2,7 @@
 //! shape, so a wrong or corrupt file is a clear error, never a wrong prediction.
 
 use super::data::{FeatureSet, Standardizer, EXTENDED_FEATURES, FEATURES};
+use super::forest::Forest;
 use super::logistic::Logistic;
 use super::mlp::Mlp;
 use super::Predict;
@@ -22,14 +23,17 @@ pub enum Model {
     Mlp(Mlp),
     /// Logistic regression.
     Logistic(Logistic),
+    /// A random forest.
+    Forest(Forest),
 }
 
 impl Model {
-    /// `mlp` or `logistic`.
+    /// `mlp`, `logistic` or `forest`.
     pub fn kind(&self) -> &'static str {
         match self {
             Model::Mlp(_) => "mlp",
             Model::Logistic(_) => "logistic",
+            Model::Forest(_) => "forest",
         }
     }
 }
@@ -39,6 +43,7 @@ impl Predict for Model {
         match self {
             Model::Mlp(m) => m.predict_feasible(x),
             Model::Logistic(m) => m.predict_feasible(x),
+            Model::Forest(m) => m.predict_feasible(x),
         }
     }
 }
@@ -82,8 +87,12 @@ impl ModelFile {
         FeatureSet::from_names(&self.features).unwrap_or_default()
     }
 
-    /// The file's JSON text.
+    /// The file's JSON text: indented, except a forest's trees, one line an array (a forest
+    /// has tens of thousands of nodes).
     pub fn to_json(&self) -> String {
+        if let Model::Forest(_) = self.model {
+            return serde_json::to_string(self).expect("models serialise") + "\n";
+        }
         serde_json::to_string_pretty(self).expect("models serialise") + "\n"
     }
 
@@ -147,6 +156,20 @@ impl ModelFile {
                 }
                 if m.weights.iter().any(|v| !v.is_finite()) || !m.intercept.is_finite() {
                     return bad("the logistic model has a non-finite weight".into());
+                }
+            }
+            Model::Forest(m) => {
+                if m.inputs != n || m.trees.is_empty() {
+                    return bad(format!(
+                        "the forest reads {} inputs with {} trees; its features are {n}",
+                        m.inputs,
+                        m.trees.len()
+                    ));
+                }
+                for (k, t) in m.trees.iter().enumerate() {
+                    if let Err(e) = t.check(n) {
+                        return bad(format!("tree {k}: {e}"));
+                    }
                 }
             }
         }

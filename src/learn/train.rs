@@ -1,6 +1,7 @@
 //! The training pipeline: split a dataset by mission, fit a learner, score it.
 
 use super::data::{FeatureSet, Samples};
+use super::forest::ForestParams;
 use super::logistic::LogisticParams;
 use super::metrics::{score, Scores};
 use super::mlp::MlpParams;
@@ -18,6 +19,8 @@ pub enum LearnerKind {
     Mlp,
     /// Logistic regression.
     Logistic,
+    /// A random forest.
+    Forest,
 }
 
 /// Share of missions for training and validation; the rest is the test split.
@@ -46,20 +49,31 @@ pub struct Metrics {
     pub best_epoch: Option<usize>,
 }
 
+/// The hyper-parameters of every learner; [`train`] uses those of the kind it trains.
+#[derive(Debug, Clone, Default)]
+pub struct LearnerParams {
+    /// The network's.
+    pub mlp: MlpParams,
+    /// Logistic regression's.
+    pub logistic: LogisticParams,
+    /// The forest's.
+    pub forest: ForestParams,
+}
+
 /// Reliability bins in the metrics.
 const BINS: usize = 10;
 
-/// Trains a learner on the features `set` of `rows`, split by mission with `seed`. `mlp.seed`
-/// is replaced by `seed`.
+/// Trains a learner on the features `set` of `rows`, split by mission with `seed`. The
+/// network's and the forest's seeds are replaced by `seed`.
 pub fn train(
     rows: &[Row],
     kind: LearnerKind,
     set: FeatureSet,
     seed: u64,
-    mlp: &MlpParams,
-    logistic: &LogisticParams,
+    params: &LearnerParams,
     progress: &mut dyn FnMut(usize, f64, f64),
 ) -> Result<(ModelFile, Metrics)> {
+    let (mlp, logistic, forest) = (&params.mlp, &params.logistic, &params.forest);
     let [tr, va, te] = split_by_mission(rows, SPLIT, seed);
     let (train, valid, test) = (
         Samples::from_rows(rows, &tr, set)?,
@@ -94,6 +108,15 @@ pub fn train(
             let (m, h) = logistic.check()?.fit(&train, &valid, progress)?;
             let record = serde_json::json!({ "params": logistic });
             (Model::Logistic(m), h.seconds, None, None, None, record)
+        }
+        LearnerKind::Forest => {
+            let params = ForestParams {
+                seed,
+                ..forest.clone()
+            };
+            let (m, h) = params.check()?.fit(&train, &valid, progress)?;
+            let record = serde_json::json!({ "params": params, "nodes": h.nodes });
+            (Model::Forest(m), h.seconds, None, None, None, record)
         }
     };
     let scores = |s: &Samples| score(&model.predict_feasible(&s.x), &s.y, BINS);

@@ -4,6 +4,7 @@
 //! needed (plotters' `ab_glyph` backend).
 
 pub mod chart;
+pub mod escape;
 pub mod frame;
 pub mod front;
 pub mod geojson;

@@ -69,7 +69,9 @@ pub fn report_html(
     let data = json!({ "points": points, "initial": initial, "eps": marked.eps });
     let data = data.to_string().replace("</", "<\\/");
     let (w, h) = frame.size();
-    let stops = format!(
+    // Labels and the title come from the user's files: text, never markup.
+    let title = super::escape::html(title);
+    let stops = super::escape::html(&format!(
         "start {}, end {}, mandatory {}",
         graph.label(mission.start),
         graph.label(mission.end),
@@ -79,10 +81,18 @@ pub fn report_html(
             .map(|&v| graph.label(v))
             .collect::<Vec<_>>()
             .join(", ")
+    ));
+    // Only the report's own script runs, and nothing is fetched: the policy allows the inline
+    // script by its hash, inline styles and the map's data: image, and nothing else.
+    let csp = format!(
+        "default-src 'none'; script-src 'sha256-{}'; style-src 'unsafe-inline'; img-src data:",
+        script_hash()
     );
     Ok(format!(
         r##"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<html lang="en"><head><meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="{csp}">
+<title>{title}</title>
 <style>
 body {{ font-family: "DejaVu Sans", Arial, sans-serif; margin: 16px; color: #222; }}
 h1 {{ font-size: 20px; margin: 0 0 4px 0; }}
@@ -122,6 +132,13 @@ Click a point or use the arrow keys.</p>
 "##,
         eps_pct = marked.eps * 100.0,
     ))
+}
+
+/// The base64 SHA-256 of the report's script, as a Content-Security-Policy source.
+fn script_hash() -> String {
+    use base64::Engine;
+    use sha2::Digest;
+    base64::engine::general_purpose::STANDARD.encode(sha2::Sha256::digest(SCRIPT.as_bytes()))
 }
 
 /// The pixel path of a walk on the map, through each edge's shape, to a tenth of a pixel.
