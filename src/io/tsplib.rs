@@ -127,6 +127,9 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
     let at = |line: usize| Location::new(file.clone(), Some(line));
     let whole = || Location::new(file.clone(), None);
     let mut dimension: Option<usize> = None;
+    let mut dimension_line = 0usize;
+    // Sizes claimed by the header are checked against the body before anything is allocated.
+    let lines = text.lines().count();
     let mut weight_type: Option<String> = None;
     let mut weight_format: Option<String> = None;
     let mut coords: Vec<Option<[f64; 2]>> = Vec::new();
@@ -157,6 +160,16 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
                     let n = dimension.ok_or_else(|| {
                         Error::parse(at(line_no), "NODE_COORD_SECTION before DIMENSION")
                     })?;
+                    if n > lines - line_no {
+                        return Err(Error::parse(
+                            at(dimension_line),
+                            format!(
+                                "DIMENSION {n}, but the {} lines after NODE_COORD_SECTION \
+                                 cannot hold {n} coordinates",
+                                lines - line_no
+                            ),
+                        ));
+                    }
                     coords = vec![None; n];
                     section = Section::Coords;
                     continue;
@@ -201,6 +214,7 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
                         return Err(Error::parse(at(line_no), "DIMENSION must be at least 2"));
                     }
                     dimension = Some(n);
+                    dimension_line = line_no;
                 }
                 "EDGE_WEIGHT_TYPE" => weight_type = Some(value.to_ascii_uppercase()),
                 "EDGE_WEIGHT_FORMAT" => weight_format = Some(value.to_ascii_uppercase()),
@@ -311,6 +325,28 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
         }
     };
 
+    if let WeightType::Explicit(fmt) = kind {
+        let needed = explicit_entries(fmt, n);
+        if weights.len() as u128 != needed {
+            return Err(Error::parse(
+                at(dimension_line),
+                format!(
+                    "DIMENSION {n}: the {fmt:?} layout needs {needed} EDGE_WEIGHT_SECTION \
+                     entries, the file has {}",
+                    weights.len()
+                ),
+            ));
+        }
+    } else if coords.is_empty() {
+        return Err(Error::parse(whole(), "missing NODE_COORD_SECTION"));
+    } else if coords.iter().any(Option::is_none) {
+        // Every node needs its coordinates before the n x n matrix is built.
+        let missing = coords.iter().position(Option::is_none).map_or(1, |i| i + 1);
+        return Err(Error::parse(
+            whole(),
+            format!("node {missing} has no coordinates"),
+        ));
+    }
     // Distance matrix (upper triangle used), with the line each explicit entry came from.
     let mut dist = vec![vec![0.0f64; n]; n];
     let mut origin = vec![vec![None::<usize>; n]; n];
@@ -372,6 +408,17 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
         }
     }
     Ok(builder.build())
+}
+
+/// Entries of an explicit matrix of dimension `n` in layout `fmt` (in `u128`: a header may
+/// claim any size).
+fn explicit_entries(fmt: MatrixFormat, n: usize) -> u128 {
+    let n = n as u128;
+    match fmt {
+        MatrixFormat::FullMatrix => n * n,
+        MatrixFormat::UpperRow | MatrixFormat::LowerRow => n * (n - 1) / 2,
+        MatrixFormat::UpperDiagRow | MatrixFormat::LowerDiagRow => n * (n + 1) / 2,
+    }
 }
 
 fn fill_explicit(

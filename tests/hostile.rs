@@ -1,0 +1,127 @@
+//! Hostile input (issue 29, the TSPLIB reader so far): a file whose header promises more than
+//! its body holds ends with exit code 2 and a message naming the file and line, in a child
+//! process under a 512 MB address-space limit (so an allocation from the header alone would
+//! fail the test instead of the machine) and a 20 s guard.
+
+#![cfg(unix)]
+
+use std::io::Read;
+use std::os::unix::process::CommandExt;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const ADDRESS_SPACE: u64 = 512 << 20;
+
+/// Runs agvplan with `args` under the limits; its exit code and standard error.
+fn run_limited(args: &[&str], dir: &std::path::Path) -> (Option<i32>, String) {
+    let mut cmd = Command::new(assert_cmd::cargo::cargo_bin("agvplan"));
+    cmd.args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    // SAFETY: setrlimit is async-signal-safe; the closure touches nothing else.
+    unsafe {
+        cmd.pre_exec(|| {
+            let limit = libc::rlimit {
+                rlim_cur: ADDRESS_SPACE,
+                rlim_max: ADDRESS_SPACE,
+            };
+            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let mut child = cmd.spawn().expect("spawn agvplan");
+    let started = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if started.elapsed() > Duration::from_secs(20) {
+            child.kill().unwrap();
+            panic!("agvplan {args:?} ran for 20 s");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (status.code(), err)
+}
+
+#[test]
+fn tsplib_headers_that_promise_more_than_the_body_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "euc-200000.tsp",
+            "NAME: bomb\nTYPE: TSP\nDIMENSION: 200000\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 3 4\nEOF\n",
+            "euc-200000.tsp:3",
+        ),
+        (
+            "euc-20000.tsp",
+            "NAME: bomb\nTYPE: TSP\nDIMENSION: 20000\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 3 4\nEOF\n",
+            "euc-20000.tsp:3",
+        ),
+        (
+            "full-3e9.tsp",
+            "NAME: bomb\nTYPE: TSP\nDIMENSION: 3000000000\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: FULL_MATRIX\nEDGE_WEIGHT_SECTION\n0 1\n1 0\nEOF\n",
+            "full-3e9.tsp:3",
+        ),
+        (
+            "upper-row-1e6.tsp",
+            "NAME: bomb\nTYPE: TSP\nDIMENSION: 1000000\nEDGE_WEIGHT_TYPE: EXPLICIT\nEDGE_WEIGHT_FORMAT: UPPER_ROW\nEDGE_WEIGHT_SECTION\n5\nEOF\n",
+            "upper-row-1e6.tsp:3",
+        ),
+        (
+            "no-coords.tsp",
+            "NAME: bomb\nTYPE: TSP\nDIMENSION: 50000\nEDGE_WEIGHT_TYPE: EUC_2D\nEOF\n",
+            "no-coords.tsp",
+        ),
+    ];
+    for (name, body, names) in cases {
+        std::fs::write(dir.path().join(name), body).unwrap();
+        let (code, err) = run_limited(
+            &["solve", "--graph", name, "--start", "1", "--end", "1"],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(
+            err.contains(names),
+            "{name}: the message does not name {names}: {err}"
+        );
+        assert!(!err.contains("memory allocation"), "{name}: {err}");
+    }
+}
+
+#[test]
+fn the_limit_lets_a_real_instance_through() {
+    // The cap is not the reason the cases above fail: a small honest file solves under it.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("square.tsp"),
+        "NAME: square\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n1 0 0\n2 0 10\n3 10 10\n4 10 0\nEOF\n",
+    )
+    .unwrap();
+    let (code, err) = run_limited(
+        &[
+            "solve",
+            "--graph",
+            "square.tsp",
+            "--start",
+            "1",
+            "--end",
+            "1",
+            "--mandatory",
+            "2,3,4",
+            "--no-lp-bound",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, Some(0), "{err}");
+}
