@@ -146,9 +146,9 @@ pub fn run_experiment(
     let instances = shard.size_of(bench.instances.len());
     progress.start(instances);
     let started = Instant::now();
-    let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| progress.advance())?;
-    // The trade-off curves add the world's information ceilings, where the graph says which
-    // world it is (a waypoint graph of `agvplan terrain`).
+    // Runs and trade-off curves add the world's information ceilings (as learners: planning on
+    // the Bayes predictor of each feature set), where the graph says which world it is (a
+    // waypoint graph of `agvplan terrain`).
     let ceilings = match (config.ceilings, super::world::loose_ground_of(&doc)) {
         (true, Ok(loose)) => Some(Ceilings::of_world(FailureModel::default(), loose)?),
         _ => None,
@@ -168,6 +168,9 @@ pub fn run_experiment(
     if let Some(c) = &ceilings {
         curve_learners.list.extend(c.learners());
     }
+    let (rows, times) = runs::run(&graph, &bench, &curve_learners, shard, &|| {
+        progress.advance()
+    })?;
     let curves = tradeoff::run(&graph, &bench, &curve_learners, shard)?;
     let seconds = started.elapsed().as_secs_f64();
     let curves_file = tradeoff_file_of(&runs_file);
