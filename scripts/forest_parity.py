@@ -10,21 +10,12 @@ import argparse
 import csv
 import os
 import subprocess
-import sys
 import time
+
+import onnx_venv  # noqa: E402  (its ensure() serves any script's environment)
 
 VENV = "target/forest-venv"
 PACKAGES = ["scikit-learn==1.5.2", "numpy<2.1"]
-
-
-def ensure_venv():
-    if sys.prefix == os.path.abspath(VENV):
-        return
-    python = os.path.join(VENV, "bin", "python")
-    if not os.path.exists(python):
-        subprocess.check_call([sys.executable, "-m", "venv", VENV])
-        subprocess.check_call([os.path.join(VENV, "bin", "pip"), "install", "-q", *PACKAGES])
-    os.execv(python, [python, *sys.argv])
 
 
 PAPER = ["rain", "fog", "wind", "max_slope", "distance"]
@@ -32,7 +23,7 @@ EXTENDED = PAPER + ["wetness", "vegetation", "exposure", "roughness", "stream"]
 
 
 def main():
-    ensure_venv()
+    onnx_venv.ensure(VENV, PACKAGES)
     import numpy as np
     from sklearn.ensemble import RandomForestClassifier
 

@@ -1,5 +1,6 @@
 """The virtual environment of the ONNX scripts: scikit-learn, skl2onnx, onnx and onnxruntime in
-target/onnx-venv. `ensure()` creates it on first use and re-runs the calling script in it."""
+target/onnx-venv. `ensure()` creates it on first use and re-runs the calling script in it;
+`ensure(venv, packages)` does the same for another script's environment."""
 import os
 import subprocess
 import sys
@@ -8,11 +9,11 @@ VENV = "target/onnx-venv"
 PACKAGES = ["scikit-learn==1.5.2", "skl2onnx==1.18.0", "onnx==1.17.0", "onnxruntime==1.19.2", "numpy<2.1"]
 
 
-def ensure():
-    if sys.prefix == os.path.abspath(VENV):
+def ensure(venv=VENV, packages=PACKAGES):
+    if sys.prefix == os.path.abspath(venv):
         return
-    python = os.path.join(VENV, "bin", "python")
+    python = os.path.join(venv, "bin", "python")
     if not os.path.exists(python):
-        subprocess.check_call([sys.executable, "-m", "venv", VENV])
-        subprocess.check_call([os.path.join(VENV, "bin", "pip"), "install", "-q", *PACKAGES])
+        subprocess.check_call([sys.executable, "-m", "venv", venv])
+        subprocess.check_call([os.path.join(venv, "bin", "pip"), "install", "-q", *packages])
     os.execv(python, [python, *sys.argv])

@@ -10,6 +10,7 @@ use assert_cmd::Command;
 use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
 use headless_chrome::{Browser, LaunchOptions, Tab};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
@@ -45,15 +46,43 @@ fn state(tab: &Tab) -> (String, String, String) {
     )
 }
 
-#[test]
-fn report_selects_points_in_a_real_browser() {
-    let Some(browser_path) = chromium() else {
+/// The browser to run, or `None` (the test then passes, saying so loudly) outside CI; in CI
+/// a missing browser fails the test.
+fn chromium_or_skip() -> Option<PathBuf> {
+    let found = chromium();
+    if found.is_none() {
         if std::env::var("CI").is_ok_and(|v| v == "true") {
             panic!(
                 "CI=true but no Chromium found: .ci/run must install chromium and chromium-driver"
             );
         }
         eprintln!("\n*** SKIPPED: no Chromium (/usr/bin/chromium); apt-get install -y chromium chromium-driver to run the browser test ***\n");
+    }
+    found
+}
+
+/// Opens the report `html` in headless Chromium and waits for its script to have run
+/// (`ready` says what that shows); the browser must outlive the tab.
+fn open(browser_path: PathBuf, html: &Path, ready: &str) -> (Browser, Arc<Tab>) {
+    let options = LaunchOptions::default_builder()
+        .path(Some(browser_path))
+        .sandbox(false)
+        .window_size(Some((1480, 1000)))
+        .build()
+        .unwrap();
+    let browser = Browser::new(options).expect("launch Chromium");
+    let tab = browser.new_tab().unwrap();
+    tab.navigate_to(&format!("file://{}", html.display()))
+        .unwrap()
+        .wait_until_navigated()
+        .unwrap();
+    tab.wait_for_element("body[data-ready='1']").expect(ready);
+    (browser, tab)
+}
+
+#[test]
+fn report_selects_points_in_a_real_browser() {
+    let Some(browser_path) = chromium_or_skip() else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -80,20 +109,7 @@ fn report_selects_points_in_a_real_browser() {
         .arg(&html)
         .assert()
         .success();
-    let options = LaunchOptions::default_builder()
-        .path(Some(browser_path))
-        .sandbox(false)
-        .window_size(Some((1480, 1000)))
-        .build()
-        .unwrap();
-    let browser = Browser::new(options).expect("launch Chromium");
-    let tab = browser.new_tab().unwrap();
-    tab.navigate_to(&format!("file://{}", html.display()))
-        .unwrap()
-        .wait_until_navigated()
-        .unwrap();
-    tab.wait_for_element("body[data-ready='1']")
-        .expect("the report's script ran");
+    let (_browser, tab) = open(browser_path, &html, "the report's script ran");
     let first = state(&tab);
     assert!(
         first.0.starts_with('M') && first.0.contains('L'),
@@ -159,11 +175,7 @@ const HOSTILE: &str = "</script><img src=x onerror=document.title=\"PWNED\"><b>w
 
 #[test]
 fn labels_that_are_markup_run_no_script_and_render_as_text() {
-    let Some(browser_path) = chromium() else {
-        if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("CI=true but no Chromium found");
-        }
-        eprintln!("\n*** SKIPPED: no Chromium ***\n");
+    let Some(browser_path) = chromium_or_skip() else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -216,19 +228,7 @@ fn labels_that_are_markup_run_no_script_and_render_as_text() {
         page.contains("Content-Security-Policy"),
         "the report declares its policy"
     );
-    let options = LaunchOptions::default_builder()
-        .path(Some(browser_path))
-        .sandbox(false)
-        .build()
-        .unwrap();
-    let browser = Browser::new(options).expect("launch Chromium");
-    let tab = browser.new_tab().unwrap();
-    tab.navigate_to(&format!("file://{}", html.display()))
-        .unwrap()
-        .wait_until_navigated()
-        .unwrap();
-    tab.wait_for_element("body[data-ready='1']")
-        .expect("the report's own script still runs");
+    let (_browser, tab) = open(browser_path, &html, "the report's own script still runs");
     assert_ne!(
         text(&tab, "document.title"),
         "PWNED",

@@ -9,8 +9,7 @@ use agvplan::experiments::calibration::{
     calibrate, ceiling_figures, CEILING_BUDGET, PAPER_CEILING_TARGETS,
 };
 use agvplan::experiments::calibration::{
-    class_figures, GLITCH_SHARE_MAX, HEADROOM_TARGETS, PAPER_PCO_INTERVENTIONS, PCO_DISTANCE_RANGE,
-    PCO_TOLERANCE,
+    GLITCH_SHARE_MAX, HEADROOM_TARGETS, PAPER_PCO_INTERVENTIONS, PCO_DISTANCE_RANGE, PCO_TOLERANCE,
 };
 use agvplan::experiments::ceilings::Ceilings;
 use agvplan::experiments::tradeoff::BUDGETS;
@@ -26,39 +25,6 @@ use std::path::PathBuf;
 
 fn repo(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-#[test]
-fn the_shipped_world_meets_its_design_targets() {
-    let graph = agvplan::io::read_graph(&repo("instances/jacksboro.json"), None).unwrap();
-    let figures = class_figures(&graph, &FailureModel::default(), 50).unwrap();
-    for (k, c) in figures.iter().enumerate() {
-        let class = c.class.name();
-        let [lo, hi] = PCO_DISTANCE_RANGE;
-        assert!(
-            (lo..=hi).contains(&c.pco_distance),
-            "{class}: PCO distance {}",
-            c.pco_distance
-        );
-        let paper = PAPER_PCO_INTERVENTIONS[k];
-        assert!(
-            (c.pco_interventions - paper).abs() <= PCO_TOLERANCE * paper,
-            "{class}: PCO interventions {} against {paper}",
-            c.pco_interventions
-        );
-        assert!(
-            c.headroom_cut >= HEADROOM_TARGETS[k],
-            "{class}: headroom {} below {}",
-            c.headroom_cut,
-            HEADROOM_TARGETS[k]
-        );
-        assert!(
-            c.risky_edge_share < 0.9,
-            "{class}: {} of the edges are risky: safer routes must exist",
-            c.risky_edge_share
-        );
-    }
-    assert!(figures[0].glitch_share <= GLITCH_SHARE_MAX);
 }
 
 #[test]
@@ -110,7 +76,7 @@ fn pcmco_on_the_shipped_network_does_not_collapse_into_pco() {
 }
 
 #[test]
-fn the_shipped_world_has_its_ceilings_and_every_target() {
+fn the_shipped_world_meets_its_design_targets() {
     let doc = agvplan::io::read_graph_document(&repo("instances/jacksboro.json"), None).unwrap();
     let loose = loose_ground_of(&doc).unwrap();
     assert_eq!(
@@ -126,6 +92,35 @@ fn the_shipped_world_has_its_ceilings_and_every_target() {
         .map(|k| format!("{}: {} (wanted {})", k.name, k.measured, k.target))
         .collect();
     assert!(missed.is_empty(), "missed: {missed:#?}");
+    // The per-class targets once more from the figures themselves, and one the checks leave
+    // out: safer routes must exist.
+    for (k, f) in c.classes.iter().enumerate() {
+        let class = f.class.name();
+        let [lo, hi] = PCO_DISTANCE_RANGE;
+        assert!(
+            (lo..=hi).contains(&f.pco_distance),
+            "{class}: PCO distance {}",
+            f.pco_distance
+        );
+        let paper = PAPER_PCO_INTERVENTIONS[k];
+        assert!(
+            (f.pco_interventions - paper).abs() <= PCO_TOLERANCE * paper,
+            "{class}: PCO interventions {} against {paper}",
+            f.pco_interventions
+        );
+        assert!(
+            f.headroom_cut >= HEADROOM_TARGETS[k],
+            "{class}: headroom {} below {}",
+            f.headroom_cut,
+            HEADROOM_TARGETS[k]
+        );
+        assert!(
+            f.risky_edge_share < 0.9,
+            "{class}: {} of the edges are risky: safer routes must exist",
+            f.risky_edge_share
+        );
+    }
+    assert!(c.classes[0].glitch_share <= GLITCH_SHARE_MAX);
     // The ceilings are the world's: more features, more of the oracle's cut, at every budget
     // where the oracle cuts anything.
     for class in &c.ceilings {

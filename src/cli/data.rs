@@ -157,7 +157,7 @@ pub struct SimulateArgs {
 pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
     check_writable(&args.out, args.force)?;
     let doc = agvplan::io::read_graph_document(&args.graph, None)?;
-    let graph = doc.graph.clone();
+    let graph = &doc.graph;
     let teacher = FailureModel::default();
     let params = DatasetParams {
         missions: args.missions,
@@ -171,7 +171,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
         eprintln!("simulating on {} training maps", maps.len());
         world::simulate_maps(&world::build_all(&maps)?, &teacher, &params)?
     } else {
-        run_missions(&graph, &teacher, &params)?
+        run_missions(graph, &teacher, &params)?
     };
     write_csv(&args.out, &rows)?;
     let summary = FeasibilitySummary::of(&rows);
@@ -191,7 +191,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     if args.calibration > 0 {
         eprintln!("interventions of distance-optimal walks ({} random missions per class, 1-10 mandatory nodes):", args.calibration);
-        for c in intervention_calibration(&graph, &teacher, args.calibration, 10, args.seed)? {
+        for c in intervention_calibration(graph, &teacher, args.calibration, 10, args.seed)? {
             eprintln!(
                 "  {:<9} sampled mean {:.2}, expected mean {:.2}, mean walk {:.0} m in {:.1} steps",
                 c.class.name(),

@@ -124,7 +124,8 @@ pub struct LearnabilityFigures {
     pub network_accuracy: f64,
     /// Logistic regression's validation accuracy.
     pub logistic_accuracy: f64,
-    /// Accuracy on every row of the paper ceiling's prediction (feasible when above 0.5).
+    /// Accuracy on every row of the paper ceiling's prediction (feasible from 0.5, as every
+    /// learner's accuracy).
     pub paper_ceiling_accuracy: f64,
     /// The same for the extended ceiling.
     pub extended_ceiling_accuracy: f64,
@@ -293,12 +294,7 @@ pub fn learnability(
     let accuracy = |model: &dyn Predict, set| -> Result<f64> {
         let samples = crate::learn::Samples::from_rows(&rows, &all, set)?;
         let p = model.predict_feasible(&samples.x);
-        let right = p
-            .iter()
-            .zip(&samples.y)
-            .filter(|(p, y)| u8::from(**p > 0.5) == **y)
-            .count();
-        Ok(right as f64 / rows.len().max(1) as f64)
+        Ok(crate::learn::metrics::score(&p, &samples.y, 1).accuracy)
     };
     Ok(LearnabilityFigures {
         rows: rows.len(),

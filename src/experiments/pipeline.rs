@@ -35,8 +35,8 @@ pub struct ExperimentConfig {
     pub shard: Option<Shard>,
     /// Overwrite existing outputs. Default false.
     pub force: bool,
-    /// Add the world's information ceilings to the trade-off curves (when the graph is a
-    /// waypoint graph that names its loose-ground model). Default true.
+    /// Add the world's information ceilings to the runs and trade-off curves (when the graph
+    /// is a waypoint graph that names its loose-ground model). Default true.
     pub ceilings: bool,
 }
 
@@ -103,7 +103,8 @@ pub fn run_experiment(
     progress: &dyn Progress,
 ) -> Result<ExperimentOutcome> {
     let doc = crate::io::read_graph_document(&config.graph, None)?;
-    let graph = doc.graph.clone();
+    let loose_ground = super::world::loose_ground_of(&doc).ok();
+    let graph = doc.graph;
     let bench = Benchmark::load(&config.instances)?;
     if config.learners.is_empty() {
         return Err(Error::setting("learners", "name at least one learner"));
@@ -113,7 +114,14 @@ pub fn run_experiment(
         .iter()
         .map(|(_, p)| AnyModel::load(p, Default::default()))
         .collect::<Result<Vec<_>>>()?;
-    let learners = Learners {
+    // The runs and trade-off curves add the world's information ceilings (as learners:
+    // planning on the Bayes predictor of each feature set), where the graph says which world
+    // it is (a waypoint graph of `agvplan terrain`).
+    let ceilings = match (config.ceilings, loose_ground) {
+        (true, Some(loose)) => Some(Ceilings::of_world(FailureModel::default(), loose)?),
+        _ => None,
+    };
+    let mut learners = Learners {
         list: config
             .learners
             .iter()
@@ -126,6 +134,10 @@ pub fn run_experiment(
             .collect(),
         teacher: FailureModel::default(),
     };
+    let models = learners.list.len();
+    if let Some(c) = &ceilings {
+        learners.list.extend(c.learners());
+    }
     let shard = config.shard.unwrap_or(Shard::ALL);
     let dir = &config.out_dir;
     let (runs_file, times_file) = match config.shard {
@@ -146,32 +158,8 @@ pub fn run_experiment(
     let instances = shard.size_of(bench.instances.len());
     progress.start(instances);
     let started = Instant::now();
-    // Runs and trade-off curves add the world's information ceilings (as learners: planning on
-    // the Bayes predictor of each feature set), where the graph says which world it is (a
-    // waypoint graph of `agvplan terrain`).
-    let ceilings = match (config.ceilings, super::world::loose_ground_of(&doc)) {
-        (true, Ok(loose)) => Some(Ceilings::of_world(FailureModel::default(), loose)?),
-        _ => None,
-    };
-    let mut curve_learners = Learners {
-        list: learners
-            .list
-            .iter()
-            .map(|l| Learner {
-                name: l.name.clone(),
-                model: l.model,
-                features: l.features,
-            })
-            .collect(),
-        teacher: learners.teacher,
-    };
-    if let Some(c) = &ceilings {
-        curve_learners.list.extend(c.learners());
-    }
-    let (rows, times) = runs::run(&graph, &bench, &curve_learners, shard, &|| {
-        progress.advance()
-    })?;
-    let curves = tradeoff::run(&graph, &bench, &curve_learners, shard)?;
+    let (rows, times) = runs::run(&graph, &bench, &learners, shard, &|| progress.advance())?;
+    let curves = tradeoff::run(&graph, &bench, &learners, shard)?;
     let seconds = started.elapsed().as_secs_f64();
     let curves_file = tradeoff_file_of(&runs_file);
     runs::write_rows(&runs_file, &rows)?;
@@ -193,7 +181,9 @@ pub fn run_experiment(
     let times_md = dir.join("solve-times.md");
     write_bytes(&times_md, tables::solve_times_md(&rows, &times).as_bytes())?;
     outcome.written.push(times_md);
-    // Pictures: the first instance of each weather class, and the learners' calibration.
+    // Pictures: the first instance of each weather class (the models' fronts and walks, not
+    // the ceilings'), and the learners' calibration.
+    learners.list.truncate(models);
     let terrain = crate::terrain::default_terrain()?;
     for group in ["fine", "moderate", "difficult"] {
         if let Some(inst) = bench.instances.iter().find(|i| i.group == group) {

@@ -124,6 +124,18 @@ pub fn read_csv_records<T: serde::de::DeserializeOwned>(path: &Path, what: &str)
         .collect()
 }
 
+/// Reads one JSON value from `path` (`-`: standard input); a parse error names the file and
+/// line, with `what` the value's name (`not a {what}: ...`).
+pub fn read_json_record<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T> {
+    let text = files::read_text(path)?;
+    serde_json::from_str(&text).map_err(|e| {
+        Error::parse(
+            crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
+            format!("not a {what}: {e}"),
+        )
+    })
+}
+
 /// Writes serialisable records as CSV (a header from the field names, one line per record) to
 /// `path` (`-`: standard output).
 pub fn write_csv_records<T: serde::Serialize>(path: &Path, records: &[T]) -> Result<()> {

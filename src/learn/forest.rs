@@ -203,6 +203,12 @@ struct Grower<'a> {
     tree: Tree,
 }
 
+/// `sum_c count_c^2 / m` for a side of `m` weighted rows: the Gini gain of a split, up to
+/// constants, is its sides' sum of this less the parent's.
+fn purity(counts: [u64; 2], m: u64) -> f64 {
+    (counts[0] as f64).powi(2) / m as f64 + (counts[1] as f64).powi(2) / m as f64
+}
+
 /// The best split of a node: feature, threshold, and the rows of each side.
 struct Split {
     feature: usize,
@@ -252,12 +258,8 @@ impl Grower<'_> {
             if nl < leaf || nr < leaf {
                 continue;
             }
-            // Gini gain up to constants: sum over sides of (count_c^2) / side size.
-            let score = |c: [u64; 2], m: u64| {
-                (c[0] as f64).powi(2) / m as f64 + (c[1] as f64).powi(2) / m as f64
-            };
             let right = [total[0] - left[0], total[1] - left[1]];
-            let gain = score(left, nl) + score(right, nr);
+            let gain = purity(left, nl) + purity(right, nr);
             let threshold = a + (b - a) / 2.0;
             // A midpoint that rounds to b would send b left: keep a then.
             let threshold = if threshold >= b { a } else { threshold };
@@ -276,10 +278,7 @@ impl Grower<'_> {
         if total[0] == 0 || total[1] == 0 {
             return None;
         }
-        let parent = {
-            let n = (total[0] + total[1]) as f64;
-            (total[0] as f64).powi(2) / n + (total[1] as f64).powi(2) / n
-        };
+        let parent = purity(total, total[0] + total[1]);
         let mut order: Vec<usize> = (0..self.columns.len()).collect();
         order.shuffle(&mut self.rng);
         let mut best: Option<(f64, usize, f64)> = None;
@@ -437,17 +436,9 @@ mod tests {
             t.check(3).unwrap();
         }
         let p = f.predict_feasible(&test.x);
-        let right = p
-            .iter()
-            .zip(&test.y)
-            .filter(|(p, y)| u8::from(**p > 0.5) == **y)
-            .count();
+        let accuracy = crate::learn::metrics::score(&p, &test.y, 1).accuracy;
         // The Bayes rate is 90 %.
-        assert!(
-            right as f64 / 1000.0 > 0.86,
-            "accuracy {}",
-            right as f64 / 1000.0
-        );
+        assert!(accuracy > 0.86, "accuracy {accuracy}");
         let (g, _) = params
             .check()
             .unwrap()

@@ -193,11 +193,7 @@ fn sigmoid(x: f64) -> f64 {
 impl FailureModel {
     /// Reads a model from a JSON file of parameters (missing ones keep their defaults).
     pub fn load(path: &std::path::Path) -> crate::Result<Self> {
-        let text = crate::io::files::read_text(path)?;
-        serde_json::from_str(&text).map_err(|e| crate::Error::Parse {
-            location: crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
-            message: format!("not a failure model: {e}"),
-        })
+        crate::io::read_json_record(path, "failure model")
     }
 
     /// Probability of each mechanism, in [`Cause`] order.

@@ -89,11 +89,7 @@ impl LooseGround {
     /// Reads a model from a JSON file of parameters (missing ones keep their defaults); the
     /// hidden share must lie in `[0, 1]` and the widths be positive.
     pub fn load(path: &std::path::Path) -> crate::Result<Self> {
-        let text = crate::io::files::read_text(path)?;
-        let model: Self = serde_json::from_str(&text).map_err(|e| crate::Error::Parse {
-            location: crate::error::Location::new(Some(path.to_path_buf()), Some(e.line())),
-            message: format!("not a loose-ground model: {e}"),
-        })?;
+        let model: Self = crate::io::read_json_record(path, "loose-ground model")?;
         model.check()?;
         Ok(model)
     }

@@ -161,8 +161,9 @@ pub fn profile(t: &Terrain, fields: &HiddenFields, a: [f64; 2], b: [f64; 2]) -> 
     let (mut distance, mut max_slope) = (0.0, 0.0f64);
     let mut slopes = Vec::with_capacity(n);
     let (mut wet, mut dense, mut exposure, mut stream) = (0.0, 0usize, 0.0f64, 0.0f64);
-    // The hidden residual of loose ground where the edge is steepest (see `fields`).
-    let mut residual = t.sample(&fields.loose_residual, a[0], a[1]);
+    // The hidden residual of loose ground where the edge is steepest (see `fields`); the first
+    // segment always sets it.
+    let mut residual = 0.0;
     let mut prev = at(0);
     let mut prev_z = t.elevation_at(prev[0], prev[1]);
     for i in 0..=n {
