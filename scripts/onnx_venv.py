@@ -1,4 +1,5 @@
-"""The virtual environment of the ONNX scripts: scikit-learn, skl2onnx, onnx and onnxruntime in
+"""The virtual environment of the ONNX scripts: scikit-learn, skl2onnx, onnx, onnxruntime,
+onnxmltools, XGBoost, LightGBM and PyTorch in
 target/onnx-venv. `ensure()` creates it on first use and re-runs the calling script in it;
 `ensure(venv, packages)` does the same for another script's environment."""
 import os
@@ -6,7 +7,8 @@ import subprocess
 import sys
 
 VENV = "target/onnx-venv"
-PACKAGES = ["scikit-learn==1.5.2", "skl2onnx==1.18.0", "onnx==1.17.0", "onnxruntime==1.19.2", "numpy<2.1"]
+PACKAGES = ["scikit-learn==1.5.2", "skl2onnx==1.18.0", "onnx==1.17.0", "onnxruntime==1.19.2", "numpy<2.1",
+            "onnxmltools==1.13.0", "xgboost==2.1.3", "lightgbm==4.5.0", "torch==2.5.1", "protobuf==5.29.3"]
 
 
 def ensure(venv=VENV, packages=PACKAGES):

@@ -1,15 +1,17 @@
-//! Bring your own learner: an ONNX model made by an outside tool (scikit-learn through skl2onnx,
-//! `scripts/make_onnx_fixture.py`) gives the predictions onnxruntime gave; features out and
+//! Bring your own learner: every exporter's model (`tests/fixtures/onnx/`, made by
+//! `scripts/make_onnx_fixtures.py`) gives the predictions onnxruntime gave, to 1e-5; broken and
+//! unsupported models are refused with the file and the operator named; features out and
 //! preferences in give the same plan as `--model`; an extra ONNX learner joins the experiment.
 
-use agvplan::learn::data::FeatureSet;
 use agvplan::learn::model_file::AnyModel;
 use agvplan::learn::onnx::{OnnxModel, OnnxOutput};
 use agvplan::learn::Predict;
 use assert_cmd::Command;
 use ndarray::Array2;
 use predicates::prelude::*;
+use prost::Message;
 use std::path::PathBuf;
+use tract_onnx::pb;
 
 fn repo(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -19,42 +21,231 @@ fn agvplan() -> Command {
     Command::cargo_bin("agvplan").unwrap()
 }
 
-#[test]
-fn the_scikit_learn_fixture_gives_onnxruntime_s_predictions() {
-    let model = OnnxModel::load(&repo("tests/fixtures/logistic.onnx"), OnnxOutput::Auto).unwrap();
-    assert_eq!(model.feature_set(), FeatureSet::Paper);
-    let text = std::fs::read_to_string(repo("tests/fixtures/logistic-predictions.csv")).unwrap();
+const FIXTURES: &str = "tests/fixtures/onnx";
+
+/// The manifest's rows: name, exporter, model, features, input type, reading.
+fn manifest() -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(repo(&format!("{FIXTURES}/manifest.csv"))).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// A fixture's probe rows and onnxruntime's probabilities.
+fn probe(name: &str) -> (Array2<f64>, Vec<f64>) {
+    let text = std::fs::read_to_string(repo(&format!("{FIXTURES}/{name}.csv"))).unwrap();
     let rows: Vec<Vec<f64>> = text
         .lines()
         .skip(1)
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert_eq!(rows.len(), 50);
-    let mut x = Array2::zeros((rows.len(), 5));
+    let width = rows[0].len() - 1;
+    let mut x = Array2::zeros((rows.len(), width));
     for (i, r) in rows.iter().enumerate() {
-        for j in 0..5 {
+        for j in 0..width {
             x[[i, j]] = r[j];
         }
     }
-    let p = model.predict_feasible(&x);
-    for (got, r) in p.iter().zip(&rows) {
-        assert!((got - r[5]).abs() <= 1e-6, "{got} against {}", r[5]);
+    (x, rows.iter().map(|r| r[width]).collect())
+}
+
+#[test]
+fn every_exporter_s_model_gives_onnxruntime_s_predictions() {
+    let rows = manifest();
+    let names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    // Every kind the fixtures promise is there: six scikit-learn classifiers, alone and in three
+    // pipelines, with ZipMap on and off; double inputs; XGBoost, LightGBM, PyTorch.
+    for clf in ["logistic", "mlp", "forest", "extra", "gboost", "histgb"] {
+        for pre in ["alone", "standard", "minmax", "imputer"] {
+            for out in ["zipmap", "tensor"] {
+                let name = format!("skl-{clf}-{pre}-{out}");
+                assert!(names.contains(&name.as_str()), "missing fixture {name}");
+            }
+        }
     }
-    // The class-probability reading is what Auto chose; a logit reading of probabilities is
-    // accepted too, but declaring a shape the output does not have is an error.
-    let e = OnnxModel::load(&repo("tests/fixtures/logistic.onnx"), OnnxOutput::Logit)
+    for name in [
+        "skl-logistic-standard-double",
+        "skl-mlp-standard-double",
+        "skl-forest-standard-double",
+        "skl-forest-regressor",
+        "skl-logistic-normalizer-zipmap",
+        "xgboost",
+        "lightgbm-zipmap",
+        "lightgbm-tensor",
+        "torch-sigmoid",
+        "torch-sigmoid-double",
+        "torch-logit",
+        "torch-hardswish",
+    ] {
+        assert!(names.contains(&name), "missing fixture {name}");
+    }
+    let mut failures = Vec::new();
+    for row in &rows {
+        let (name, width, reading) = (&row[0], row[3].parse::<usize>().unwrap(), &row[5]);
+        let reading = if reading == "logit" {
+            OnnxOutput::Logit
+        } else {
+            OnnxOutput::Auto
+        };
+        let path = repo(&format!("{FIXTURES}/{name}.onnx"));
+        let model = match OnnxModel::load(&path, reading) {
+            Ok(m) => m,
+            Err(e) => {
+                failures.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        assert_eq!(model.feature_set().names().len(), width, "{name}");
+        // Only the network with HardSwish needs tract; every other model runs natively.
+        let expected = if name == "torch-hardswish" {
+            "tract"
+        } else {
+            "native"
+        };
+        assert_eq!(model.runtime_name(), expected, "{name}");
+        let (x, want) = probe(name);
+        let got = model.predict_feasible(&x);
+        // NaN only where onnxruntime gave NaN; else within 1e-5.
+        let worst = got
+            .iter()
+            .zip(&want)
+            .map(|(g, w)| match (g.is_nan(), w.is_nan()) {
+                (true, true) => 0.0,
+                (false, false) => (g - w).abs(),
+                _ => f64::INFINITY,
+            })
+            .fold(0.0, f64::max);
+        if worst > 1e-5 {
+            failures.push(format!("{name}: off by {worst}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn declaring_a_reading_the_output_does_not_have_is_an_error() {
+    let path = repo(&format!("{FIXTURES}/skl-logistic-alone-tensor.onnx"));
+    let e = OnnxModel::load(&path, OnnxOutput::Logit)
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("logistic.onnx") && e.contains("does not read as Logit"),
+        e.contains("skl-logistic-alone-tensor.onnx") && e.contains("does not read as Logit"),
+        "{e}"
+    );
+    let zipmap = repo(&format!("{FIXTURES}/skl-forest-alone-zipmap.onnx"));
+    let e = OnnxModel::load(&zipmap, OnnxOutput::Probability)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("does not read as Probability"), "{e}");
+    // Reading it as classes, as Auto does, works.
+    OnnxModel::load(&zipmap, OnnxOutput::Classes).unwrap();
+}
+
+/// A one-node model `[N, 5] -> op -> [N, 2]` of the given domain and operator.
+fn one_node_model(domain: &str, op: &str) -> Vec<u8> {
+    let tensor = |name: &str, width: i64| pb::ValueInfoProto {
+        name: name.into(),
+        r#type: Some(pb::TypeProto {
+            denotation: String::new(),
+            value: Some(pb::type_proto::Value::TensorType(pb::type_proto::Tensor {
+                elem_type: 1,
+                shape: Some(pb::TensorShapeProto {
+                    dim: [None, Some(width)]
+                        .into_iter()
+                        .map(|d| pb::tensor_shape_proto::Dimension {
+                            denotation: String::new(),
+                            value: d.map(pb::tensor_shape_proto::dimension::Value::DimValue),
+                        })
+                        .collect(),
+                }),
+            })),
+        }),
+        ..Default::default()
+    };
+    let model = pb::ModelProto {
+        ir_version: 8,
+        opset_import: vec![
+            pb::OperatorSetIdProto {
+                domain: String::new(),
+                version: 17,
+            },
+            pb::OperatorSetIdProto {
+                domain: "ai.onnx.ml".into(),
+                version: 3,
+            },
+        ],
+        graph: Some(pb::GraphProto {
+            node: vec![pb::NodeProto {
+                input: vec!["x".into()],
+                output: vec!["p".into()],
+                op_type: op.into(),
+                domain: domain.into(),
+                ..Default::default()
+            }],
+            input: vec![tensor("x", 5)],
+            output: vec![tensor("p", 2)],
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    model.encode_to_vec()
+}
+
+#[test]
+fn an_operator_agvplan_does_not_evaluate_is_named_with_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let ml = dir.path().join("svm.onnx");
+    std::fs::write(&ml, one_node_model("ai.onnx.ml", "SVMClassifier")).unwrap();
+    let e = OnnxModel::load(&ml, OnnxOutput::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("svm.onnx") && e.contains("ai.onnx.ml.SVMClassifier"),
+        "{e}"
+    );
+    // A standard operator neither agvplan nor tract knows: both are said.
+    let std_op = dir.path().join("unknown.onnx");
+    std::fs::write(&std_op, one_node_model("", "NoSuchOperator")).unwrap();
+    let e = OnnxModel::load(&std_op, OnnxOutput::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unknown.onnx") && e.contains("ai.onnx.NoSuchOperator") && e.contains("tract"),
         "{e}"
     );
 }
 
 #[test]
+fn a_tensor_that_promises_more_than_the_file_holds_is_refused_before_allocating() {
+    let mut model = pb::ModelProto::decode(
+        std::fs::read(repo(&format!("{FIXTURES}/skl-mlp-alone-tensor.onnx")))
+            .unwrap()
+            .as_slice(),
+    )
+    .unwrap();
+    // 2^40 floats (4 TiB) promised, a few bytes held.
+    model.graph.as_mut().unwrap().initializer[0].dims = vec![1 << 20, 1 << 20];
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bomb.onnx");
+    std::fs::write(&path, model.encode_to_vec()).unwrap();
+    let e = OnnxModel::load(&path, OnnxOutput::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bomb.onnx") && e.contains("elements"), "{e}");
+    // Shapes that fit the limit but not the data are refused too.
+    model.graph.as_mut().unwrap().initializer[0].dims = vec![3, 7];
+    std::fs::write(&path, model.encode_to_vec()).unwrap();
+    let e = OnnxModel::load(&path, OnnxOutput::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("asks for 21 elements"), "{e}");
+}
+
+#[test]
 fn bad_onnx_files_are_reported_with_their_name() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read(repo("tests/fixtures/logistic.onnx")).unwrap();
+    let good = std::fs::read(repo(&format!("{FIXTURES}/skl-logistic-alone-tensor.onnx"))).unwrap();
     for (name, bytes) in [
         ("empty.onnx", Vec::new()),
         ("half.onnx", good[..good.len() / 2].to_vec()),
@@ -171,7 +362,7 @@ fn an_onnx_learner_joins_the_experiment() {
         .arg("--learner")
         .arg(format!(
             "SK={}",
-            repo("tests/fixtures/logistic.onnx").display()
+            repo(&format!("{FIXTURES}/skl-forest-standard-zipmap.onnx")).display()
         ))
         .arg("--out-dir")
         .arg(dir.path())

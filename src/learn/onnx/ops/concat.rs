@@ -1,0 +1,55 @@
+//! Concat (<https://onnx.ai/onnx/operators/onnx__Concat.html>).
+
+use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::value::Value;
+use ndarray::{ArrayD, Axis};
+
+/// Concat along `axis`.
+pub struct Concat {
+    axis: i64,
+}
+
+impl Concat {
+    /// From the `axis` attribute.
+    pub fn build(node: &NodeContext) -> Built {
+        Ok(Box::new(Concat {
+            axis: node.attributes.int_or("axis", 0),
+        }))
+    }
+}
+
+fn join<T: Clone>(parts: Vec<&ArrayD<T>>, axis: i64) -> Result<ArrayD<T>, String> {
+    let rank = parts[0].ndim() as i64;
+    let axis = if axis < 0 { axis + rank } else { axis };
+    if axis < 0 || axis >= rank.max(1) {
+        return Err(format!("axis {axis} out of range for rank {rank}"));
+    }
+    let views: Vec<_> = parts.iter().map(|p| p.view()).collect();
+    ndarray::concatenate(Axis(axis as usize), &views).map_err(|e| e.to_string())
+}
+
+impl Operator for Concat {
+    fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
+        let values: Vec<&Value> = (0..inputs.len())
+            .map(|i| required(inputs, i))
+            .collect::<Result<_, _>>()?;
+        macro_rules! all {
+            ($variant:ident) => {{
+                let parts: Option<Vec<_>> = values
+                    .iter()
+                    .map(|v| match v {
+                        Value::$variant(a) => Some(a),
+                        _ => None,
+                    })
+                    .collect();
+                parts.map(|p| join(p, self.axis).map(Value::$variant))
+            }};
+        }
+        let out = all!(Float)
+            .or_else(|| all!(Double))
+            .or_else(|| all!(Int))
+            .or_else(|| all!(Text))
+            .ok_or("inputs of different types")??;
+        Ok(vec![out])
+    }
+}
