@@ -1,7 +1,8 @@
-//! Hostile input (issue 29, the TSPLIB reader so far): a file whose header promises more than
-//! its body holds ends with exit code 2 and a message naming the file and line, in a child
-//! process under a 512 MB address-space limit (so an allocation from the header alone would
-//! fail the test instead of the machine) and a 20 s guard.
+//! Hostile input (issue 29; TSPLIB, ASCII grids, `.npz` archives, JSON and GeoJSON so far; ONNX
+//! tensors in `tests/onnx.rs`): a file whose header promises more than its body holds, or that
+//! nests without end, ends with exit code 2 and a message naming the file (and line), in a
+//! child process under a 512 MB address-space limit (so an allocation from the header alone
+//! would fail the test instead of the machine) and a 20 s guard.
 
 #![cfg(unix)]
 
@@ -124,4 +125,87 @@ fn the_limit_lets_a_real_instance_through() {
         dir.path(),
     );
     assert_eq!(code, Some(0), "{err}");
+}
+
+/// Runs `agvplan terrain --dem NAME` on `bytes` under the limits and checks that it ends with
+/// exit code 2 and a message naming the file.
+fn refuses_dem(dir: &std::path::Path, name: &str, bytes: &[u8]) -> String {
+    std::fs::write(dir.join(name), bytes).unwrap();
+    let (code, err) = run_limited(
+        &[
+            "terrain", "--dem", name, "--window", "full", "--out", "out.json",
+        ],
+        dir,
+    );
+    assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+    assert!(
+        err.contains(name),
+        "{name}: the message does not name it: {err}"
+    );
+    assert!(!err.contains("memory allocation"), "{name}: {err}");
+    err
+}
+
+/// A `.npz` archive whose `elevation.npy` header claims `shape` of int16 over a few bytes.
+fn npz_bomb(shape: &str) -> Vec<u8> {
+    use std::io::Write;
+    let dict = format!("{{'descr': '<i2', 'fortran_order': False, 'shape': {shape}, }}");
+    let mut npy = b"\x93NUMPY\x01\x00".to_vec();
+    npy.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+    npy.extend_from_slice(dict.as_bytes());
+    npy.extend_from_slice(&[0u8; 8]);
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("elevation.npy", options).unwrap();
+    zip.write_all(&npy).unwrap();
+    zip.finish().unwrap().into_inner()
+}
+
+#[test]
+fn dem_headers_that_promise_more_than_the_body_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    // 10^8 cells promised (800 MB of values), three given.
+    let err = refuses_dem(
+        dir.path(),
+        "huge.asc",
+        b"ncols 10000\nnrows 10000\nxllcorner 0\nyllcorner 0\ncellsize 30\n1 2 3\n",
+    );
+    assert!(err.contains("huge.asc:"), "names the line: {err}");
+    // 2 x 10^10 bytes promised by a 200-byte archive, and a shape past any size.
+    let err = refuses_dem(dir.path(), "bomb.npz", &npz_bomb("(100000, 100000)"));
+    assert!(err.contains("claims"), "{err}");
+    refuses_dem(
+        dir.path(),
+        "overflow.npz",
+        &npz_bomb("(9223372036854775807, 9223372036854775807)"),
+    );
+    // Not an archive at all, and bytes that are not UTF-8 where a grid's text should be.
+    refuses_dem(dir.path(), "text.npz", b"ncols 3\n");
+    refuses_dem(dir.path(), "binary.asc", &[0xff, 0xfe, 0x00, 0x9c, 0x80]);
+}
+
+#[test]
+fn deeply_nested_and_non_utf8_graphs_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, Vec<u8>); 3] = [
+        ("deep.json", "[".repeat(200_000).into_bytes()),
+        (
+            "latin1.json",
+            b"{\"nodes\": [{\"id\": \"caf\xe9\"}], \"edges\": []}".to_vec(),
+        ),
+        (
+            "deep.geojson",
+            format!("{{\"type\": {}", "[".repeat(200_000)).into_bytes(),
+        ),
+    ];
+    for (name, bytes) in cases {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let (code, err) = run_limited(
+            &["solve", "--graph", name, "--start", "a", "--end", "b"],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(err.contains(name), "{name}: {err}");
+    }
 }

@@ -100,7 +100,8 @@ pub fn parse(text: &str, path: Option<&Path>) -> Result<ElevationRaster> {
         _ => return Err(at(1, "the header needs 'yllcorner' or 'yllcenter'".into())),
     };
     let nodata = get("nodata_value");
-    let mut values = Vec::with_capacity(cols * rows);
+    // Every value takes at least two bytes of text: the header alone cannot size the buffer.
+    let mut values = Vec::with_capacity((cols * rows).min(text.len() / 2 + 1));
     let mut last_line = 1;
     for (i, line) in lines {
         for word in line.split_whitespace() {

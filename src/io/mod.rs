@@ -7,6 +7,7 @@ pub mod geojson;
 pub mod geotiff;
 pub mod json;
 pub mod nav2;
+pub mod npz_check;
 pub mod osm;
 pub mod raster;
 pub mod tsplib;

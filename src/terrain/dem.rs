@@ -147,6 +147,7 @@ impl Terrain {
             location: crate::error::Location::new(Some(path.to_path_buf()), None),
             message: what,
         };
+        crate::io::npz_check::check_npz(path)?;
         let file = std::fs::File::open(path).map_err(io_err)?;
         let mut npz = NpzReader::new(file).map_err(|e| bad(format!("not an npz archive: {e}")))?;
         let elevation: Array2<f64> = if let Ok(a) =
