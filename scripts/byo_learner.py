@@ -1,12 +1,18 @@
-"""Bring your own learner, end to end: train a scikit-learn neural network on agvplan's dataset
-(the extended features), export it to ONNX with skl2onnx, and compare it in the experiment
-with agvplan's own network: `agvplan experiment --learner ...`. Results go to results/byo/.
+"""Bring your own learner, end to end, with plain scikit-learn: a StandardScaler + MLPClassifier
+pipeline and a random forest, trained on the extended features of the new-map protocol's data
+(the eight training maps), exported to ONNX with skl2onnx's defaults (no hand folding, ZipMap
+on), scored by `agvplan evaluate` on the default map's dataset (a map they never saw; the
+accuracy must equal scikit-learn's own on the same rows, to 0.1 point), and compared in the
+experiment with agvplan's networks of the same protocol: `agvplan experiment --learner ...`.
+Results go to results/byo/.
 
-Run from the repository root after scripts/reproduce.sh (which writes the dataset):
+Run from the repository root after scripts/reproduce.sh (which writes both datasets, the
+models and the release binary):
     python3 scripts/byo_learner.py
 It sets up its own virtual environment in target/onnx-venv on first use.
 """
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -18,49 +24,76 @@ onnx_venv.ensure()
 
 import numpy as np  # noqa: E402
 from skl2onnx import to_onnx  # noqa: E402
+from sklearn.ensemble import RandomForestClassifier  # noqa: E402
 from sklearn.neural_network import MLPClassifier  # noqa: E402
+from sklearn.pipeline import make_pipeline  # noqa: E402
 from sklearn.preprocessing import StandardScaler  # noqa: E402
 
+AGVPLAN = "target/release/agvplan"
+OUT = "results/byo"
+MODELS = "target/byo"  # the ONNX files (the forest is 14 MB): rebuilt by this script, not committed
 # The extended features, in agvplan's documented order (`agvplan features` writes the same).
 FEATURES = ["rain", "fog", "wind", "max_slope", "distance",
             "wetness", "vegetation", "exposure", "roughness", "stream"]
-rows = list(csv.DictReader(open("target/default-dataset.csv")))
-# agvplan splits by mission (70/15/15); train on the missions agvplan trains on.
-missions = sorted({int(r["mission"]) for r in rows})
-train_missions = set(missions[: int(0.7 * len(missions))])
-train = [r for r in rows if int(r["mission"]) in train_missions]
-test = [r for r in rows if int(r["mission"]) not in train_missions]
+load = lambda path: list(csv.DictReader(open(path)))
 x = lambda rs: np.array([[float(r[f]) for f in FEATURES] for r in rs], dtype=np.float32)
 y = lambda rs: np.array([int(r["label"]) for r in rs])
-scaler = StandardScaler().fit(x(train))
-model = MLPClassifier(hidden_layer_sizes=(64, 64), early_stopping=True, random_state=1,
-                      max_iter=200).fit(scaler.transform(x(train)), y(train))
-# Fold the standardisation into the first layer, so the exported graph is plain tensor ops
-# (tract does not run the ai.onnx.ml Scaler): W' = W / std per input, b' = b - (mean / std) W.
-model.coefs_[0] = model.coefs_[0] / scaler.scale_[:, None]
-model.intercepts_[0] = model.intercepts_[0] - (scaler.mean_ / scaler.scale_) @ (model.coefs_[0] * scaler.scale_[:, None])
-accuracy = float((model.predict(x(test)) == y(test)).mean())
-os.makedirs("results/byo", exist_ok=True)
-onx = to_onnx(model, x(train)[:1], options={id(model): {"zipmap": False}}, target_opset=15)
-with open("results/byo/sknet-extended.onnx", "wb") as f:
-    f.write(onx.SerializeToString())
-print(f"scikit-learn network: held-out accuracy {accuracy:.4f} on {len(test)} rows")
+train = load("target/new-map-dataset.csv")
+unseen = load("target/default-dataset.csv")
+os.makedirs(OUT, exist_ok=True)
+os.makedirs(MODELS, exist_ok=True)
+for old in ("sknet-extended.onnx", "sknet-evaluate.json"):  # the previous recipe's files
+    if os.path.exists(os.path.join(OUT, old)):
+        os.remove(os.path.join(OUT, old))
 
-agvplan = "target/release/agvplan"
-subprocess.check_call([agvplan, "evaluate", "--model", "results/byo/sknet-extended.onnx",
-                       "--data", "target/default-dataset.csv"],
-                      stdout=open("results/byo/sknet-evaluate.json", "w"))
-subprocess.check_call([agvplan, "experiment", "--quiet", "--force", "--out-dir", "results/byo",
-                       "--learner", "NN=results/model-mlp.json",
-                       "--learner", "NN-ext=results/model-mlp-extended.json",
-                       "--learner", "SK-ext=results/byo/sknet-extended.onnx"])
-with open("results/byo/README.md", "w") as f:
-    f.write("# Bring your own learner: a scikit-learn network\n\n"
-            "Made by `scripts/byo_learner.py`: a scikit-learn network (standard scaler, then an "
-            "MLPClassifier with two hidden layers of 64, early stopping, seed 1) trained on the "
-            "extended features of the default dataset's training missions, exported to ONNX "
-            "(`sknet-extended.onnx`), scored with `agvplan evaluate` (`sknet-evaluate.json`, "
-            f"every row; held-out accuracy {accuracy:.4f}) and compared with agvplan's networks "
-            "by `agvplan experiment --learner NN=... --learner NN-ext=... --learner SK-ext=...`: "
-            "`table1.md`, `table2.md`, `probes.md`, `tradeoff.md` and `tradeoff-*.svg/png` here.\n")
-print("wrote results/byo/")
+LEARNERS = {
+    "sk-mlp-extended": make_pipeline(StandardScaler(), MLPClassifier(
+        hidden_layer_sizes=(64, 64), early_stopping=True, random_state=1, max_iter=200)),
+    "sk-forest-extended": RandomForestClassifier(n_estimators=300, min_samples_leaf=20,
+                                                 random_state=1, n_jobs=2),
+}
+summary = []
+for name, model in LEARNERS.items():
+    model.fit(x(train), y(train))
+    path = f"{MODELS}/{name}.onnx"
+    with open(path, "wb") as f:
+        f.write(to_onnx(model, x(train)[:1]).SerializeToString())  # skl2onnx's defaults
+    theirs = float((model.predict(x(unseen)) == y(unseen)).mean())
+    scores = subprocess.run([AGVPLAN, "evaluate", "--model", path, "--data",
+                             "target/default-dataset.csv"], check=True, capture_output=True,
+                            text=True).stdout
+    with open(f"{OUT}/{name}-evaluate.json", "w") as f:
+        f.write(scores)
+    ours = json.loads(scores)["accuracy"]
+    print(f"{name}: scikit-learn accuracy {theirs:.4f}, agvplan evaluate {ours:.4f} "
+          f"on {len(unseen)} rows of the default map")
+    if abs(ours - theirs) > 0.001:
+        sys.exit(f"{name}: agvplan's accuracy {ours} differs from scikit-learn's {theirs}")
+    summary.append((name, theirs, ours))
+
+subprocess.check_call([AGVPLAN, "experiment", "--quiet", "--force", "--out-dir", OUT,
+                       "--learner", "NN=results/new-map/model-mlp.json",
+                       "--learner", "NN-ext=results/new-map/model-mlp-extended.json",
+                       "--learner", f"SK-MLP-ext={MODELS}/sk-mlp-extended.onnx",
+                       "--learner", f"SK-forest-ext={MODELS}/sk-forest-extended.onnx"])
+with open(f"{OUT}/README.md", "w") as f:
+    f.write("# Bring your own learner: scikit-learn, plain\n\n"
+            "Made by `scripts/byo_learner.py`. Two scikit-learn learners, exactly as a user writes "
+            "them: `make_pipeline(StandardScaler(), MLPClassifier((64, 64), early_stopping=True))` "
+            "and `RandomForestClassifier(300 trees, min_samples_leaf=20)`, trained on the extended "
+            "features of the new-map protocol's data (the eight training maps, "
+            "`agvplan simulate --training-maps`), exported with skl2onnx's defaults "
+            "(`to_onnx(model, X)`, ZipMap on; the files go to `target/byo/`, the forest's is "
+            "14 MB) and run by agvplan's own ONNX evaluation.\n\n"
+            "Protocol: new map. The learners never saw the default map; the experiment plans on "
+            "it and compares them with agvplan's networks trained on the same eight maps "
+            "(`results/new-map/model-mlp*.json`).\n\n"
+            "| learner | scikit-learn accuracy | `agvplan evaluate` accuracy | rows |\n|---|---|---|---|\n")
+    for name, theirs, ours in summary:
+        f.write(f"| {name} | {theirs:.4f} | {ours:.4f} | {len(unseen)} |\n")
+    f.write("\nThe rows are the default map's dataset (`target/default-dataset.csv`), every row. "
+            "`*-evaluate.json` hold agvplan's full scores; `table1.md`, `table2.md`, `probes.md`, "
+            "`tradeoff.md` and `tradeoff-*.svg/png` the experiment "
+            "(`agvplan experiment --learner NN=... --learner NN-ext=... --learner SK-MLP-ext=... "
+            "--learner SK-forest-ext=...`).\n")
+print(f"wrote {OUT}/")

@@ -14,7 +14,9 @@ with the predictions onnxruntime computes from the exported file on 50 rows.
 Each model NAME gives NAME.onnx and NAME.csv (the features, then `p_feasible`: onnxruntime's
 probability of class 1, "feasible"); manifest.csv lists them (name, exporter, model, features,
 input type, reading). Models alternate between the paper's five features and the extended ten.
-tests/onnx.rs reproduces every prediction to 1e-5.
+tests/onnx.rs reproduces every prediction to 1e-5. evaluate-rows.csv holds 2,000 held-out rows
+of the dataset and accuracy.csv scikit-learn's accuracy on them for each scikit-learn model
+exported with skl2onnx's defaults; `agvplan evaluate` must give the same (tests/onnx.rs).
 
 Run from the repository root: python3 scripts/make_onnx_fixtures.py (it sets up its own
 virtual environment in target/onnx-venv on first use). Needs target/default-dataset.csv
@@ -43,7 +45,10 @@ from sklearn.preprocessing import MinMaxScaler, StandardScaler  # noqa: E402
 OUT = "tests/fixtures/onnx"
 PAPER = ["rain", "fog", "wind", "max_slope", "distance"]
 EXTENDED = PAPER + ["wetness", "vegetation", "exposure", "roughness", "stream"]
-rows = list(csv.DictReader(open("target/default-dataset.csv")))[:3000]
+all_rows = list(csv.DictReader(open("target/default-dataset.csv")))
+rows = all_rows[:3000]
+# Held-out rows for `agvplan evaluate`: scikit-learn's accuracy on them is recorded beside.
+evaluate_rows = all_rows[3000:5000]
 Y = np.array([int(r["label"]) for r in rows])
 
 
@@ -74,6 +79,7 @@ def feasible_column(session, outputs):
 
 manifest = []
 skipped = []
+accuracies = []
 
 
 def save(name, onx_bytes, x_probe, names, exporter, kind, dtype, reading="auto"):
@@ -101,7 +107,7 @@ def save(name, onx_bytes, x_probe, names, exporter, kind, dtype, reading="auto")
 
 os.makedirs(OUT, exist_ok=True)
 for old in os.listdir(OUT):
-    os.remove(os.path.join(OUT, old))
+    os.remove(os.path.join(OUT, old))  # only what this script wrote lives here
 
 CLASSIFIERS = {
     "logistic": lambda: LogisticRegression(max_iter=1000),
@@ -132,9 +138,14 @@ for clf_name, make in CLASSIFIERS.items():
         for zipmap in (True, False):
             options = None if zipmap else {id(last): {"zipmap": False}}
             onx = to_onnx(model, x[:1].astype(np.float32), options=options)
-            save(f"skl-{clf_name}-{pre_name}-{'zipmap' if zipmap else 'tensor'}",
-                 onx.SerializeToString(), p, names, "skl2onnx",
+            name = f"skl-{clf_name}-{pre_name}-{'zipmap' if zipmap else 'tensor'}"
+            save(name, onx.SerializeToString(), p, names, "skl2onnx",
                  f"{clf_name} {pre_name}", "float")
+            if zipmap:
+                held = np.array([[float(r[f]) for f in names] for r in evaluate_rows],
+                                dtype=np.float32)
+                truth = np.array([int(r["label"]) for r in evaluate_rows])
+                accuracies.append([name, len(truth), repr(float((model.predict(held) == truth).mean()))])
     # Double inputs: the same classifier behind a StandardScaler, fitted on doubles.
     names = PAPER
     x = features(names)
@@ -165,13 +176,14 @@ from onnxmltools.convert.common.data_types import FloatTensorType  # noqa: E402
 
 x = features(PAPER).astype(np.float32)
 xgb = xgboost.XGBClassifier(n_estimators=8, max_depth=3, random_state=1).fit(x, Y)
-onx = onnxmltools.convert_xgboost(xgb, initial_types=[("input", FloatTensorType([None, 5]))])
+onx = onnxmltools.convert_xgboost(xgb, initial_types=[("input", FloatTensorType([None, 5]))],
+                                    name="xgboost")
 save("xgboost", onx.SerializeToString(), probe(x, True), PAPER, "onnxmltools", "xgboost", "float")
 x = features(EXTENDED).astype(np.float32)
 lgb = lightgbm.LGBMClassifier(n_estimators=8, num_leaves=8, random_state=1, verbose=-1).fit(x, Y)
 for zipmap in (True, False):
     onx = onnxmltools.convert_lightgbm(lgb, initial_types=[("input", FloatTensorType([None, 10]))],
-                                       zipmap=zipmap)
+                                       zipmap=zipmap, name="lightgbm")
     save(f"lightgbm-{'zipmap' if zipmap else 'tensor'}", onx.SerializeToString(),
          probe(x, True), EXTENDED, "onnxmltools", "lightgbm", "float")
 
@@ -217,6 +229,14 @@ torch_fixture("torch-sigmoid-double", EXTENDED, torch.nn.ReLU, True, "double")
 torch_fixture("torch-logit", PAPER, torch.nn.ReLU, False, "float")
 torch_fixture("torch-hardswish", PAPER, torch.nn.Hardswish, True, "float")
 
+with open(f"{OUT}/evaluate-rows.csv", "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(evaluate_rows[0].keys()))
+    w.writeheader()
+    w.writerows(evaluate_rows)
+with open(f"{OUT}/accuracy.csv", "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["name", "rows", "accuracy"])
+    w.writerows(accuracies)
 with open(f"{OUT}/manifest.csv", "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["name", "exporter", "model", "features", "input", "reading"])

@@ -12,8 +12,13 @@ PACKAGES = ["scikit-learn==1.5.2", "skl2onnx==1.18.0", "onnx==1.17.0", "onnxrunt
 
 
 def ensure(venv=VENV, packages=PACKAGES):
-    if sys.prefix == os.path.abspath(venv):
+    # A fixed string hash seed: exporters iterate sets of names (opset imports), and the
+    # files they write must not change between runs.
+    if sys.prefix == os.path.abspath(venv) and os.environ.get("PYTHONHASHSEED") == "0":
         return
+    os.environ["PYTHONHASHSEED"] = "0"
+    if sys.prefix == os.path.abspath(venv):
+        os.execv(sys.executable, [sys.executable, *sys.argv])
     python = os.path.join(venv, "bin", "python")
     if not os.path.exists(python):
         subprocess.check_call([sys.executable, "-m", "venv", venv])

@@ -34,8 +34,11 @@ for learner in mlp logistic forest; do
       --metrics results/new-map/metrics-$learner$suffix.json --force
   done
 done
+# agvplan's own models here; scripts/bench_onnx.py (Python, its own venv) rewrites the file
+# with these rows, the ONNX models' rows and onnxruntime's times beside them.
 run $A bench predict --model results/model-mlp.json --model results/model-forest.json \
-  --model results/model-forest-extended.json --out results/bench-predict.md
+  --model results/model-forest-extended.json --data target/default-dataset.csv \
+  --out results/bench-predict.md
 run $A benchmark-instances --force
 # Both protocols (results/new-map/, results/same-map/), their tables joined in results/.
 run $A experiment --quiet --force

@@ -536,6 +536,51 @@ fn bench_group_writes_markdown() {
     assert!(String::from_utf8(predicted)
         .unwrap()
         .contains("# Prediction time"));
+    // An ONNX model with a dataset and another runtime's times beside: the ratio is theirs.
+    let peers = dir.path().join("peers.csv");
+    std::fs::write(
+        &peers,
+        "model,case,rows,seconds\nskl-forest-alone-tensor.onnx,dataset,2000,0.5\n",
+    )
+    .unwrap();
+    let table = agvplan()
+        .args(["bench", "predict", "--edges", "300", "--repeats", "2"])
+        .arg("--model")
+        .arg(repo("tests/fixtures/onnx/skl-forest-alone-tensor.onnx"))
+        .arg("--data")
+        .arg(repo("tests/fixtures/onnx/evaluate-rows.csv"))
+        .arg("--peer-times")
+        .arg(&peers)
+        .args(["--out", "-"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let table = String::from_utf8(table).unwrap();
+    let dataset = table
+        .lines()
+        .find(|l| l.contains("| dataset: prediction | 2000 |"))
+        .unwrap_or_else(|| panic!("{table}"));
+    let ratio: f64 = dataset
+        .trim_end_matches(" |")
+        .rsplit("| ")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let median: f64 = dataset
+        .split(" | ")
+        .nth(3)
+        .unwrap()
+        .trim_end_matches(" ms")
+        .parse()
+        .unwrap();
+    assert!((ratio - median / 1e3 / 0.5).abs() < 0.01, "{dataset}");
+    assert!(
+        table.contains("| default graph: prediction | 1772 |"),
+        "{table}"
+    );
     agvplan().args(["bench-predict"]).assert().code(2);
 }
 

@@ -123,6 +123,51 @@ fn every_exporter_s_model_gives_onnxruntime_s_predictions() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// `agvplan evaluate` on 2,000 held-out rows gives the accuracy scikit-learn reported for each
+/// of its models exported with skl2onnx's defaults (the StandardScaler + MLP pipeline among
+/// them), to 0.1 point.
+#[test]
+fn evaluate_gives_scikit_learn_s_accuracy() {
+    let text = std::fs::read_to_string(repo(&format!("{FIXTURES}/accuracy.csv"))).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert!(
+        rows.iter().any(|r| r[0] == "skl-mlp-standard-zipmap"),
+        "{text}"
+    );
+    for r in rows {
+        let out = agvplan()
+            .args(["evaluate", "--model"])
+            .arg(repo(&format!("{FIXTURES}/{}.onnx", r[0])))
+            .arg("--data")
+            .arg(repo(&format!("{FIXTURES}/evaluate-rows.csv")))
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let scores: serde_json::Value = serde_json::from_slice(&out).unwrap();
+        assert_eq!(
+            scores["rows"].as_u64().unwrap().to_string(),
+            r[1],
+            "{}",
+            r[0]
+        );
+        let (ours, theirs) = (
+            scores["accuracy"].as_f64().unwrap(),
+            r[2].parse::<f64>().unwrap(),
+        );
+        assert!(
+            (ours - theirs).abs() <= 0.001,
+            "{}: agvplan {ours}, scikit-learn {theirs}",
+            r[0]
+        );
+    }
+}
+
 #[test]
 fn declaring_a_reading_the_output_does_not_have_is_an_error() {
     let path = repo(&format!("{FIXTURES}/skl-logistic-alone-tensor.onnx"));

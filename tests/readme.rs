@@ -114,3 +114,28 @@ fn the_real_maps_commands() {
         assert!(dir.path().join(f).exists(), "{f}");
     }
 }
+
+/// The recipe's agvplan commands, with a StandardScaler + MLP pipeline that skl2onnx exported
+/// with its defaults standing in for `train.py`'s model (the experiment and the preferences
+/// file are run by `tests/onnx.rs`).
+#[test]
+fn the_bring_your_own_learner_commands() {
+    let cmds = commands("## Bring your own learner");
+    assert_eq!(cmds.len(), 6, "{cmds:?}");
+    assert_eq!(cmds[3][0], "experiment");
+    assert_eq!(cmds[5][0], "solve");
+    let dir = sandbox();
+    std::fs::copy(
+        repo("tests/fixtures/onnx/skl-mlp-standard-zipmap.onnx"),
+        dir.path().join("my-model.onnx"),
+    )
+    .unwrap();
+    for c in [&cmds[0], &cmds[1], &cmds[2], &cmds[4]] {
+        let out = run(dir.path(), c);
+        if c[0] == "evaluate" {
+            let scores: serde_json::Value = serde_json::from_str(&out).unwrap();
+            assert!(scores["accuracy"].as_f64().unwrap() > 0.8, "{out}");
+        }
+    }
+    assert!(dir.path().join("data.csv").exists() && dir.path().join("edges.csv").exists());
+}

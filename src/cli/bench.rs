@@ -7,7 +7,7 @@ use agvplan::bench::predict::{bench_prediction, DEFAULT_EDGES, DEFAULT_REPEATS};
 use agvplan::bench::tsplib::{replace_section, run_tsplib, TsplibBench};
 use agvplan::io::files::{is_stdio, write_bytes};
 use agvplan::io::read_graph;
-use agvplan::learn::model_file::ModelFile;
+use agvplan::learn::model_file::AnyModel;
 use agvplan::planning::SolveSettings;
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
@@ -23,7 +23,8 @@ pub enum BenchCommand {
     Pareto(ParetoArgs),
     /// Solve every TSPLIB instance of a folder as a closed walk through all nodes.
     Tsplib(TsplibArgs),
-    /// Time filling the preferences of a 10,000-edge graph from a model.
+    /// Time filling the preferences of the default graph and a 10,000-edge graph from a model,
+    /// and scoring a dataset; another runtime's times beside (one thread).
     Predict(PredictArgs),
     /// Exact fronts for growing mandatory sets and lex with slack at |M| = 30 on the Helsinki
     /// street graph, each case a child process (time and peak memory).
@@ -118,27 +119,57 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
             (table, a.out)
         }
         BenchCommand::Predict(a) => {
+            use agvplan::bench::predict::{BenchModel, PeerTime, PredictCases};
             let files = a
                 .models
                 .iter()
-                .map(|p| ModelFile::load(p))
+                .map(|p| AnyModel::load(p, a.model_output.into()))
                 .collect::<agvplan::Result<Vec<_>>>()?;
-            let names: Vec<String> = files
+            let models: Vec<BenchModel> = files
                 .iter()
-                .map(|f| format!("{} ({} features)", f.model.kind(), f.feature_set().name()))
-                .collect();
-            let models: Vec<_> = files
-                .iter()
-                .zip(&names)
-                .map(|(f, n)| {
-                    (
-                        n.as_str(),
-                        &f.model as &dyn agvplan::learn::Predict,
-                        f.feature_set(),
-                    )
+                .zip(&a.models)
+                .map(|(f, path)| {
+                    let file = path
+                        .file_name()
+                        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+                    let name = match f {
+                        AnyModel::Onnx(_) => {
+                            format!("{file} ({} features)", f.feature_set().name())
+                        }
+                        _ => format!("{} ({} features)", f.kind(), f.feature_set().name()),
+                    };
+                    BenchModel {
+                        name,
+                        file,
+                        model: f as &(dyn agvplan::learn::Predict + Sync),
+                        features: f.feature_set(),
+                    }
                 })
                 .collect();
-            (bench_prediction(&models, a.edges, a.repeats)?, a.out)
+            let graph = match &a.graph {
+                Some(p) => Some(agvplan::io::read_graph(p, None)?),
+                None => None,
+            };
+            let rows = match &a.data {
+                Some(p) => Some(agvplan::sim::dataset::read_csv(p)?),
+                None => None,
+            };
+            let peers: Vec<PeerTime> = match &a.peer_times {
+                Some(p) => agvplan::io::read_csv_records(p, "peer times")?,
+                None => Vec::new(),
+            };
+            let cases = PredictCases {
+                default_graph: graph.as_ref(),
+                dataset: rows.as_deref().map(|r| (r, a.dataset_repeats)),
+                peer: a
+                    .peer_times
+                    .as_ref()
+                    .map(|_| (a.peer_name.as_str(), peers.as_slice())),
+            };
+            (
+                bench_prediction(&models, a.edges, a.repeats, &cases)?,
+                a.out,
+            )
         }
     };
     write_bytes(&out, table.as_bytes())?;
@@ -224,9 +255,28 @@ pub struct TsplibArgs {
 /// `agvplan bench predict`.
 #[derive(Args)]
 pub struct PredictArgs {
-    /// Model file; repeat for more (a row each).
+    /// Model file (agvplan JSON or ONNX); repeat for more (rows each).
     #[arg(long = "model", required = true)]
     models: Vec<PathBuf>,
+    /// How ONNX models' outputs read.
+    #[arg(long, value_enum, default_value_t = super::args::ModelOutputArg::Auto)]
+    model_output: super::args::ModelOutputArg,
+    /// The default graph, whose edges are filled too.
+    #[arg(long, default_value = "instances/jacksboro.json")]
+    graph: Option<PathBuf>,
+    /// A dataset CSV (as `simulate` writes) whose rows are scored too.
+    #[arg(long)]
+    data: Option<PathBuf>,
+    /// Timed runs of the dataset case.
+    #[arg(long, default_value_t = agvplan::bench::predict::DEFAULT_DATASET_REPEATS)]
+    dataset_repeats: usize,
+    /// Another runtime's times on the same models and rows (CSV: model,case,rows,seconds),
+    /// shown beside agvplan's.
+    #[arg(long)]
+    peer_times: Option<PathBuf>,
+    /// The other runtime's name.
+    #[arg(long, default_value = "onnxruntime")]
+    peer_name: String,
     #[arg(long, default_value_t = DEFAULT_EDGES)]
     edges: usize,
     #[arg(long, default_value_t = DEFAULT_REPEATS)]

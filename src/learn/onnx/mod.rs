@@ -37,7 +37,9 @@ use value::{ElementType, MapKeys, Value};
 /// The largest ONNX file agvplan reads: 1 GiB.
 pub const MAX_MODEL_BYTES: u64 = 1 << 30;
 
-/// Rows evaluated at once, which bounds the memory of wide hidden layers.
+/// The most rows evaluated at once, which bounds the memory of wide hidden layers. Graphs of
+/// dense layers run 2,048 rows at a time (their activations stay in cache); tree ensembles ask
+/// for this many (each tree is fetched into cache once a batch).
 pub const CHUNK_ROWS: usize = 16_384;
 
 /// How an ONNX model's output reads.
@@ -243,8 +245,12 @@ impl OnnxModel {
     fn run(&self, x: &Array2<f64>) -> std::result::Result<Vec<f64>, String> {
         let rows = x.nrows();
         let mut p = Vec::with_capacity(rows);
-        for start in (0..rows.max(1)).step_by(CHUNK_ROWS) {
-            let chunk = x.slice(ndarray::s![start..(start + CHUNK_ROWS).min(rows), ..]);
+        let chunk_rows = match &self.runtime {
+            Runtime::Native(program) => program.batch_rows(),
+            Runtime::Tract(_) => CHUNK_ROWS,
+        };
+        for start in (0..rows.max(1)).step_by(chunk_rows) {
+            let chunk = x.slice(ndarray::s![start..(start + chunk_rows).min(rows), ..]);
             let flat = match &self.runtime {
                 Runtime::Native(program) => {
                     feasible_of(run_native(program, &chunk.to_owned())?, self.reading)?

@@ -16,6 +16,11 @@ use tract_onnx::pb::NodeProto;
 pub trait Operator: Send + Sync {
     /// The outputs from the inputs (`None`: an optional input left empty).
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String>;
+
+    /// The rows a batch should have for this operator to run well, if it cares.
+    fn preferred_rows(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// What a node is built from: its attributes and the opset version of its domain.

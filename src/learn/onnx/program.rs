@@ -246,6 +246,17 @@ impl Program {
         })
     }
 
+    /// Rows to evaluate at once: what the operators prefer, at most
+    /// [`super::CHUNK_ROWS`], else 2,048.
+    pub fn batch_rows(&self) -> usize {
+        self.steps
+            .iter()
+            .filter_map(|s| s.op.preferred_rows())
+            .max()
+            .unwrap_or(2_048)
+            .clamp(1, super::CHUNK_ROWS)
+    }
+
     /// Runs the graph on `x` and returns the output.
     pub fn run(&self, x: Value) -> Result<Value, String> {
         let mut values: Vec<Option<Value>> = (0..self.constants.len()).map(|_| None).collect();

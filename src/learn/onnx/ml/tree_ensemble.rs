@@ -4,12 +4,18 @@
 //! every row, summing (or taking the minimum or maximum of) the weights of the leaves reached.
 //!
 //! Layout: each tree is laid out depth first with the false child next to its parent, as
-//! onnxruntime does, so a walk mostly reads forward. Rows are scored in blocks of
-//! [`BLOCK_ROWS`], each tree walking the whole block before the next tree starts (tree-major:
-//! the tree stays in cache). Walks are specialised for a comparison shared by all nodes and for
-//! models without missing-value tracks. Trees are walked in the order the file lists them and
-//! each leaf's weights in the order of (tree, node, listing), as onnxruntime sums them.
-//! Complexity: `O(rows x trees x depth)` time, `O(nodes)` memory beyond the output.
+//! onnxruntime does, so a walk mostly reads forward; a leaf is its own child and holds where its
+//! weights are. Rows are scored in blocks of [`BLOCK_ROWS`], each tree walking the whole block
+//! before the next tree starts (tree-major: the tree is fetched into cache once a block; on a
+//! 300-tree forest, blocks of 16,384 rows ran 4-5x faster than blocks of 256). A tree walks
+//! eight rows side by side for exactly its height, choosing each child by a mask rather than a
+//! branch: the eight walks overlap and no direction is mispredicted (1.4-1.7x faster than
+//! walking a row at a time to its leaf, though rows that reach a leaf early idle there; checking
+//! every fourth level whether all eight had arrived was slower). Walks are specialised for a
+//! comparison shared by all nodes and for models without missing-value tracks. Trees are
+//! walked in the order the file lists them and each leaf's weights in the order of (tree, node,
+//! listing), as onnxruntime sums them.
+//! Complexity: `O(rows x trees x height)` time, `O(nodes)` memory beyond the output.
 
 use super::super::attributes::Attributes;
 use super::super::value::Real;
@@ -17,7 +23,10 @@ use ndarray::ArrayView2;
 use std::collections::HashMap;
 
 /// Rows scored together by every tree in turn.
-pub const BLOCK_ROWS: usize = 256;
+pub const BLOCK_ROWS: usize = 16_384;
+
+/// Rows walking a tree side by side.
+const LANES: usize = 8;
 
 const LEAF: u8 = 8;
 const MISSING_TRUE: u8 = 16;
@@ -68,12 +77,15 @@ impl Mode {
 struct Node<T> {
     /// The threshold (a branch).
     threshold: T,
-    /// The feature compared (a branch), or the number of weights (a leaf).
+    /// The feature compared (a branch; 0 at a leaf).
     feature: u32,
-    /// The true child (a branch), or the first weight (a leaf).
-    true_child: u32,
-    /// The false child (a branch).
-    false_child: u32,
+    /// The false and the true child; a leaf is its own two children, so that walking on from
+    /// a leaf stays there and every row can take the same number of steps.
+    children: [u32; 2],
+    /// A leaf's first weight in `weights` (0 at a branch).
+    first_weight: u32,
+    /// A leaf's number of weights (0 at a branch).
+    weight_count: u16,
     flags: u8,
 }
 
@@ -120,6 +132,8 @@ pub struct Scores {
 pub struct TreeEnsemble<T> {
     nodes: Vec<Node<T>>,
     roots: Vec<u32>,
+    /// Each tree's height (its longest path, in steps).
+    heights: Vec<u32>,
     weights: Vec<(u32, f64)>,
     shared_mode: Option<Mode>,
     missing_tracks: bool,
@@ -210,6 +224,8 @@ impl<T: Real> TreeEnsemble<T> {
         let mut state = vec![0u8; n]; // 0 unseen, 1 on the path, 2 done
         let mut nodes: Vec<Node<T>> = Vec::with_capacity(n);
         let mut roots = Vec::new();
+        // Nodes in the order their subtrees finish (children before parents).
+        let mut finished = Vec::with_capacity(n);
         let mut seen_trees = std::collections::HashSet::new();
         for start in 0..n {
             if !seen_trees.insert(tree_ids[start]) {
@@ -220,6 +236,7 @@ impl<T: Real> TreeEnsemble<T> {
             while let Some((i, leaving)) = stack.pop() {
                 if leaving {
                     state[i] = 2;
+                    finished.push(i);
                     continue;
                 }
                 match state[i] {
@@ -237,9 +254,10 @@ impl<T: Real> TreeEnsemble<T> {
                 let missing_true = missing.get(i).is_some_and(|&m| m != 0);
                 nodes.push(Node {
                     threshold: T::of(thresholds[i]),
-                    feature: features[i].max(0) as u32,
-                    true_child: 0,
-                    false_child: 0,
+                    feature: 0,
+                    children: [0, 0],
+                    first_weight: 0,
+                    weight_count: 0,
                     flags: match mode_of[i] {
                         Some(m) => m as u8 | if missing_true { MISSING_TRUE } else { 0 },
                         None => LEAF,
@@ -253,15 +271,28 @@ impl<T: Real> TreeEnsemble<T> {
             }
         }
         for i in 0..n {
-            if position[i] != u32::MAX && mode_of[i].is_some() {
-                let p = position[i] as usize;
-                nodes[p].true_child = position[children[i].0];
-                nodes[p].false_child = position[children[i].1];
-                nodes[p].feature = features[i] as u32;
-            } else if position[i] != u32::MAX {
-                nodes[position[i] as usize].feature = 0;
+            let p = position[i];
+            if p == u32::MAX {
+                continue;
+            }
+            let node = &mut nodes[p as usize];
+            if mode_of[i].is_some() {
+                node.children = [position[children[i].1], position[children[i].0]];
+                node.feature = features[i] as u32;
+            } else {
+                node.children = [p, p];
             }
         }
+        // Each tree's height: the steps that take every row to a leaf.
+        let mut height = vec![0u32; nodes.len()];
+        for &i in &finished {
+            let p = position[i] as usize;
+            if mode_of[i].is_some() {
+                let [f, t] = nodes[p].children;
+                height[p] = 1 + height[f as usize].max(height[t as usize]);
+            }
+        }
+        let heights = roots.iter().map(|&r| height[r as usize]).collect();
         // The leaves' weights, in (tree, node, listing) order.
         let w_ids = a.ints(&format!("{prefix}_ids"));
         let w_nodes = a.ints(&format!("{prefix}_nodeids"));
@@ -294,15 +325,24 @@ impl<T: Real> TreeEnsemble<T> {
                 continue;
             }
             let leaf = &mut nodes[p as usize];
-            if leaf.feature == 0 {
-                leaf.true_child = weights.len() as u32;
+            if leaf.weight_count == u16::MAX {
+                return Err(format!(
+                    "leaf {} of tree {} has more than {} weights",
+                    w_nodes[k],
+                    w_trees[k],
+                    u16::MAX
+                ));
             }
-            leaf.feature += 1;
+            if leaf.weight_count == 0 {
+                leaf.first_weight = weights.len() as u32;
+            }
+            leaf.weight_count += 1;
             weights.push((slot as u32, w_values[k]));
         }
         Ok(TreeEnsemble {
             nodes,
             roots,
+            heights,
             weights,
             shared_mode,
             missing_tracks: missing.iter().any(|&m| m != 0),
@@ -322,7 +362,28 @@ impl<T: Real> TreeEnsemble<T> {
         self.aggregate
     }
 
-    /// Scores rows `[start, start + len)` of `x` (standard layout).
+    /// Adds the weights of `leaf` to row `r`'s scores.
+    #[inline(always)]
+    fn add_leaf(&self, leaf: usize, k0: usize, out: &mut Scores) {
+        let node = &self.nodes[leaf];
+        let first = node.first_weight as usize;
+        for &(slot, w) in &self.weights[first..first + usize::from(node.weight_count)] {
+            let k = k0 + slot as usize;
+            let (value, has) = (&mut out.value[k], &mut out.has[k]);
+            *value = match self.aggregate {
+                Aggregate::Sum | Aggregate::Average => *value + w,
+                Aggregate::Min if *has => value.min(w),
+                Aggregate::Max if *has => value.max(w),
+                Aggregate::Min | Aggregate::Max => w,
+            };
+            *has = true;
+        }
+    }
+
+    /// Scores rows `[start, start + len)` of `x` (standard layout). Each tree walks
+    /// [`LANES`] rows at once for exactly its height in steps, without branches: the rows'
+    /// walks interleave (their loads overlap) and no branch is mispredicted; a row that
+    /// reaches a leaf early stays on it.
     fn score_block<R: Rule, const MISSING: bool>(
         &self,
         x: &[T],
@@ -332,38 +393,38 @@ impl<T: Real> TreeEnsemble<T> {
         out: &mut Scores,
     ) {
         let nodes = &self.nodes[..];
-        let base = start * self.slots;
-        for &root in &self.roots {
-            for r in 0..len {
-                let row = &x[(start + r) * width..(start + r + 1) * width];
-                let mut i = root as usize;
-                loop {
-                    let node = &nodes[i];
-                    if node.flags & LEAF != 0 {
-                        break;
+        let step = |i: u32, row: &[T]| -> u32 {
+            let node = &nodes[i as usize];
+            let v = row[node.feature as usize];
+            let go = R::goes_true(v, node.threshold, node.flags)
+                || (MISSING && node.flags & MISSING_TRUE != 0 && v.is_nan());
+            // A mask, not a branch: the direction is data and would be mispredicted half the time.
+            let [f, t] = node.children;
+            f ^ ((f ^ t) & u32::from(go).wrapping_neg())
+        };
+        let row_of = |r: usize| &x[(start + r) * width..(start + r + 1) * width];
+        for (&root, &height) in self.roots.iter().zip(&self.heights) {
+            let mut r = 0;
+            while r + LANES <= len {
+                let rows: [&[T]; LANES] = std::array::from_fn(|k| row_of(r + k));
+                let mut at = [root; LANES];
+                for _ in 0..height {
+                    for k in 0..LANES {
+                        at[k] = step(at[k], rows[k]);
                     }
-                    let v = row[node.feature as usize];
-                    let go = R::goes_true(v, node.threshold, node.flags)
-                        || (MISSING && node.flags & MISSING_TRUE != 0 && v.is_nan());
-                    i = if go {
-                        node.true_child
-                    } else {
-                        node.false_child
-                    } as usize;
                 }
-                let leaf = &nodes[i];
-                let first = leaf.true_child as usize;
-                for &(slot, w) in &self.weights[first..first + leaf.feature as usize] {
-                    let k = base + r * self.slots + slot as usize;
-                    let (value, has) = (&mut out.value[k], &mut out.has[k]);
-                    *value = match self.aggregate {
-                        Aggregate::Sum | Aggregate::Average => *value + w,
-                        Aggregate::Min if *has => value.min(w),
-                        Aggregate::Max if *has => value.max(w),
-                        Aggregate::Min | Aggregate::Max => w,
-                    };
-                    *has = true;
+                for (k, &leaf) in at.iter().enumerate() {
+                    self.add_leaf(leaf as usize, (start + r + k) * self.slots, out);
                 }
+                r += LANES;
+            }
+            for r in r..len {
+                let row = row_of(r);
+                let mut at = root;
+                for _ in 0..height {
+                    at = step(at, row);
+                }
+                self.add_leaf(at as usize, (start + r) * self.slots, out);
             }
         }
     }

@@ -188,6 +188,10 @@ fn score_with<T: Real>(
 }
 
 impl Operator for TreeEnsembleClassifier {
+    fn preferred_rows(&self) -> Option<usize> {
+        Some(super::tree_ensemble::BLOCK_ROWS)
+    }
+
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
         let (scores, rows) = match required(inputs, 0)? {
             Value::Float(a) => score_with(&self.single, a)?,

@@ -91,6 +91,10 @@ fn score_with<T: Real>(e: &TreeEnsemble<T>, x: &ArrayD<T>) -> Result<(Scores, us
 }
 
 impl Operator for TreeEnsembleRegressor {
+    fn preferred_rows(&self) -> Option<usize> {
+        Some(super::tree_ensemble::BLOCK_ROWS)
+    }
+
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
         let (scores, rows, trees, aggregate) = match required(inputs, 0)? {
             Value::Float(a) => {

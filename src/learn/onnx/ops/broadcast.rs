@@ -19,6 +19,7 @@ enum Arithmetic {
 }
 
 impl Arithmetic {
+    #[inline(always)]
     fn combine<T: Real>(self, a: T, b: T) -> T {
         match self {
             Arithmetic::Add | Arithmetic::Sum | Arithmetic::Mean => a + b,
@@ -77,6 +78,38 @@ fn zip_with<A: Clone, R>(
     b: &ArrayD<A>,
     f: impl Fn(A, A) -> R,
 ) -> Result<ArrayD<R>, String> {
+    // The common cases of a model's graph as plain slice loops: equal shapes, and a bias (or
+    // scale) on the trailing axes, `[N, K] op [K]` either way round.
+    if let (Some(sa), Some(sb)) = (a.as_slice(), b.as_slice()) {
+        // `short` broadcasts along the leading axes of `long` (leading 1s of `short` dropped).
+        let trailing = |long: &[usize], short: &[usize]| {
+            let first = short.iter().position(|&d| d != 1).unwrap_or(short.len());
+            let core = &short[first..];
+            short.len() <= long.len() && long.ends_with(core) && !core.is_empty() && long != short
+        };
+        if a.shape() == b.shape() {
+            let v = sa
+                .iter()
+                .zip(sb)
+                .map(|(x, y)| f(x.clone(), y.clone()))
+                .collect();
+            return ArrayD::from_shape_vec(a.raw_dim(), v).map_err(|e| e.to_string());
+        }
+        if trailing(a.shape(), b.shape()) {
+            let mut v = Vec::with_capacity(sa.len());
+            for chunk in sa.chunks(sb.len()) {
+                v.extend(chunk.iter().zip(sb).map(|(x, y)| f(x.clone(), y.clone())));
+            }
+            return ArrayD::from_shape_vec(a.raw_dim(), v).map_err(|e| e.to_string());
+        }
+        if trailing(b.shape(), a.shape()) {
+            let mut v = Vec::with_capacity(sb.len());
+            for chunk in sb.chunks(sa.len()) {
+                v.extend(sa.iter().zip(chunk).map(|(x, y)| f(x.clone(), y.clone())));
+            }
+            return ArrayD::from_shape_vec(b.raw_dim(), v).map_err(|e| e.to_string());
+        }
+    }
     let shape = broadcast_shape(a.shape(), b.shape())?;
     let va = a.broadcast(shape.clone()).ok_or("broadcast failed")?;
     let vb = b.broadcast(shape).ok_or("broadcast failed")?;
@@ -87,39 +120,70 @@ fn zip_with<A: Clone, R>(
 
 struct Binary(Arithmetic);
 
+/// One arithmetic operation, fixed at compile time so that the element loops are specialised.
+trait Combine {
+    const OP: Arithmetic;
+}
+
+macro_rules! combiners {
+    ($($name:ident),*) => {
+        $(
+            struct $name;
+            impl Combine for $name {
+                const OP: Arithmetic = Arithmetic::$name;
+            }
+        )*
+    };
+}
+combiners!(Add, Sub, Mul, Div, Pow, Max, Min, Sum, Mean);
+
+fn pair_with<C: Combine>(a: &Value, b: &Value) -> Result<Value, String> {
+    let op = C::OP;
+    Ok(match (a, b) {
+        (Value::Float(x), Value::Float(y)) => {
+            Value::Float(zip_with(x, y, |p, q| op.combine(p, q))?)
+        }
+        (Value::Double(x), Value::Double(y)) => {
+            Value::Double(zip_with(x, y, |p, q| op.combine(p, q))?)
+        }
+        (Value::Int(x), Value::Int(y)) => {
+            let r = zip_with(x, y, |p, q| op.combine_int(p, q))?;
+            let mut out = ArrayD::zeros(r.raw_dim());
+            for (o, v) in out.iter_mut().zip(r) {
+                *o = v?;
+            }
+            Value::Int(out)
+        }
+        // Pow may raise a real to an integer power.
+        (Value::Float(x), Value::Int(y)) if matches!(op, Arithmetic::Pow) => {
+            Value::Float(zip_with(x, &y.mapv(|v| v as f32), |p, q| op.combine(p, q))?)
+        }
+        (Value::Double(x), Value::Int(y)) if matches!(op, Arithmetic::Pow) => {
+            Value::Double(zip_with(x, &y.mapv(|v| v as f64), |p, q| op.combine(p, q))?)
+        }
+        _ => {
+            return Err(format!(
+                "inputs of different types: {} and {}",
+                a.kind(),
+                b.kind()
+            ))
+        }
+    })
+}
+
 impl Binary {
     fn pair(&self, a: &Value, b: &Value) -> Result<Value, String> {
-        let op = self.0;
-        Ok(match (a, b) {
-            (Value::Float(x), Value::Float(y)) => {
-                Value::Float(zip_with(x, y, |p, q| op.combine(p, q))?)
-            }
-            (Value::Double(x), Value::Double(y)) => {
-                Value::Double(zip_with(x, y, |p, q| op.combine(p, q))?)
-            }
-            (Value::Int(x), Value::Int(y)) => {
-                let r = zip_with(x, y, |p, q| op.combine_int(p, q))?;
-                let mut out = ArrayD::zeros(r.raw_dim());
-                for (o, v) in out.iter_mut().zip(r) {
-                    *o = v?;
-                }
-                Value::Int(out)
-            }
-            // Pow may raise a real to an integer power.
-            (Value::Float(x), Value::Int(y)) if matches!(op, Arithmetic::Pow) => {
-                Value::Float(zip_with(x, &y.mapv(|v| v as f32), |p, q| op.combine(p, q))?)
-            }
-            (Value::Double(x), Value::Int(y)) if matches!(op, Arithmetic::Pow) => {
-                Value::Double(zip_with(x, &y.mapv(|v| v as f64), |p, q| op.combine(p, q))?)
-            }
-            _ => {
-                return Err(format!(
-                    "inputs of different types: {} and {}",
-                    a.kind(),
-                    b.kind()
-                ))
-            }
-        })
+        match self.0 {
+            Arithmetic::Add => pair_with::<Add>(a, b),
+            Arithmetic::Sub => pair_with::<Sub>(a, b),
+            Arithmetic::Mul => pair_with::<Mul>(a, b),
+            Arithmetic::Div => pair_with::<Div>(a, b),
+            Arithmetic::Pow => pair_with::<Pow>(a, b),
+            Arithmetic::Max => pair_with::<Max>(a, b),
+            Arithmetic::Min => pair_with::<Min>(a, b),
+            Arithmetic::Sum => pair_with::<Sum>(a, b),
+            Arithmetic::Mean => pair_with::<Mean>(a, b),
+        }
     }
 }
 

@@ -29,6 +29,33 @@ enum Function {
 }
 
 impl Function {
+    /// Applies the function to every element; the variant is matched once, so each loop is
+    /// specialised (and vectorised where it can be).
+    fn apply_all<T: Real>(self, a: &ndarray::ArrayD<T>) -> ndarray::ArrayD<T> {
+        use Function as F;
+        // Each arm applies a constant variant, so the per-element match folds away.
+        match self {
+            F::Relu => map_contiguous(a, |v| F::Relu.apply(v)),
+            F::Sigmoid => map_contiguous(a, |v| F::Sigmoid.apply(v)),
+            F::Tanh => map_contiguous(a, |v| F::Tanh.apply(v)),
+            F::Exp => map_contiguous(a, |v| F::Exp.apply(v)),
+            F::Log => map_contiguous(a, |v| F::Log.apply(v)),
+            F::Neg => map_contiguous(a, |v| F::Neg.apply(v)),
+            F::Abs => map_contiguous(a, |v| F::Abs.apply(v)),
+            F::Sqrt => map_contiguous(a, |v| F::Sqrt.apply(v)),
+            F::Reciprocal => map_contiguous(a, |v| F::Reciprocal.apply(v)),
+            F::Floor => map_contiguous(a, |v| F::Floor.apply(v)),
+            F::Ceil => map_contiguous(a, |v| F::Ceil.apply(v)),
+            F::Softplus => map_contiguous(a, |v| F::Softplus.apply(v)),
+            F::LeakyRelu(x) => map_contiguous(a, |v| F::LeakyRelu(x).apply(v)),
+            F::Elu(x) => map_contiguous(a, |v| F::Elu(x).apply(v)),
+            F::Selu(x, y) => map_contiguous(a, |v| F::Selu(x, y).apply(v)),
+            F::HardSigmoid(x, y) => map_contiguous(a, |v| F::HardSigmoid(x, y).apply(v)),
+            F::Clip(lo, hi) => map_contiguous(a, |v| F::Clip(lo, hi).apply(v)),
+        }
+    }
+
+    #[inline(always)]
     fn apply<T: Real>(self, x: T) -> T {
         let f = |v: f64| T::of(v);
         match self {
@@ -90,6 +117,17 @@ impl Function {
     }
 }
 
+/// `f` on every element, as a plain loop over the data when it is contiguous.
+fn map_contiguous<T: Real>(a: &ndarray::ArrayD<T>, f: impl Fn(T) -> T) -> ndarray::ArrayD<T> {
+    match a.as_slice() {
+        Some(s) => {
+            let v: Vec<T> = s.iter().map(|&x| f(x)).collect();
+            ndarray::ArrayD::from_shape_vec(a.raw_dim(), v).expect("same length")
+        }
+        None => a.mapv(f),
+    }
+}
+
 struct Elementwise {
     function: Function,
     /// Clip from opset 11: bounds as inputs 1 and 2.
@@ -120,7 +158,7 @@ impl Operator for Elementwise {
             );
         }
         let x = required(inputs, 0)?;
-        Ok(vec![onnx_real!(x, a => a.mapv(|v| function.apply(v)))?])
+        Ok(vec![onnx_real!(x, a => function.apply_all(a))?])
     }
 }
 
