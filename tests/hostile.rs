@@ -209,3 +209,85 @@ fn deeply_nested_and_non_utf8_graphs_are_refused() {
         assert!(err.contains(name), "{name}: {err}");
     }
 }
+
+/// A learner's name lands in Markdown tables, CSV files and plot legends: one that would break
+/// a table or carry markup is refused before anything runs.
+#[test]
+fn learner_names_that_would_break_a_table_are_refused() {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = tempfile::tempdir().unwrap();
+    for name in [
+        "a|b",
+        "two\nlines",
+        "<img src=x onerror=alert(1)>",
+        "*bold*",
+    ] {
+        let output = Command::new(assert_cmd::cargo::cargo_bin("agvplan"))
+            .current_dir(repo)
+            .args(["experiment", "--quiet", "--out-dir"])
+            .arg(out.path())
+            .arg("--learner")
+            .arg(format!("{name}=results/model-mlp.json"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{name:?}: {err}");
+        assert!(
+            err.contains("must start with a letter or digit"),
+            "{name:?}: {err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(out.path()).unwrap().count(),
+        0,
+        "nothing was written"
+    );
+}
+
+/// A label with a newline, a comma, a quote and a tab is written to CSV quoted, and reads back
+/// as the same label in the same column: it cannot add a row or a column.
+#[test]
+fn labels_with_newlines_and_separators_stay_one_csv_field() {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let hostile = "w0\n1,2,3,\"4\"\tfive";
+    let shipped = std::fs::read_to_string(repo.join("instances/jacksboro.json")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&shipped).unwrap();
+    for n in doc["nodes"].as_array_mut().unwrap() {
+        if n["label"].as_str() == Some("w0") {
+            n["label"] = hostile.into();
+        }
+    }
+    for e in doc["edges"].as_array_mut().unwrap() {
+        for end in ["u", "v"] {
+            if e[end].as_str() == Some("w0") {
+                e[end] = hostile.into();
+            }
+        }
+    }
+    let graph = dir.path().join("graph.json");
+    std::fs::write(&graph, doc.to_string()).unwrap();
+    let csv_path = dir.path().join("edges.csv");
+    let status = Command::new(assert_cmd::cargo::cargo_bin("agvplan"))
+        .current_dir(repo)
+        .args(["features", "--weather", "5,6,4", "--graph"])
+        .arg(&graph)
+        .arg("--out")
+        .arg(&csv_path)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let width = reader.headers().unwrap().len();
+    let mut seen = 0;
+    for record in reader.records() {
+        let record = record.unwrap();
+        assert_eq!(record.len(), width);
+        seen += (1..=2).filter(|&k| &record[k] == hostile).count();
+    }
+    assert!(seen > 0, "the label is in the file as itself");
+}

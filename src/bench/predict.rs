@@ -152,7 +152,7 @@ fn bench_on_this_thread(
             let _ = writeln!(
                 out,
                 "| {} | {case} | {rows} | {:.3} ms | {:.3} ms | {:.2} M | {peer_col} | {ratio} |",
-                m.name,
+                crate::plot::escape::markdown_cell(&m.name),
                 med * 1e3,
                 max * 1e3,
                 rows as f64 / med / 1e6

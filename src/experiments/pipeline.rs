@@ -109,6 +109,9 @@ pub fn run_experiment(
     if config.learners.is_empty() {
         return Err(Error::setting("learners", "name at least one learner"));
     }
+    for (name, _) in &config.learners {
+        check_learner_name(name)?;
+    }
     let files = config
         .learners
         .iter()
@@ -295,4 +298,23 @@ pub fn reliability_bins(path: &Path) -> Result<Vec<ReliabilityBin>> {
     };
     let v: serde_json::Value = serde_json::from_str(&text).map_err(bad)?;
     serde_json::from_value(v["test"]["reliability"].clone()).map_err(bad)
+}
+
+/// A learner's name lands in Markdown tables, CSV files, plot legends and file names: a letter
+/// or digit, then up to 31 letters, digits, spaces or `. _ + -`. Anything else (a `|`, a
+/// newline, markup) is refused rather than escaped, so every output reads it the same.
+pub fn check_learner_name(name: &str) -> Result<()> {
+    let mut chars = name.chars();
+    let first_ok = chars.next().is_some_and(|c| c.is_ascii_alphanumeric());
+    let rest_ok = chars.all(|c| c.is_ascii_alphanumeric() || " ._+-".contains(c));
+    if first_ok && rest_ok && name.len() <= 32 {
+        Ok(())
+    } else {
+        Err(Error::setting(
+            "learner",
+            format!(
+                "the name {name:?} must start with a letter or digit and hold at most 32 letters, digits, spaces or . _ + -"
+            ),
+        ))
+    }
 }

@@ -15,22 +15,33 @@ use super::data::{FeatureSet, EXTENDED_FEATURES};
 use crate::error::{Error, Location, Result};
 use crate::graph::{EdgeId, Graph};
 use crate::sim::Weather;
-use std::fmt::Write;
 use std::path::Path;
 
 /// The features file of `graph` under `weather` (see the module documentation).
 pub fn features_csv(graph: &Graph, weather: Weather) -> Result<String> {
     let x = edge_features(graph, weather, FeatureSet::Extended)?;
-    let mut out = format!("edge,u,v,{}\n", EXTENDED_FEATURES.join(","));
+    // The csv writer quotes a label with a separator, quote or newline: it stays one field.
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Internal(format!("writing the features: {e}"));
+    let mut header = vec!["edge", "u", "v"];
+    header.extend(EXTENDED_FEATURES);
+    w.write_record(&header).map_err(csv_err)?;
     for e in graph.edge_ids() {
         let (u, v) = graph.endpoints(e);
-        let _ = write!(out, "{},{},{}", e.index(), graph.label(u), graph.label(v));
-        for j in 0..EXTENDED_FEATURES.len() {
-            let _ = write!(out, ",{}", x[[e.index(), j]]);
-        }
-        out.push('\n');
+        let mut record = vec![
+            e.index().to_string(),
+            graph.label(u).to_string(),
+            graph.label(v).to_string(),
+        ];
+        record.extend((0..EXTENDED_FEATURES.len()).map(|j| x[[e.index(), j]].to_string()));
+        w.write_record(&record).map_err(csv_err)?;
     }
-    Ok(out)
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::Internal(format!("writing the features: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| Error::Internal(e.to_string()))
 }
 
 /// Reads a preferences file and sets every edge's preference (see the module documentation).
