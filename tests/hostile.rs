@@ -291,3 +291,103 @@ fn labels_with_newlines_and_separators_stay_one_csv_field() {
     }
     assert!(seen > 0, "the label is in the file as itself");
 }
+
+/// A real little-endian GeoTIFF fixture with its ImageWidth and ImageLength (tags 256, 257,
+/// in the first IFD) rewritten to `side`: every other tag, georeferencing included, is intact,
+/// so a reader that trusts the header sizes its buffer from it.
+fn tiff_bomb(side: u32) -> Vec<u8> {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut b = std::fs::read(repo.join("tests/fixtures/dem/etrs_tm35fin.tif")).unwrap();
+    assert_eq!(&b[..4], b"II*\0");
+    let ifd = u32::from_le_bytes(b[4..8].try_into().unwrap()) as usize;
+    let count = u16::from_le_bytes(b[ifd..ifd + 2].try_into().unwrap()) as usize;
+    let mut patched = 0;
+    for k in 0..count {
+        let e = ifd + 2 + 12 * k;
+        let tag = u16::from_le_bytes(b[e..e + 2].try_into().unwrap());
+        let kind = u16::from_le_bytes(b[e + 2..e + 4].try_into().unwrap());
+        if tag == 256 || tag == 257 {
+            if kind == 3 {
+                b[e + 8..e + 10].copy_from_slice(&(side.min(65_535) as u16).to_le_bytes());
+            } else {
+                b[e + 8..e + 12].copy_from_slice(&side.to_le_bytes());
+            }
+            patched += 1;
+        }
+    }
+    assert_eq!(patched, 2);
+    b
+}
+
+/// A little-endian TIFF of one float32 band whose consistent header claims `side` x `side`
+/// samples in one deflate strip of ten bytes (no georeferencing: the size check comes first).
+fn single_strip_bomb(side: u32) -> Vec<u8> {
+    let entries: [(u16, u16, u32); 10] = [
+        (256, 4, side), // ImageWidth, LONG
+        (257, 4, side), // ImageLength
+        (258, 3, 32),   // BitsPerSample, SHORT
+        (259, 3, 8),    // Compression: deflate
+        (262, 3, 1),    // PhotometricInterpretation: black is zero
+        (273, 4, 0),    // StripOffsets (set below)
+        (277, 3, 1),    // SamplesPerPixel
+        (278, 4, side), // RowsPerStrip
+        (279, 4, 10),   // StripByteCounts
+        (339, 3, 3),    // SampleFormat: IEEE float
+    ];
+    let data_at = 8 + 2 + entries.len() as u32 * 12 + 4;
+    let mut out = b"II*\0".to_vec();
+    out.extend_from_slice(&8u32.to_le_bytes());
+    out.extend_from_slice(&(entries.len() as u16).to_le_bytes());
+    for (tag, kind, value) in entries {
+        out.extend_from_slice(&tag.to_le_bytes());
+        out.extend_from_slice(&kind.to_le_bytes());
+        out.extend_from_slice(&1u32.to_le_bytes());
+        let value = if tag == 273 { data_at } else { value };
+        if kind == 3 {
+            out.extend_from_slice(&(value as u16).to_le_bytes());
+            out.extend_from_slice(&[0, 0]);
+        } else {
+            out.extend_from_slice(&value.to_le_bytes());
+        }
+    }
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&[0x78, 0x9c, 0x03, 0, 0, 0, 0, 1, 0, 0]);
+    out
+}
+
+#[test]
+fn tiff_headers_claiming_more_than_the_file_holds_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // A georeferenced fixture claiming 20,000 x 20,000 samples: the tiff crate finds its strips
+    // inconsistent with that.
+    refuses_dem(dir.path(), "patched.tif", &tiff_bomb(20_000));
+    // 1.6 GB of float32 claimed by a 150-byte file with a consistent single strip: agvplan's
+    // inflation bound refuses it before the decoder allocates.
+    let err = refuses_dem(dir.path(), "bomb.tif", &single_strip_bomb(20_000));
+    assert!(err.contains("claims"), "{err}");
+    // Found by the reader fuzzer under its memory cap: a 402-byte file whose GDAL_NODATA tag
+    // (42113) claims 2.4 GB, which the tiff crate allocated before reading.
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bytes = std::fs::read(repo.join("tests/fixtures/hostile/tiff-tag-count.tif")).unwrap();
+    let err = refuses_dem(dir.path(), "tag-count.tif", &bytes);
+    assert!(err.contains("tag 42113 claims"), "{err}");
+}
+
+/// An OpenStreetMap extract whose first blob header claims a 2 GiB blob, with nothing after.
+#[test]
+fn an_osm_blob_header_claiming_gigabytes_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // BlobHeader { type: "OSMHeader", datasize: 2^31 - 1 }, length-prefixed.
+    let mut header = vec![0x0a, 9];
+    header.extend_from_slice(b"OSMHeader");
+    header.extend_from_slice(&[0x18, 0xff, 0xff, 0xff, 0xff, 0x07]);
+    let mut bytes = (header.len() as u32).to_be_bytes().to_vec();
+    bytes.extend_from_slice(&header);
+    std::fs::write(dir.path().join("bomb.osm.pbf"), bytes).unwrap();
+    let (code, err) = run_limited(
+        &["osm", "--pbf", "bomb.osm.pbf", "--out", "out.json"],
+        dir.path(),
+    );
+    assert_eq!(code, Some(2), "exit {code:?}, stderr {err}");
+    assert!(err.contains("bomb.osm.pbf"), "{err}");
+}

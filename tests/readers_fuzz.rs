@@ -1,9 +1,12 @@
 //! Readers never panic: random bytes and mutations of a valid file (bytes flipped, cut,
 //! repeated, spliced in) fed to every reader. Each case must end in `Ok` or in an error that
-//! names the file; a panic fails the test.
+//! names the file; a panic fails the test, and so does an allocation past the process's 1 GiB
+//! address-space cap (the process aborts).
 //!
-//! Cases per reader: `AGVPLAN_FUZZ_CASES` (default 1,000; ten readers, so 10,000 in all). For a
-//! long run: `AGVPLAN_FUZZ_CASES=20000 cargo test --release --test readers_fuzz`.
+//! Cases per reader: `AGVPLAN_FUZZ_CASES` (default 1,000; ten readers, so 10,000 in all), from
+//! the seed `AGVPLAN_FUZZ_SEED` (default 29, so every run tries the same cases). For a long run:
+//! `AGVPLAN_FUZZ_CASES=20000 AGVPLAN_FUZZ_SEED=7 cargo test --release --test readers_fuzz`;
+//! `AGVPLAN_FUZZ_KEEP=FILE` keeps each case in FILE, so the one that aborted is there.
 
 use agvplan::error::Result;
 use proptest::prelude::*;
@@ -60,20 +63,50 @@ fn mutated(seed: Vec<u8>) -> impl Strategy<Value = Vec<u8>> {
     ]
 }
 
-/// Runs `read` on `cases()` mutations of `seed_file`, each written to a file named `name`.
+/// The address space of this test process (every reader case runs in it): 1 GiB, so a
+/// mutation that makes a reader allocate from a header alone aborts the test instead of
+/// swapping the machine. Set once, before the first case.
+fn cap_memory() {
+    static CAP: std::sync::Once = std::sync::Once::new();
+    CAP.call_once(|| {
+        #[cfg(unix)]
+        {
+            let limit = libc::rlimit {
+                rlim_cur: 1 << 30,
+                rlim_max: libc::RLIM_INFINITY,
+            };
+            // SAFETY: setrlimit only reads the struct it is given.
+            let rc = unsafe { libc::setrlimit(libc::RLIMIT_AS, &limit) };
+            assert_eq!(rc, 0, "setrlimit: {}", std::io::Error::last_os_error());
+        }
+    });
+}
+
+/// Runs `read` on `cases()` mutations of `seed_file`, each written to a file named `name`,
+/// under [`cap_memory`]'s limit.
 fn fuzz(seed_file: &str, name: &str, read: impl Fn(&Path) -> Result<()>) {
+    cap_memory();
     let seed = std::fs::read(repo(seed_file)).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join(name);
+    // A fixed seed (AGVPLAN_FUZZ_SEED to explore others): CI runs the same cases every time.
+    let rng_seed = std::env::var("AGVPLAN_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(29);
     let mut runner = TestRunner::new(Config {
         cases: cases(),
         failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(rng_seed),
         ..Config::default()
     });
     let (ok, errors) = (std::cell::Cell::new(0u32), std::cell::Cell::new(0u32));
     runner
         .run(&mutated(seed), |bytes| {
             std::fs::write(&path, &bytes).unwrap();
+            if let Ok(keep) = std::env::var("AGVPLAN_FUZZ_KEEP") {
+                std::fs::write(keep, &bytes).unwrap();
+            }
             match read(&path) {
                 Ok(()) => ok.set(ok.get() + 1),
                 Err(e) => {

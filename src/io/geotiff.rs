@@ -31,6 +31,9 @@ const LINEAR_METRE: u16 = 9001;
 /// Largest raster read: 400 million cells (3.2 GB as f64); a larger DEM must be cut first.
 pub const MAX_CELLS: u64 = 400_000_000;
 
+/// The most a TIFF's samples may outweigh the file: 4,096 to 1.
+pub const MAX_INFLATION: u64 = 4_096;
+
 /// Reads a GeoTIFF DEM.
 pub fn read(path: &Path) -> Result<ElevationRaster> {
     let bad =
@@ -40,6 +43,7 @@ pub fn read(path: &Path) -> Result<ElevationRaster> {
         source: e,
     })?;
     let tiff_err = |e: tiff::TiffError| bad(format!("not a readable TIFF: {e}"));
+    check_first_ifd(path).map_err(&bad)?;
     let mut limits = Limits::default();
     limits.decoding_buffer_size = (MAX_CELLS * 8) as usize;
     let mut dec = Decoder::new(std::io::BufReader::new(file))
@@ -56,13 +60,23 @@ pub fn read(path: &Path) -> Result<ElevationRaster> {
             "the grid needs at least 2 x 2 cells, got {width} x {height}"
         )));
     }
-    match dec.colortype().map_err(tiff_err)? {
-        ColorType::Gray(_) => {}
+    let bits = match dec.colortype().map_err(tiff_err)? {
+        ColorType::Gray(bits) => bits,
         other => {
             return Err(bad(format!(
                 "a DEM has one band of samples; this file is {other:?} (pick one band first, e.g. gdal_translate -b 1)"
             )))
         }
+    };
+    // No TIFF compression inflates more than about 4,096 to 1 (LZW's longest code strings;
+    // deflate reaches 1,032), so a header that claims more samples than that from the file's
+    // size is refused before the decoder allocates them.
+    let file_bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    let claimed = u64::from(width) * u64::from(height) * u64::from(bits.div_ceil(8).max(1));
+    if claimed > file_bytes.saturating_mul(MAX_INFLATION) {
+        return Err(bad(format!(
+            "the header claims {width} x {height} samples ({claimed} bytes), more than a file of {file_bytes} bytes holds at any TIFF compression"
+        )));
     }
     let f64_tag = |dec: &mut Decoder<_>, code: u16| -> Result<Option<Vec<f64>>> {
         match dec.find_tag(Tag::from_u16_exhaustive(code)) {
@@ -252,4 +266,94 @@ fn parse_geo_keys(dir: Option<&[u16]>) -> std::result::Result<GeoKeys, String> {
             })
             .collect(),
     ))
+}
+
+/// Checks that every entry of the first IFD claims no more bytes than the file holds: the
+/// `tiff` crate allocates a tag's `count x size` before reading it (a 400-byte file could ask
+/// for gigabytes). Classic TIFF and BigTIFF, either byte order.
+fn check_first_ifd(path: &Path) -> std::result::Result<(), String> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let len = f.metadata().map_err(|e| e.to_string())?.len();
+    let mut head = [0u8; 16];
+    if f.read(&mut head).map_err(|e| e.to_string())? < 8 {
+        return Ok(()); // too short: the decoder says so
+    }
+    let little = match &head[..2] {
+        b"II" => true,
+        b"MM" => false,
+        _ => return Ok(()),
+    };
+    let u16_at = |b: &[u8]| {
+        if little {
+            u16::from_le_bytes([b[0], b[1]])
+        } else {
+            u16::from_be_bytes([b[0], b[1]])
+        }
+    };
+    let u32_at = |b: &[u8]| {
+        let a = [b[0], b[1], b[2], b[3]];
+        if little {
+            u32::from_le_bytes(a)
+        } else {
+            u32::from_be_bytes(a)
+        }
+    };
+    let u64_at = |b: &[u8]| {
+        let a: [u8; 8] = b[..8].try_into().expect("8 bytes");
+        if little {
+            u64::from_le_bytes(a)
+        } else {
+            u64::from_be_bytes(a)
+        }
+    };
+    let big = u16_at(&head[2..4]) == 43;
+    let (ifd, count_width, entry_width) = if big {
+        (u64_at(&head[8..16]), 8u64, 20usize)
+    } else {
+        (u64::from(u32_at(&head[4..8])), 2u64, 12usize)
+    };
+    if ifd.saturating_add(count_width) > len {
+        return Ok(());
+    }
+    f.seek(SeekFrom::Start(ifd)).map_err(|e| e.to_string())?;
+    let mut n = [0u8; 8];
+    f.read_exact(&mut n[..count_width as usize])
+        .map_err(|e| e.to_string())?;
+    let entries = if big {
+        u64_at(&n)
+    } else {
+        u64::from(u16_at(&n))
+    };
+    if entries.saturating_mul(entry_width as u64) > len {
+        return Err(format!(
+            "the first IFD claims {entries} entries, more than the file's {len} bytes hold"
+        ));
+    }
+    let mut table = vec![0u8; entries as usize * entry_width];
+    if f.read_exact(&mut table).is_err() {
+        return Ok(()); // cut short: the decoder says so
+    }
+    for e in table.chunks(entry_width) {
+        let (tag, kind) = (u16_at(&e[0..2]), u16_at(&e[2..4]));
+        let count = if big {
+            u64_at(&e[4..12])
+        } else {
+            u64::from(u32_at(&e[4..8]))
+        };
+        let size: u64 = match kind {
+            1 | 2 | 6 | 7 => 1,
+            3 | 8 => 2,
+            4 | 9 | 11 | 13 => 4,
+            5 | 10 | 12 | 16 | 17 | 18 => 8,
+            _ => 1,
+        };
+        let claimed = u128::from(count) * u128::from(size);
+        if claimed > u128::from(len) {
+            return Err(format!(
+                "tag {tag} claims {claimed} bytes, more than the file's {len} bytes hold"
+            ));
+        }
+    }
+    Ok(())
 }
