@@ -391,3 +391,26 @@ fn an_osm_blob_header_claiming_gigabytes_is_refused() {
     assert_eq!(code, Some(2), "exit {code:?}, stderr {err}");
     assert!(err.contains("bomb.osm.pbf"), "{err}");
 }
+
+/// Edge lists have no size header (memory follows the text); what they hold is checked: bytes
+/// that are not UTF-8 and distances that are not finite non-negative numbers end with exit
+/// code 2 naming the file (and line).
+#[test]
+fn edge_lists_with_bad_bytes_or_numbers_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[u8], &str); 4] = [
+        ("latin1.tsv", b"caf\xe9 b 1.0\n", "latin1.tsv"),
+        ("inf.tsv", b"a b 1e999\n", "inf.tsv:1"),
+        ("negative.tsv", b"a b -5\n", "negative.tsv:1"),
+        ("nan.tsv", b"a b NaN\n", "nan.tsv:1"),
+    ];
+    for (name, bytes, names) in cases {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let (code, err) = run_limited(
+            &["solve", "--graph", name, "--start", "a", "--end", "b"],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(err.contains(names), "{name}: {err}");
+    }
+}
