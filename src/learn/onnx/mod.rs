@@ -148,27 +148,21 @@ impl OnnxModel {
             None => vec![5, 10],
         };
         let mut tried = Vec::new();
-        let mut program = Some(program);
         for width in widths {
             let Some(features) = feature_set_of(width) else {
                 return Err(format!(
                     "the input has {width} features; agvplan gives 5 (the paper's) or 10 (the extended set)"
                 ));
             };
-            let mut model = OnnxModel {
-                runtime: Runtime::Native(program.take().expect("one program")),
-                features,
-                reading,
-            };
-            match model.check_probe() {
-                Ok(()) => return Ok(model),
-                Err(e) => {
-                    tried.push(format!("{width} features: {e}"));
-                    let Runtime::Native(p) = model.runtime else {
-                        unreachable!()
-                    };
-                    program = Some(p);
+            match native_reading(&program, features, reading) {
+                Ok(reading) => {
+                    return Ok(OnnxModel {
+                        runtime: Runtime::Native(program),
+                        features,
+                        reading,
+                    })
                 }
+                Err(e) => tried.push(format!("{width} features: {e}")),
             }
         }
         Err(tried.join("; "))
@@ -179,7 +173,7 @@ impl OnnxModel {
         for features in [FeatureSet::Paper, FeatureSet::Extended] {
             match TractModel::load(path, features.names().len(), reading) {
                 Ok(t) => {
-                    let mut model = OnnxModel {
+                    let model = OnnxModel {
                         reading: t.reading,
                         runtime: Runtime::Tract(t),
                         features,
@@ -204,42 +198,9 @@ impl OnnxModel {
         }
     }
 
-    /// Runs a probe batch (all zeros, and a typical edge in moderate weather), resolves how the
-    /// output reads, and checks the outputs are probabilities.
-    fn check_probe(&mut self) -> std::result::Result<(), String> {
-        let width = self.features.names().len();
-        let mut x = Array2::zeros((2, width));
-        let typical = [5.0, 5.0, 5.0, 12.0, 600.0, 0.5, 0.2, 0.7, 4.0, 0.2];
-        for j in 0..width {
-            x[[1, j]] = typical[j];
-        }
-        if let Runtime::Native(program) = &self.runtime {
-            let out = run_native(program, &x)?;
-            let shape = out.shape();
-            let resolved = match &out {
-                Value::Maps { .. } => match self.reading {
-                    OnnxOutput::Auto | OnnxOutput::Classes => Ok(OnnxOutput::Classes),
-                    _ => Err(()),
-                },
-                _ => resolve_reading(self.reading, shape.len(), shape.get(1).map(|&w| w as i64)),
-            };
-            self.reading = resolved.map_err(|_| {
-                format!(
-                    "output {:?} ({}, shape {shape:?}) does not read as {:?} ([N], [N, 1], [N, 2] or ZipMap's maps)",
-                    program.output_name,
-                    out.kind(),
-                    self.reading
-                )
-            })?;
-        }
-        let p = self.run(&x)?;
-        match p.iter().find(|p| !(0.0..=1.0).contains(*p)) {
-            Some(bad) => Err(format!(
-                "the output read as {:?} gives {bad}, outside [0, 1]; declare how it reads (probability, logit or classes)",
-                self.reading
-            )),
-            None => Ok(()),
-        }
+    /// Runs the probe batch and checks the outputs are probabilities.
+    fn check_probe(&self) -> std::result::Result<(), String> {
+        check_range(&self.run(&probe_batch(self.features))?, self.reading)
     }
 
     fn run(&self, x: &Array2<f64>) -> std::result::Result<Vec<f64>, String> {
@@ -252,9 +213,7 @@ impl OnnxModel {
         for start in (0..rows.max(1)).step_by(chunk_rows) {
             let chunk = x.slice(ndarray::s![start..(start + chunk_rows).min(rows), ..]);
             let flat = match &self.runtime {
-                Runtime::Native(program) => {
-                    feasible_of(run_native(program, &chunk.to_owned())?, self.reading)?
-                }
+                Runtime::Native(program) => feasible_of(run_native(program, chunk)?, self.reading)?,
                 Runtime::Tract(t) => read_flat(t.run(&chunk.to_owned())?, self.reading),
             };
             p.extend(flat);
@@ -271,9 +230,56 @@ impl OnnxModel {
     }
 }
 
-fn run_native(program: &Program, x: &Array2<f64>) -> std::result::Result<Value, String> {
+/// The probe batch: all zeros, and a typical edge in moderate weather.
+fn probe_batch(features: FeatureSet) -> Array2<f64> {
+    let width = features.names().len();
+    let typical = [5.0, 5.0, 5.0, 12.0, 600.0, 0.5, 0.2, 0.7, 4.0, 0.2];
+    Array2::from_shape_fn((2, width), |(i, j)| if i == 1 { typical[j] } else { 0.0 })
+}
+
+/// An error unless every prediction is a probability.
+fn check_range(p: &[f64], reading: OnnxOutput) -> std::result::Result<(), String> {
+    match p.iter().find(|p| !(0.0..=1.0).contains(*p)) {
+        Some(bad) => Err(format!(
+            "the output read as {reading:?} gives {bad}, outside [0, 1]; declare how it reads (probability, logit or classes)"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// How the native program's output reads, from its value on the probe batch (which must
+/// then give probabilities).
+fn native_reading(
+    program: &Program,
+    features: FeatureSet,
+    reading: OnnxOutput,
+) -> std::result::Result<OnnxOutput, String> {
+    let out = run_native(program, probe_batch(features).view())?;
+    let shape = out.shape();
+    let resolved = match &out {
+        Value::Maps { .. } => match reading {
+            OnnxOutput::Auto | OnnxOutput::Classes => Ok(OnnxOutput::Classes),
+            _ => Err(()),
+        },
+        _ => resolve_reading(reading, shape.len(), shape.get(1).map(|&w| w as i64)),
+    }
+    .map_err(|_| {
+        format!(
+            "output {:?} ({}, shape {shape:?}) does not read as {reading:?} ([N], [N, 1], [N, 2] or ZipMap's maps)",
+            program.output_name,
+            out.kind(),
+        )
+    })?;
+    check_range(&feasible_of(out, resolved)?, resolved)?;
+    Ok(resolved)
+}
+
+fn run_native(
+    program: &Program,
+    x: ndarray::ArrayView2<f64>,
+) -> std::result::Result<Value, String> {
     let input = match program.input_type {
-        ElementType::Double => Value::Double(x.clone().into_dyn()),
+        ElementType::Double => Value::Double(x.to_owned().into_dyn()),
         _ => Value::Float(x.mapv(|v| v as f32).into_dyn()),
     };
     program.run(input)

@@ -80,6 +80,18 @@ pub fn required<'v>(inputs: &[Option<&'v Value>], i: usize) -> Result<&'v Value,
         .ok_or_else(|| format!("input {i} is required"))
 }
 
+/// The axis `axis` of a tensor of `rank` dimensions (negative counts from the end), or an
+/// error naming both.
+pub fn axis_index(axis: i64, rank: usize) -> Result<usize, String> {
+    let r = rank as i64;
+    let a = if axis < 0 { axis + r } else { axis };
+    if (0..r).contains(&a) {
+        Ok(a as usize)
+    } else {
+        Err(format!("axis {axis} out of range for rank {rank}"))
+    }
+}
+
 /// A 2-D view of a float or double tensor: `[N, F]`, or `[1, F]` for a 1-D tensor.
 pub fn as_matrix<T: Clone>(a: &ndarray::ArrayD<T>) -> Result<ndarray::ArrayView2<'_, T>, String> {
     match a.ndim() {

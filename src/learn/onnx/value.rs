@@ -89,6 +89,15 @@ impl Value {
         }
     }
 
+    /// A numeric tensor as `f32`: a float tensor borrowed, any other converted (the ONNX-ML
+    /// operators that compute in single precision take their input so).
+    pub fn as_f32(&self) -> Result<std::borrow::Cow<'_, ArrayD<f32>>, String> {
+        match self {
+            Value::Float(a) => Ok(std::borrow::Cow::Borrowed(a)),
+            other => Ok(std::borrow::Cow::Owned(other.to_f64()?.mapv(|v| v as f32))),
+        }
+    }
+
     /// A float or double tensor as `f64`, copied.
     pub fn to_f64(&self) -> Result<ArrayD<f64>, String> {
         match self {

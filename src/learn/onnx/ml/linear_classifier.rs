@@ -39,10 +39,7 @@ impl LinearClassifier {
 
 impl Operator for LinearClassifier {
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
-        let x = match required(inputs, 0)? {
-            Value::Float(a) => a.clone(),
-            other => other.to_f64()?.mapv(|v| v as f32),
-        };
+        let x = required(inputs, 0)?.as_f32()?;
         let m = as_matrix(&x)?;
         let width = m.ncols();
         if width == 0 || !self.coefficients.len().is_multiple_of(width) {

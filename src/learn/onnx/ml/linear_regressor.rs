@@ -30,10 +30,7 @@ impl LinearRegressor {
 
 impl Operator for LinearRegressor {
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
-        let x = match required(inputs, 0)? {
-            Value::Float(a) => a.clone(),
-            other => other.to_f64()?.mapv(|v| v as f32),
-        };
+        let x = required(inputs, 0)?.as_f32()?;
         let m = as_matrix(&x)?;
         if self.coefficients.len() != self.targets * m.ncols() {
             return Err(format!(

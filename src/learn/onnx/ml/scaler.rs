@@ -34,10 +34,7 @@ fn per_feature(values: &[f32], j: usize, width: usize) -> Result<f32, String> {
 
 impl Operator for Scaler {
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
-        let x = match required(inputs, 0)? {
-            Value::Float(a) => a.clone(),
-            other => other.to_f64()?.mapv(|v| v as f32),
-        };
+        let x = required(inputs, 0)?.as_f32()?;
         let m = as_matrix(&x)?;
         let width = m.ncols();
         let mut out = Array2::zeros(m.raw_dim());

@@ -429,6 +429,12 @@ impl<T: Real> TreeEnsemble<T> {
         }
     }
 
+    /// The scores of a `[N, F]` (or `[F]`) tensor, and its number of rows.
+    pub fn score_tensor(&self, x: &ndarray::ArrayD<T>) -> Result<(Scores, usize), String> {
+        let m = super::super::operator::as_matrix(x)?;
+        Ok((self.score(m)?, m.nrows()))
+    }
+
     /// The aggregated weights of every row of `x` (`[N, F]`, F above every feature read).
     pub fn score(&self, x: ArrayView2<T>) -> Result<Scores, String> {
         let (rows, width) = x.dim();

@@ -6,8 +6,8 @@
 //! weights (probabilities), `[logistic(-s), logistic(s)]` or `[-s, s]` for margins.
 
 use super::super::attributes::Attributes;
-use super::super::operator::{as_matrix, required, BuildError, Built, NodeContext, Operator};
-use super::super::value::{Real, Value};
+use super::super::operator::{required, BuildError, Built, NodeContext, Operator};
+use super::super::value::Value;
 use super::post_transform::{binary_columns, PostTransform, SecondClass};
 use super::tree_ensemble::{Aggregate, Scores, TreeEnsemble};
 use ndarray::{Array2, ArrayD};
@@ -179,14 +179,6 @@ impl TreeEnsembleClassifier {
     }
 }
 
-fn score_with<T: Real>(
-    ensemble: &TreeEnsemble<T>,
-    x: &ArrayD<T>,
-) -> Result<(Scores, usize), String> {
-    let m = as_matrix(x)?;
-    Ok((ensemble.score(m)?, m.nrows()))
-}
-
 impl Operator for TreeEnsembleClassifier {
     fn preferred_rows(&self) -> Option<usize> {
         Some(super::tree_ensemble::BLOCK_ROWS)
@@ -194,7 +186,7 @@ impl Operator for TreeEnsembleClassifier {
 
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
         let (scores, rows) = match required(inputs, 0)? {
-            Value::Float(a) => score_with(&self.single, a)?,
+            Value::Float(a) => self.single.score_tensor(a)?,
             other => {
                 let x = other.to_f64()?;
                 let ensemble = self
@@ -209,7 +201,7 @@ impl Operator for TreeEnsembleClassifier {
                     })
                     .as_ref()
                     .map_err(|e| e.clone())?;
-                score_with(ensemble, &x)?
+                ensemble.score_tensor(&x)?
             }
         };
         self.outputs(scores, rows)

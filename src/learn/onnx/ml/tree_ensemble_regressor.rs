@@ -4,11 +4,11 @@
 //! `post_transform`. With one target only PROBIT applies, as in onnxruntime.
 
 use super::super::attributes::Attributes;
-use super::super::operator::{as_matrix, required, BuildError, Built, NodeContext, Operator};
-use super::super::value::{Real, Value};
+use super::super::operator::{required, BuildError, Built, NodeContext, Operator};
+use super::super::value::Value;
 use super::post_transform::{probit, PostTransform};
 use super::tree_ensemble::{Aggregate, Scores, TreeEnsemble};
-use ndarray::{Array2, ArrayD};
+use ndarray::Array2;
 use std::sync::OnceLock;
 use tract_onnx::pb::NodeProto;
 
@@ -85,11 +85,6 @@ impl TreeEnsembleRegressor {
     }
 }
 
-fn score_with<T: Real>(e: &TreeEnsemble<T>, x: &ArrayD<T>) -> Result<(Scores, usize), String> {
-    let m = as_matrix(x)?;
-    Ok((e.score(m)?, m.nrows()))
-}
-
 impl Operator for TreeEnsembleRegressor {
     fn preferred_rows(&self) -> Option<usize> {
         Some(super::tree_ensemble::BLOCK_ROWS)
@@ -98,7 +93,7 @@ impl Operator for TreeEnsembleRegressor {
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
         let (scores, rows, trees, aggregate) = match required(inputs, 0)? {
             Value::Float(a) => {
-                let (s, r) = score_with(&self.single, a)?;
+                let (s, r) = self.single.score_tensor(a)?;
                 (s, r, self.single.trees(), self.single.aggregate())
             }
             other => {
@@ -113,7 +108,7 @@ impl Operator for TreeEnsembleRegressor {
                     })
                     .as_ref()
                     .map_err(|e| e.clone())?;
-                let (s, r) = score_with(e, &x)?;
+                let (s, r) = e.score_tensor(&x)?;
                 (s, r, e.trees(), e.aggregate())
             }
         };

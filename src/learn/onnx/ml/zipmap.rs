@@ -32,10 +32,7 @@ impl ZipMap {
 
 impl Operator for ZipMap {
     fn run(&self, inputs: &[Option<&Value>]) -> Result<Vec<Value>, String> {
-        let x = match required(inputs, 0)? {
-            Value::Float(a) => a.clone(),
-            other => other.to_f64()?.mapv(|v| v as f32),
-        };
+        let x = required(inputs, 0)?.as_f32()?;
         let m = as_matrix(&x)?;
         let keys = match &self.0 {
             MapKeys::Int(k) => k.len(),

@@ -1,7 +1,7 @@
 //! ArgMax and ArgMin (<https://onnx.ai/onnx/operators/onnx__ArgMax.html>): the index of the
 //! largest (smallest) element along `axis`, the first one unless `select_last_index`.
 
-use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::operator::{axis_index, required, Built, NodeContext, Operator};
 use crate::learn::onnx::value::Value;
 use ndarray::{ArrayD, Axis};
 
@@ -26,16 +26,7 @@ impl ArgExtreme {
     }
 
     fn compute<T: PartialOrd + Copy>(&self, a: &ArrayD<T>) -> Result<ArrayD<i64>, String> {
-        let rank = a.ndim() as i64;
-        let axis = if self.axis < 0 {
-            self.axis + rank
-        } else {
-            self.axis
-        };
-        if axis < 0 || axis >= rank {
-            return Err(format!("axis {} out of range for rank {rank}", self.axis));
-        }
-        let axis = Axis(axis as usize);
+        let axis = Axis(axis_index(self.axis, a.ndim())?);
         let mut out = a.map_axis(axis, |lane| {
             let mut best = 0usize;
             for (i, &v) in lane.iter().enumerate().skip(1) {

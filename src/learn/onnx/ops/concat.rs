@@ -1,6 +1,6 @@
 //! Concat (<https://onnx.ai/onnx/operators/onnx__Concat.html>).
 
-use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::operator::{axis_index, required, Built, NodeContext, Operator};
 use crate::learn::onnx::value::Value;
 use ndarray::{ArrayD, Axis};
 
@@ -19,13 +19,9 @@ impl Concat {
 }
 
 fn join<T: Clone>(parts: Vec<&ArrayD<T>>, axis: i64) -> Result<ArrayD<T>, String> {
-    let rank = parts[0].ndim() as i64;
-    let axis = if axis < 0 { axis + rank } else { axis };
-    if axis < 0 || axis >= rank.max(1) {
-        return Err(format!("axis {axis} out of range for rank {rank}"));
-    }
+    let axis = axis_index(axis, parts[0].ndim())?;
     let views: Vec<_> = parts.iter().map(|p| p.view()).collect();
-    ndarray::concatenate(Axis(axis as usize), &views).map_err(|e| e.to_string())
+    ndarray::concatenate(Axis(axis), &views).map_err(|e| e.to_string())
 }
 
 impl Operator for Concat {

@@ -3,7 +3,7 @@
 //! before opset 13 (18 for all but ReduceSum), as the second input after; no axes reduces all
 //! unless `noop_with_empty_axes`.
 
-use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::operator::{axis_index, required, Built, NodeContext, Operator};
 use crate::learn::onnx::value::{onnx_real, Real, Value};
 use ndarray::{ArrayD, Axis};
 
@@ -46,19 +46,11 @@ impl Reduce {
     }
 
     fn compute<T: Real>(&self, a: &ArrayD<T>, axes: &[i64]) -> Result<ArrayD<T>, String> {
-        let rank = a.ndim() as i64;
         let mut axes: Vec<usize> = if axes.is_empty() {
             (0..a.ndim()).collect()
         } else {
             axes.iter()
-                .map(|&x| {
-                    let x = if x < 0 { x + rank } else { x };
-                    if (0..rank).contains(&x) {
-                        Ok(x as usize)
-                    } else {
-                        Err(format!("axis {x} out of range for rank {rank}"))
-                    }
-                })
+                .map(|&x| axis_index(x, a.ndim()))
                 .collect::<Result<_, _>>()?
         };
         axes.sort_unstable();

@@ -1,7 +1,7 @@
 //! Operators that only reshape: Reshape, Flatten, Squeeze, Unsqueeze, Identity, Dropout (the
 //! identity at inference) and Shape (<https://onnx.ai/onnx/operators/>, each under its name).
 
-use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::operator::{axis_index, required, Built, NodeContext, Operator};
 use crate::learn::onnx::tensor::element_count;
 use crate::learn::onnx::value::Value;
 use ndarray::{ArrayD, IxDyn};
@@ -34,16 +34,6 @@ pub fn build(op_type: &str, node: &NodeContext) -> Built {
         "Shape" => Reshaping::Shape,
         _ => Reshaping::Identity,
     })))
-}
-
-fn axis_in(axis: i64, rank: usize) -> Result<usize, String> {
-    let r = rank as i64;
-    let a = if axis < 0 { axis + r } else { axis };
-    if (0..r).contains(&a) {
-        Ok(a as usize)
-    } else {
-        Err(format!("axis {axis} out of range for rank {rank}"))
-    }
 }
 
 impl Reshaper {
@@ -99,7 +89,7 @@ impl Reshaper {
                     Some(axes) => {
                         let drop: Vec<usize> = axes
                             .iter()
-                            .map(|&a| axis_in(a, from.len()))
+                            .map(|&a| axis_index(a, from.len()))
                             .collect::<Result<_, _>>()?;
                         if let Some(&bad) = drop.iter().find(|&&a| from[a] != 1) {
                             return Err(format!("axis {bad} of {from:?} is not 1"));
@@ -122,7 +112,7 @@ impl Reshaper {
                 let rank = from.len() + axes.len();
                 let mut at: Vec<usize> = axes
                     .iter()
-                    .map(|&a| axis_in(a, rank))
+                    .map(|&a| axis_index(a, rank))
                     .collect::<Result<_, _>>()?;
                 at.sort_unstable();
                 let mut shape = from.to_vec();

@@ -2,7 +2,7 @@
 //! `axis` (default -1) from opset 13; before, over the input flattened to 2-D at `axis`
 //! (default 1), which for the 2-D inputs of tabular models is the same.
 
-use crate::learn::onnx::operator::{required, Built, NodeContext, Operator};
+use crate::learn::onnx::operator::{axis_index, required, Built, NodeContext, Operator};
 use crate::learn::onnx::value::{onnx_real, Real, Value};
 use ndarray::{ArrayD, Axis};
 
@@ -25,16 +25,7 @@ impl Softmax {
     }
 
     fn compute<T: Real>(&self, a: &ArrayD<T>) -> Result<ArrayD<T>, String> {
-        let rank = a.ndim() as i64;
-        let axis = if self.axis < 0 {
-            self.axis + rank
-        } else {
-            self.axis
-        };
-        if axis < 0 || axis >= rank {
-            return Err(format!("axis {} out of range for rank {rank}", self.axis));
-        }
-        let axis = axis as usize;
+        let axis = axis_index(self.axis, a.ndim())?;
         let shape = a.shape().to_vec();
         // Before opset 13 the softmax runs over all axes from `axis` on.
         let (work, lane_axis) = if self.flatten && axis + 1 < a.ndim() {
