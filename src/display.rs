@@ -39,18 +39,21 @@ pub fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "-".to_string(), number)
 }
 
-/// A size in bytes for people: kB below a megabyte, MB (one decimal below ten) above.
+/// A size in bytes for people: kB below a megabyte, MB (one decimal below ten) up to ten
+/// gigabytes, GB (one decimal) above.
 ///
 /// ```
 /// use agvplan::display::bytes;
 /// assert_eq!(bytes(131_072), "131 kB");
 /// assert_eq!(bytes(4_250_000), "4.2 MB");
 /// assert_eq!(bytes(2_575_360_000), "2575 MB");
+/// assert_eq!(bytes(35_200_000_000), "35.2 GB");
 /// ```
 pub fn bytes(b: u64) -> String {
     match b {
         0..=999_499 => format!("{} kB", (b + 500) / 1000),
         999_500..=9_999_999 => format!("{:.1} MB", b as f64 / 1e6),
-        _ => format!("{} MB", b / 1_000_000),
+        10_000_000..=9_999_999_999 => format!("{} MB", b / 1_000_000),
+        _ => format!("{:.1} GB", b as f64 / 1e9),
     }
 }

@@ -26,7 +26,8 @@
 //! - [`planning`]: the public face ([`planning::solve`], [`planning::pareto_front`], settings,
 //!   reports, validation, replanning) over the model layer, solvers, reduction and engines;
 //! - [`experiments`], [`mod@bench`], [`plot`], [`display`]: the paper's experiment, the
-//!   benchmarks, pictures, and numbers for people.
+//!   benchmarks, pictures, and numbers for people;
+//! - [`memory`]: the run's memory budget, which readers and solvers keep to.
 
 #![warn(missing_docs)]
 
@@ -39,6 +40,7 @@ pub mod geo;
 pub mod graph;
 pub mod io;
 pub mod learn;
+pub mod memory;
 pub mod mission;
 pub mod planning;
 pub mod plot;

@@ -1,8 +1,9 @@
-//! Hostile input (issue 29; TSPLIB, ASCII grids, `.npz` archives, JSON and GeoJSON so far; ONNX
-//! tensors in `tests/onnx.rs`): a file whose header promises more than its body holds, or that
-//! nests without end, ends with exit code 2 and a message naming the file (and line), in a
-//! child process under a 512 MB address-space limit (so an allocation from the header alone
-//! would fail the test instead of the machine) and a 20 s guard.
+//! Hostile input (issue 29; every reader: TSPLIB, edge lists, JSON, Nav2 GeoJSON, ASCII grids,
+//! `.npz`, GeoTIFF, OpenStreetMap; ONNX tensors in `tests/onnx.rs`): a file whose header
+//! promises more than its body holds or than `--memory-limit` allows, or that nests without
+//! end, ends with exit code 2 and a message naming the file (and line), in a child process
+//! under a 512 MB address-space limit (so an allocation from the header alone would fail the
+//! test instead of the machine) and a 20 s guard.
 
 #![cfg(unix)]
 
@@ -413,4 +414,204 @@ fn edge_lists_with_bad_bytes_or_numbers_are_refused() {
         assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
         assert!(err.contains(names), "{name}: {err}");
     }
+}
+
+/// Nav2 route graphs (GeoJSON) have no size header either; ids, references, numbers, bytes and
+/// nesting are checked, each ending with exit code 2 and a message naming the file.
+#[test]
+fn nav2_graphs_with_bad_ids_references_numbers_or_bytes_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let node = |id: &str, x: &str| {
+        format!(
+            r#"{{"type": "Feature", "properties": {{"id": {id}, "frame": "map"}}, "geometry": {{"type": "Point", "coordinates": [{x}, 0.0]}}}}"#
+        )
+    };
+    let edge = |id: &str, from: &str, to: &str| {
+        format!(
+            r#"{{"type": "Feature", "properties": {{"id": {id}, "startid": {from}, "endid": {to}}}, "geometry": {{"type": "MultiLineString", "coordinates": []}}}}"#
+        )
+    };
+    let graph = |features: &[String]| {
+        format!(
+            r#"{{"type": "FeatureCollection", "features": [{}]}}"#,
+            features.join(", ")
+        )
+        .into_bytes()
+    };
+    let cases: [(&str, Vec<u8>, &str); 7] = [
+        (
+            "markup-id.geojson",
+            graph(&[node(r#""<script>alert(1)</script>""#, "0")]),
+            "'id' must be an integer",
+        ),
+        (
+            "overflow-id.geojson",
+            graph(&[node("9223372036854775808", "0")]),
+            "'id' must be an integer",
+        ),
+        (
+            "dangling.geojson",
+            graph(&[node("1", "0"), node("2", "5"), edge("10", "1", "99")]),
+            "refers to node 99",
+        ),
+        (
+            "twice.geojson",
+            graph(&[node("1", "0"), node("1", "5")]),
+            "defined twice",
+        ),
+        (
+            "huge-number.geojson",
+            graph(&[node("1", "1e999")]),
+            "invalid JSON",
+        ),
+        (
+            "nested.geojson",
+            graph(&[node(
+                "1",
+                &format!("{}0{}", "[".repeat(100), "]".repeat(100)),
+            )]),
+            "node 1",
+        ),
+        (
+            "latin1.geojson",
+            graph(&[node("1", "0")])
+                .into_iter()
+                .map(|b| if b == b'm' { 0xe9 } else { b })
+                .collect(),
+            "not UTF-8",
+        ),
+    ];
+    for (name, bytes, says) in cases {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let (code, err) = run_limited(
+            &["solve", "--graph", name, "--start", "1", "--end", "2"],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(err.contains(name), "{name}: {err}");
+        assert!(err.contains(says), "{name}: does not say {says:?}: {err}");
+    }
+}
+
+/// `--memory-limit` bounds what an honest input may claim too: a TSPLIB file whose body holds
+/// every city, a grid whose values are all there, a terrain build, an OpenStreetMap extract and
+/// a text on standard input end with exit code 2 naming the input and the limit, not with the
+/// allocation.
+#[test]
+fn inputs_over_the_memory_limit_are_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut tsp = String::from(
+        "NAME: big\nTYPE: TSP\nDIMENSION: 20000\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n",
+    );
+    for i in 1..=20_000 {
+        tsp.push_str(&format!("{i} {} {}\n", i % 173, i / 173));
+    }
+    tsp.push_str("EOF\n");
+    std::fs::write(dir.path().join("cities.tsp"), tsp).unwrap();
+    let mut grid = String::from("ncols 300\nnrows 300\nxllcorner 0\nyllcorner 0\ncellsize 30\n");
+    for r in 0..300 {
+        let row: Vec<String> = (0..300)
+            .map(|c| ((r * 7 + c * 3) % 50).to_string())
+            .collect();
+        grid.push_str(&row.join(" "));
+        grid.push('\n');
+    }
+    std::fs::write(dir.path().join("grid.asc"), grid).unwrap();
+    let repo = env!("CARGO_MANIFEST_DIR");
+    let osm = format!("{repo}/instances/osm/test.osm.pbf");
+    let solve = |graph: &str| -> Vec<String> {
+        ["solve", "--graph", graph, "--start", "1", "--end", "1"]
+            .map(String::from)
+            .to_vec()
+    };
+    let terrain = |extra: &[&str]| -> Vec<String> {
+        ["terrain", "--out", "out.json"]
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let cases: [(Vec<String>, &str, &str); 5] = [
+        // 20,000 honest cities: 9.6 GB of matrix and 25.6 GB of edges.
+        (solve("cities.tsp"), "256M", "cities.tsp:3"),
+        // 300 x 300 cells read (2.9 MB) but not built on (11.5 MB).
+        (
+            terrain(&["--dem", "grid.asc", "--window", "full"]),
+            "8M",
+            "grid.asc",
+        ),
+        // The same grid is not even read under 1 MB.
+        (
+            terrain(&["--dem", "grid.asc", "--window", "full"]),
+            "1M",
+            "grid.asc:1",
+        ),
+        (terrain(&["--procedural", "5000"]), "256M", "--procedural"),
+        (
+            [
+                "osm",
+                "--pbf",
+                &osm,
+                "--highways",
+                "all",
+                "--out",
+                "out.json",
+            ]
+            .map(String::from)
+            .to_vec(),
+            "256K",
+            "test.osm.pbf",
+        ),
+    ];
+    for (args, limit, names) in cases {
+        let mut args: Vec<&str> = args.iter().map(String::as_str).collect();
+        args.extend(["--memory-limit", limit]);
+        let (code, err) = run_limited(&args, dir.path());
+        assert_eq!(code, Some(2), "{args:?}: exit {code:?}, stderr {err}");
+        assert!(
+            err.contains(names),
+            "{args:?}: does not name {names}: {err}"
+        );
+        assert!(err.contains("memory limit"), "{args:?}: {err}");
+    }
+    // The grid itself is fine: under a budget that holds its build, it is a terrain.
+    let (code, err) = run_limited(
+        &[
+            "terrain",
+            "--dem",
+            "grid.asc",
+            "--window",
+            "full",
+            "--out",
+            "ok.json",
+            "--memory-limit",
+            "64M",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, Some(0), "{err}");
+}
+
+/// Standard input is held whole too, so it stops at the budget while it is read.
+#[test]
+fn standard_input_over_the_memory_limit_is_refused_while_read() {
+    use std::io::Write;
+    let mut child = Command::new(assert_cmd::cargo::cargo_bin("agvplan"))
+        .args([
+            "solve", "--graph", "-", "--format", "edgelist", "--start", "a", "--end", "b",
+        ])
+        .args(["--memory-limit", "4K"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    // More than the budget; the writer may see a closed pipe once agvplan has refused it.
+    let _ = stdin.write_all("a b 1.0\n".repeat(2_000).as_bytes());
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("memory limit"), "{err}");
 }

@@ -185,14 +185,15 @@ fn memory_limit_on_the_command_line() {
             "--end",
             "w12",
             "--mandatory",
-            "w3,w7,w30,w93,w120",
+            "w3,w7,w30,w93,w120,w150,w200,w250,w280,w60",
         ])
         .args([
             "--oracle",
             "--weather",
             "7,3,5",
+            // Above the file's 506 kB (held whole while read), below what the searches need.
             "--memory-limit",
-            "64K",
+            "600K",
             "--out",
         ])
         .arg(&out)
@@ -231,14 +232,15 @@ fn a_branch_and_cut_over_its_memory_limit_stops_with_its_walk_and_says_so() {
         a.extend(["--no-lp-bound", "--memory-limit", limit]);
         a
     };
-    let (v, _) = timed_json(&args("64K"));
+    // Above the 238 kB the complete graph takes to read, below what the search needs.
+    let (v, _) = timed_json(&args("512K"));
     assert_eq!(v["status"], "memory-limit");
     assert_eq!(v["stages"][0]["status"], "memory-limit");
     // The first walk (validated as every plan is), not the optimum's claim.
     assert!(v["distance"].as_f64().unwrap() >= 7542.0);
     let notes = v["notes"].to_string();
     assert!(
-        notes.contains("the branch and cut reached the memory limit (66 kB)"),
+        notes.contains("the branch and cut reached the memory limit (524 kB)"),
         "{notes}"
     );
     let (v, _) = timed_json(&args("1G"));

@@ -206,7 +206,9 @@ pub fn run_tsplib(
             .reduce(|a, b| a + b);
         let _ = writeln!(
             rows,
-            "| {name} | {n} | {} | {:?} | {} | {lower_bound} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
+            "| {} | {n} | {} | {:?} | {} | {lower_bound} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
+            // A file name from the user's folder.
+            crate::plot::escape::markdown_cell(name),
             format!("{:?}", report.engine).to_lowercase(),
             report.status,
             d.map_or("-".into(), |d| format!("{d:.0}")),

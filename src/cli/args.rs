@@ -197,12 +197,6 @@ pub struct PlanArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Memory budget of the Pareto searches, the DP and the branch and cut (e.g. 512M, 4G;
-    /// default: half the physical memory). `auto` switches from the DP to the reduced MILP,
-    /// and to the full MILP when the searches do not fit; a branch and cut that reaches it
-    /// stops with its best walk (status memory-limit).
-    #[arg(long, value_parser = super::planning::parse_memory_arg)]
-    pub memory_limit: Option<u64>,
 }
 
 impl PlanArgs {
@@ -225,10 +219,7 @@ impl PlanArgs {
             .lp_bound(!self.no_lp_bound)
             .connectivity(conn.into())
             .probe(self.probe.into())
-            .memory_limit(
-                self.memory_limit
-                    .unwrap_or_else(agvplan::planning::settings::default_memory_limit),
-            )
+            .memory_limit(agvplan::memory::limit())
     }
 }
 

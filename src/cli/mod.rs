@@ -27,6 +27,14 @@ use std::process::ExitCode;
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Memory budget of the run (e.g. 512M, 4G; default: half the physical memory). A file
+    /// whose header claims more, or a DEM whose terrain build would need more, is refused
+    /// before anything is allocated. It also bounds the Pareto searches, the DP and the branch
+    /// and cut: `auto` switches from the DP to the reduced MILP, and to the full MILP when the
+    /// searches do not fit; a branch and cut that reaches it stops with its best walk (status
+    /// memory-limit); a front stops with the points proven.
+    #[arg(long, global = true, value_parser = planning::parse_memory_arg)]
+    memory_limit: Option<u64>,
 }
 
 #[derive(Subcommand)]
@@ -73,6 +81,9 @@ enum Command {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    if let Some(bytes) = cli.memory_limit {
+        agvplan::memory::set_limit(bytes);
+    }
     match cli.command {
         Command::Solve(a) => planning::solve(a),
         Command::Pareto(a) => planning::pareto(a),

@@ -6,7 +6,6 @@ use agvplan::io::read_graph_document;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::front::MarkedFront;
 use agvplan::planning::model::export::{export_mission, ModelFormat};
-use agvplan::planning::settings::default_memory_limit;
 use agvplan::planning::settings::DEFAULT_EPS;
 use agvplan::planning::{pareto_front_within, Changes, FrontMethod, ReplanRequest, Replanner};
 use agvplan::plot::front::write_front_chart;
@@ -143,10 +142,6 @@ pub struct ParetoArgs {
     /// The front as GeoJSON: one walk feature per point, with its marks.
     #[arg(long)]
     geojson: Option<PathBuf>,
-    /// Memory budget of the searches and the DP (e.g. 512M, 4G; default: half the physical
-    /// memory). On reaching it the front holds the supported points, each exact, and says so.
-    #[arg(long, value_parser = parse_memory_arg)]
-    memory_limit: Option<u64>,
     /// Wall-clock budget in seconds for the front (reading aside). On reaching it the front
     /// holds the points proven so far, each exact, and says so (status `time-limit`).
     #[arg(long)]
@@ -171,7 +166,7 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
     let (doc, mission) = args.mission.load_document()?;
     let mut graph = doc.graph.clone();
     args.preferences.apply(&mut graph)?;
-    let limit = args.memory_limit.unwrap_or_else(default_memory_limit);
+    let limit = agvplan::memory::limit();
     if let Some(t) = args.time_limit {
         if !(t.is_finite() && t > 0.0) {
             bail!("--time-limit must be a positive number of seconds, got {t}");

@@ -73,6 +73,8 @@ pub fn parse(text: &str, path: Option<&Path>) -> Result<ElevationRaster> {
             format!("{cols} x {rows} cells is more than the {MAX_CELLS} agvplan reads"),
         ));
     }
+    // Each value is parsed from its text into an f64 (the sample) and then the grid.
+    super::raster::check_read(cols as u64, rows as u64, 8).map_err(|m| at(1, m))?;
     let (dx, dy) = match (get("cellsize"), get("dx"), get("dy")) {
         (Some(c), _, _) => (c, c),
         (None, Some(x), Some(y)) => (x, y),

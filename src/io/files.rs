@@ -13,18 +13,61 @@ pub fn is_stdio(path: &Path) -> bool {
     path.as_os_str() == STDIO
 }
 
-/// The whole text of `path`, or of standard input for `-`.
+/// The whole text of `path`, or of standard input for `-`; a text longer than the run's
+/// memory budget ([`crate::memory`]) is refused before it is read.
 pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = read_bytes(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        Error::parse(
+            crate::error::Location::new(Some(path.to_path_buf()), Some(line)),
+            format!(
+                "not UTF-8 text: byte 0x{:02X} (save the file as UTF-8)",
+                bytes[at]
+            ),
+        )
+    })
+}
+
+/// The whole content of `path`, or of standard input for `-`, if it fits the run's memory
+/// budget ([`crate::memory`]): a file's size is checked before it is read, standard input
+/// while it is.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
     };
+    let limit = crate::memory::limit();
+    let too_big = |size: u64| {
+        crate::memory::check(size, "holding the file").map_err(|m| {
+            Error::parse(
+                crate::error::Location::new(Some(path.to_path_buf()), None),
+                m,
+            )
+        })
+    };
     if is_stdio(path) {
-        let mut text = String::new();
-        std::io::stdin().read_to_string(&mut text).map_err(io)?;
-        Ok(text)
+        let mut bytes = Vec::new();
+        std::io::stdin()
+            .lock()
+            .take(limit.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        too_big(bytes.len() as u64)?;
+        Ok(bytes)
     } else {
-        std::fs::read_to_string(path).map_err(io)
+        let file = std::fs::File::open(path).map_err(io)?;
+        let size = file.metadata().map_err(io)?.len();
+        too_big(size)?;
+        let mut bytes = Vec::with_capacity(size as usize);
+        // A file that grows while it is read still stops at the budget.
+        file.take(limit.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        too_big(bytes.len() as u64)?;
+        Ok(bytes)
     }
 }
 

@@ -78,6 +78,12 @@ pub fn read(path: &Path) -> Result<ElevationRaster> {
             "the header claims {width} x {height} samples ({claimed} bytes), more than a file of {file_bytes} bytes holds at any TIFF compression"
         )));
     }
+    super::raster::check_read(
+        u64::from(width),
+        u64::from(height),
+        u64::from(bits.div_ceil(8).max(1)),
+    )
+    .map_err(&bad)?;
     let f64_tag = |dec: &mut Decoder<_>, code: u16| -> Result<Option<Vec<f64>>> {
         match dec.find_tag(Tag::from_u16_exhaustive(code)) {
             Ok(None) => Ok(None),

@@ -79,6 +79,13 @@ pub fn check_npz(path: &Path) -> Result<()> {
                 "entry {name:?}: {claimed} bytes, more than the {MAX_ARRAY_BYTES} agvplan reads"
             )));
         }
+        // Read as it is, then as f64 elevations with their mask: at most one cell a byte.
+        let claimed = claimed as u64;
+        crate::memory::check(
+            claimed.saturating_add(claimed.saturating_mul(crate::io::raster::READ_BYTES_PER_CELL)),
+            &format!("reading entry {name:?}"),
+        )
+        .map_err(&bad)?;
     }
     Ok(())
 }

@@ -88,7 +88,13 @@ impl Default for HighwayFilter {
     }
 }
 
-/// Reads the chosen highways of a PBF extract (two passes: the ways, then their nodes).
+/// Bytes a kept way's node reference costs until the graph is built: the reference, the set of
+/// wanted nodes, their coordinates, and the graph's nodes and edges (petgraph's links, the
+/// edge's geometry and attributes) at about one each a reference.
+const BYTES_PER_REF: u64 = 256;
+
+/// Reads the chosen highways of a PBF extract (two passes: the ways, then their nodes); the
+/// ways kept may cost at most the run's memory budget ([`crate::memory`]).
 pub fn read(path: &Path, filter: &HighwayFilter) -> Result<OsmExtract> {
     let bad = |e: osmpbf::Error| {
         Error::parse(
@@ -109,8 +115,16 @@ pub fn read(path: &Path, filter: &HighwayFilter) -> Result<OsmExtract> {
         file: Some(path.to_path_buf()),
         ..OsmExtract::default()
     };
+    // What the kept ways will cost, counted as they stream by: an extract has no header that
+    // says how much it holds, so the budget is checked against what is kept.
+    let mut refs_kept = 0u64;
+    let budget = crate::memory::limit();
+    let mut over_budget = false;
     open()?
         .for_each(|element| {
+            if over_budget {
+                return;
+            }
             if let Element::Way(w) = element {
                 let mut tags = BTreeMap::new();
                 let mut highway = None;
@@ -123,17 +137,37 @@ pub fn read(path: &Path, filter: &HighwayFilter) -> Result<OsmExtract> {
                     }
                 }
                 match highway {
-                    Some(h) if filter.keeps(&h) => out.ways.push(OsmWay {
-                        id: w.id(),
-                        refs: w.refs().collect(),
-                        tags,
-                    }),
+                    Some(h) if filter.keeps(&h) => {
+                        let refs: Vec<i64> = w.refs().collect();
+                        refs_kept += refs.len() as u64;
+                        over_budget = refs_kept.saturating_mul(BYTES_PER_REF) > budget;
+                        out.ways.push(OsmWay {
+                            id: w.id(),
+                            refs,
+                            tags,
+                        });
+                    }
                     Some(_) => out.other_highways += 1,
                     None => {}
                 }
             }
         })
         .map_err(bad)?;
+    if over_budget {
+        let m = crate::memory::check(
+            refs_kept.saturating_mul(BYTES_PER_REF),
+            &format!(
+                "the {} ways kept so far ({refs_kept} node references)",
+                out.ways.len()
+            ),
+        )
+        .err()
+        .unwrap_or_default();
+        return Err(Error::parse(
+            Location::new(Some(path.to_path_buf()), None),
+            format!("{m}; keep fewer highway types (--highways)"),
+        ));
+    }
     let wanted: HashSet<i64> = out
         .ways
         .iter()

@@ -4,6 +4,20 @@
 use crate::geo::Crs;
 use ndarray::Array2;
 
+/// Bytes a reader holds for each cell besides the file's own sample: the f64 elevation, its
+/// missing-cell mask and the mask's transient copy.
+pub const READ_BYTES_PER_CELL: u64 = 24;
+
+/// An error message unless reading `cols x rows` cells of `sample_bytes` each fits the run's
+/// memory budget ([`crate::memory`]).
+pub fn check_read(cols: u64, rows: u64, sample_bytes: u64) -> Result<(), String> {
+    let cells = cols.saturating_mul(rows);
+    crate::memory::check(
+        cells.saturating_mul(sample_bytes + READ_BYTES_PER_CELL),
+        &format!("reading {cols} x {rows} cells"),
+    )
+}
+
 /// A single-band elevation raster, row 0 north.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElevationRaster {

@@ -347,6 +347,8 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
             format!("node {missing} has no coordinates"),
         ));
     }
+    crate::memory::check(graph_bytes(n), &format!("the complete graph on {n} cities"))
+        .map_err(|m| Error::parse(at(dimension_line), m))?;
     // Distance matrix (upper triangle used), with the line each explicit entry came from.
     let mut dist = vec![vec![0.0f64; n]; n];
     let mut origin = vec![vec![None::<usize>; n]; n];
@@ -408,6 +410,18 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<Graph> {
         }
     }
     Ok(builder.build())
+}
+
+/// Bytes of reading a TSPLIB file of `n` cities: the distance matrix and the line of each
+/// entry (24 bytes a pair), then the complete graph's edges (128 bytes each, with petgraph's
+/// links and the edge's attribute map). The body may be small: coordinates are 2 numbers a city.
+fn graph_bytes(n: usize) -> u64 {
+    let n = n as u64;
+    let pairs = n.saturating_mul(n);
+    let edges = pairs / 2;
+    pairs
+        .saturating_mul(24)
+        .saturating_add(edges.saturating_mul(128))
 }
 
 /// Entries of an explicit matrix of dimension `n` in layout `fmt` (in `u128`: a header may

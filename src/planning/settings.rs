@@ -126,16 +126,10 @@ pub struct SolveSettings {
     pub memory_limit: u64,
 }
 
-/// The default memory budget: half the machine's physical memory (from `/proc/meminfo`), or
-/// 4 GiB where that cannot be read.
+/// The default memory budget: the run's ([`crate::memory::limit`]; unless set, half the
+/// machine's physical memory).
 pub fn default_memory_limit() -> u64 {
-    let total_kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|m| {
-        m.lines()
-            .find(|l| l.starts_with("MemTotal:"))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|kb| kb.parse::<u64>().ok())
-    });
-    total_kb.map_or(4 << 30, |kb| kb * 1024 / 2)
+    crate::memory::limit()
 }
 
 /// Parses a memory size: bytes, or a number with `K`, `M`, `G` (powers of 1024; a trailing `B`

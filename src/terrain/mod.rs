@@ -125,7 +125,23 @@ pub fn terrain_of(doc: &GraphDocument) -> Result<Option<Terrain>> {
     }))
 }
 
-/// Loads the terrain, computes its hidden fields and builds the waypoint graph.
+/// Bytes the terrain build holds for each cell of its grid: the terrain's fields (elevation,
+/// slope, roughness, streams), the hidden fields and their noise. Measured 101 bytes a cell at
+/// 1 and 4 million cells (procedural and `.asc`, peak resident memory); rounded up.
+pub const BUILD_BYTES_PER_CELL: u64 = 128;
+
+/// An error message unless building a terrain on `rows x cols` cells fits the run's memory
+/// budget ([`crate::memory`]).
+pub fn check_build_memory(rows: usize, cols: usize) -> std::result::Result<(), String> {
+    let cells = (rows as u64).saturating_mul(cols as u64);
+    crate::memory::check(
+        cells.saturating_mul(BUILD_BYTES_PER_CELL),
+        &format!("building a terrain on {rows} x {cols} cells"),
+    )
+}
+
+/// Loads the terrain, computes its hidden fields and builds the waypoint graph; a grid whose
+/// build needs more than the run's memory budget is refused first ([`check_build_memory`]).
 pub fn build(
     source: &TerrainSource,
     params: &waypoints::WaypointParams,
@@ -133,12 +149,18 @@ pub fn build(
     let terrain = match source {
         TerrainSource::Dem { path, window } => {
             let full = Terrain::from_file(path)?;
-            match window {
+            let terrain = match window {
                 Some([r, c, h, w]) => full.window(*r, *c, *h, *w)?,
                 None => full,
-            }
+            };
+            check_build_memory(terrain.rows(), terrain.cols()).map_err(|m| {
+                let m = format!("{m}; or build on a window of it (--window)");
+                Error::parse(crate::error::Location::new(Some(path.clone()), None), m)
+            })?;
+            terrain
         }
         TerrainSource::Procedural { size } => {
+            check_build_memory(*size, *size).map_err(|m| Error::setting("procedural", m))?;
             procedural::fractal_terrain(*size, 30.0, 300.0, params.seed)
         }
     };

@@ -115,6 +115,8 @@ impl OnnxModel {
                 "{size} bytes, more than the {MAX_MODEL_BYTES} an ONNX model may have here"
             )));
         }
+        // The file, its decoded protobuf and the compiled program: about three copies.
+        crate::memory::check(size.saturating_mul(3), "loading the model").map_err(bad)?;
         let bytes = std::fs::read(path).map_err(io)?;
         let proto = tract_onnx::pb::ModelProto::decode(bytes.as_slice())
             .map_err(|e| bad(format!("not an ONNX model ({e})")))?;
