@@ -74,6 +74,56 @@ fn solve_json_on_tsplib() {
     assert!(v["lower_bound"].as_f64().unwrap() <= 2085.0 + 1e-3);
 }
 
+/// The gap is the objective against the best proven bound: 0 for a proven optimum, whatever
+/// the LP bound says; the LP bound is its own field, with its status.
+#[test]
+fn a_proven_optimum_has_gap_zero_and_the_lp_bound_its_own_status() {
+    let berlin = "instances/tsplib/berlin52.tsp";
+    let all = ["1", "1", "all"];
+    for args in [&["--engine", "milp"][..], &["--engine", "reduced"][..]] {
+        let always: Vec<&str> = args
+            .iter()
+            .copied()
+            .chain(["--lp-bound", "always"])
+            .collect();
+        let v = solve_json(berlin, all, &always);
+        assert_eq!(v["status"], "optimal", "{args:?}");
+        assert_eq!(v["gap"], 0.0, "{args:?}");
+        assert_eq!(v["lower_bound"], v["distance"], "{args:?}");
+        let lp = &v["lp_bound"];
+        assert_eq!(lp["status"], "solved", "{args:?}: {lp}");
+        let value = lp["value"].as_f64().unwrap();
+        // A bound, and not the optimum itself: the relaxation is fractional on berlin52.
+        assert!(
+            value <= 7542.0 + 1e-3 && value > 5000.0,
+            "{args:?}: {value}"
+        );
+        assert!(lp["seconds"].as_f64().unwrap() >= 0.0);
+        assert_eq!(
+            v["stages"].as_array().unwrap().last().unwrap()["lp_status"],
+            "solved"
+        );
+    }
+    let never = solve_json(berlin, all, &["--no-lp-bound"]);
+    assert_eq!(never["gap"], 0.0);
+    assert_eq!(never["lp_bound"]["status"], "skipped");
+    assert!(never["lp_bound"]["note"]
+        .as_str()
+        .unwrap()
+        .contains("never"));
+    // The default runs it beside the search: solved or abandoned, never holding up the answer.
+    let auto = solve_json(berlin, all, &[]);
+    assert_eq!(auto["gap"], 0.0);
+    let status = auto["lp_bound"]["status"].as_str().unwrap();
+    let one_core = auto["lp_bound"]["note"]
+        .as_str()
+        .is_some_and(|n| n.contains("one core"));
+    assert!(
+        ["solved", "abandoned"].contains(&status) || one_core,
+        "{status}"
+    );
+}
+
 #[test]
 fn solve_json_on_edge_list_lex() {
     let mission = ["depot", "goal", "c,d"];

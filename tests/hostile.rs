@@ -14,7 +14,10 @@ use std::time::{Duration, Instant};
 
 const ADDRESS_SPACE: u64 = 512 << 20;
 
-/// Runs agvplan with `args` under the limits; its exit code and standard error.
+/// Runs agvplan with `args` under the limits; its exit code and standard error. A refusal
+/// (exit code 2) must take under a second and 100 MB resident.
+// The child is reaped by wait4, which also gives its peak memory.
+#[allow(clippy::zombie_processes)]
 fn run_limited(args: &[&str], dir: &std::path::Path) -> (Option<i32>, String) {
     let mut cmd = Command::new(assert_cmd::cargo::cargo_bin("agvplan"));
     cmd.args(args)
@@ -36,16 +39,22 @@ fn run_limited(args: &[&str], dir: &std::path::Path) -> (Option<i32>, String) {
     }
     let mut child = cmd.spawn().expect("spawn agvplan");
     let started = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
+    let pid = child.id() as libc::pid_t;
+    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
+    loop {
+        // SAFETY: pid is our child, not yet reaped; status and usage are valid pointers.
+        let r = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
+        assert!(r >= 0, "wait4 failed");
+        if r == pid {
+            break;
         }
         if started.elapsed() > Duration::from_secs(20) {
             child.kill().unwrap();
             panic!("agvplan {args:?} ran for 20 s");
         }
-        std::thread::sleep(Duration::from_millis(10));
-    };
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let seconds = started.elapsed().as_secs_f64();
     let mut err = String::new();
     child
         .stderr
@@ -53,7 +62,18 @@ fn run_limited(args: &[&str], dir: &std::path::Path) -> (Option<i32>, String) {
         .unwrap()
         .read_to_string(&mut err)
         .unwrap();
-    (status.code(), err)
+    let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
+    // What the issue asks of a refusal: well under a second and a few MB (the binary itself
+    // is about 15 MB resident).
+    if code == Some(2) {
+        let peak = usage.ru_maxrss as u64 * 1024;
+        assert!(
+            peak < 100 << 20,
+            "agvplan {args:?}: {peak} bytes resident to refuse"
+        );
+        assert!(seconds < 1.0, "agvplan {args:?}: {seconds:.2} s to refuse");
+    }
+    (code, err)
 }
 
 #[test]

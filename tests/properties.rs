@@ -22,7 +22,11 @@ fn run(
         .objective(objective)
         .engine(engine)
         .connectivity(ConnectivityChoice::Fixed(conn))
-        .lp_bound(matches!(engine, Engine::Full | Engine::Reduced));
+        .lp_bound(if matches!(engine, Engine::Full | Engine::Reduced) {
+            agvplan::planning::LpBound::Always
+        } else {
+            agvplan::planning::LpBound::Never
+        });
     let r = solve(&case.graph, &case.mission, &settings).expect("solve succeeds");
     if let Some(p) = &r.plan {
         // The library validated it; check again from outside.

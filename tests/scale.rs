@@ -88,7 +88,7 @@ fn a_tiny_memory_budget_stops_the_front_with_exact_supported_points() {
     let settings = SolveSettings::default()
         .objective(Objective::Lex { eps: 0.05 })
         .memory_limit(1 << 16)
-        .lp_bound(false);
+        .lp_bound(agvplan::planning::LpBound::Never);
     let r = solve(&g, &m, &settings).unwrap();
     assert_eq!(r.status, SolveStatus::Optimal);
     assert_eq!(r.engine, agvplan::planning::settings::Engine::Full);
@@ -124,7 +124,7 @@ fn pareto_searches_over_the_budget_switch_auto_to_the_full_milp() {
     let m = mission(&g, &[0, 50, 10, 20, 30, 40, 60, 70]);
     let settings = SolveSettings::default()
         .objective(Objective::Lex { eps: 0.0 })
-        .lp_bound(false);
+        .lp_bound(agvplan::planning::LpBound::Never);
     let free = solve(&g, &m, &settings).unwrap();
     assert_eq!(free.status, SolveStatus::Optimal);
     let tight = solve(&g, &m, &settings.memory_limit(1 << 14)).unwrap();
@@ -365,7 +365,7 @@ fn the_reduced_engine_with_root_bound_restrictions_equals_the_dp_on_the_street_g
                 let settings = SolveSettings::default()
                     .objective(objective)
                     .engine(engine)
-                    .lp_bound(false);
+                    .lp_bound(agvplan::planning::LpBound::Never);
                 solve(&g, &m, &settings).unwrap()
             };
             let (reduced, dp) = (at(Engine::Reduced), at(Engine::Dp));

@@ -46,14 +46,18 @@ fn pcmco_on_the_shipped_network_does_not_collapse_into_pco() {
                 CostKind::Expected,
             )
             .unwrap();
-            let pco = solve(&g, &mission, &SolveSettings::default().lp_bound(false))
-                .unwrap()
-                .plan
-                .unwrap();
+            let pco = solve(
+                &g,
+                &mission,
+                &SolveSettings::default().lp_bound(agvplan::planning::LpBound::Never),
+            )
+            .unwrap()
+            .plan
+            .unwrap();
             let settings = SolveSettings::default()
                 .objective(Objective::Probe)
                 .probe(Probe::Ordered)
-                .lp_bound(false);
+                .lp_bound(agvplan::planning::LpBound::Never);
             let pcmco = solve(&g, &mission, &settings).unwrap().plan.unwrap();
             n += 1;
             if pcmco.distance > pco.distance * (1.0 + 1e-9) {

@@ -98,8 +98,7 @@ pub fn run(config: &BenchConfig, progress: &mut dyn FnMut(String)) -> Result<Str
                     let settings = SolveSettings::default()
                         .objective(*objective)
                         .engine(*engine)
-                        .time_limit(Some(config.time_limit))
-                        .lp_bound(*engine == Engine::Full);
+                        .time_limit(Some(config.time_limit));
                     let report = solve(&graph, &mission, &settings)?;
                     let s = sample(&report);
                     progress(format!(
@@ -236,7 +235,7 @@ pub fn run_with_targets(
         ..Default::default()
     };
     let terrain = super::pareto::run_pareto(&pareto, terrain, progress)?;
-    let tsplib_settings = SolveSettings::default().lp_bound(false);
+    let tsplib_settings = SolveSettings::default();
     let bench = super::tsplib::TsplibBench::default();
     let tsplib = super::tsplib::run_tsplib(tsplib_dir, &tsplib_settings, &bench, progress)?;
     table.push('\n');

@@ -103,7 +103,9 @@ pub fn run_scale(
          preferences seeded integers 0..9 (seed {seed}); missions seeded random node sets. Each case is one \
          `agvplan` child process: wall time and peak resident memory (`ru_maxrss`) are its own. \
          Measured on this machine in one run.\n\n\
-         | case | mandatory | seconds | peak memory | outcome |\n|---|---|---|---|---|\n",
+         `seconds` is the default command's; for `solve`, `engine only` is the same command with \
+         `--lp-bound never` (the search without the clarabel bound beside it), run right after.\n\n\
+         | case | mandatory | seconds | engine only | peak memory | outcome |\n|---|---|---|---|---|---|\n",
         doc.graph.node_count(),
         doc.graph.edge_count()
     );
@@ -115,8 +117,16 @@ pub fn run_scale(
                progress: &mut dyn FnMut(String)|
      -> Result<f64> {
         let m = measure(program, &args)?;
+        // A solve again without the LP bound: the default's cost over the engine shows.
+        let engine = if args.first().is_some_and(|c| c == "solve") {
+            let mut never = args.clone();
+            never.extend(["--lp-bound", "never"].map(String::from));
+            format!("{:.2}", measure(program, &never)?.seconds)
+        } else {
+            "-".into()
+        };
         let line = format!(
-            "| {case} | {k} | {:.2} | {:.0} MB | {} |\n",
+            "| {case} | {k} | {:.2} | {engine} | {:.0} MB | {} |\n",
             m.seconds,
             m.peak_bytes as f64 / 1e6,
             m.outcome.trim()
@@ -129,7 +139,7 @@ pub fn run_scale(
     let median_row = |case: &str, k: usize, times: Vec<f64>, table: &mut String| {
         let max = times.iter().copied().fold(f64::NAN, f64::max);
         table.push_str(&format!(
-            "| {case}: median of {} (max {max:.2}) | {k} | {:.2} | | |\n",
+            "| {case}: median of {} (max {max:.2}) | {k} | {:.2} | | | |\n",
             times.len(),
             super::median(times).unwrap_or(f64::NAN)
         ));
@@ -169,7 +179,7 @@ pub fn run_scale(
         let labels = write_graph(&doc, &path)?;
         let terrain_arg = path.display().to_string();
         table.push_str(&format!(
-            "| *procedural terrain: {waypoints} waypoints, {} edges ({size}x{size} cells, seed {seed}), oracle preferences at weather 6,2,3* | | | | |\n",
+            "| *procedural terrain: {waypoints} waypoints, {} edges ({size}x{size} cells, seed {seed}), oracle preferences at weather 6,2,3* | | | | | |\n",
             doc.graph.edge_count()
         ));
         let mut pick_terrain = |n: usize| {
@@ -236,9 +246,9 @@ fn front_args(graph: &str, labels: &[String], out: &str, extra: &[&str]) -> Vec<
     args
 }
 
-/// `agvplan solve --objective lex --eps EPS` on a mission, without the LP bound.
+/// `agvplan solve --objective lex --eps EPS` on a mission, the default command otherwise.
 fn lex_args(graph: &str, labels: &[String], eps: &str, extra: &[&str]) -> Vec<String> {
     let mut args = mission_args("solve", graph, labels, extra);
-    args.extend(["--objective", "lex", "--eps", eps, "--no-lp-bound"].map(String::from));
+    args.extend(["--objective", "lex", "--eps", eps].map(String::from));
     args
 }

@@ -9,7 +9,7 @@ use agvplan::learn::source::PreferenceSource;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};
-use agvplan::planning::{ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
+use agvplan::planning::{ConnectivityChoice, Engine, LpBound, Objective, Probe, SolveSettings};
 use agvplan::sim::Weather;
 use anyhow::bail;
 use clap::{Args, ValueEnum};
@@ -147,6 +147,27 @@ impl From<EngineArg> for Engine {
     }
 }
 
+/// `--lp-bound`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LpBoundArg {
+    /// Beside the search at the lowest priority; taken if done when the search proves its result.
+    Auto,
+    /// After the search, on the final model.
+    Always,
+    /// Not at all.
+    Never,
+}
+
+impl From<LpBoundArg> for LpBound {
+    fn from(arg: LpBoundArg) -> Self {
+        match arg {
+            LpBoundArg::Auto => LpBound::Auto,
+            LpBoundArg::Always => LpBound::Always,
+            LpBoundArg::Never => LpBound::Never,
+        }
+    }
+}
+
 /// `--probe`.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum ProbeArg {
@@ -191,8 +212,13 @@ pub struct PlanArgs {
     /// HiGHS threads.
     #[arg(long)]
     pub threads: Option<u32>,
-    /// Skip the LP relaxation bound (clarabel).
-    #[arg(long)]
+    /// When to solve the LP relaxation bound (clarabel): auto (beside the search; taken if
+    /// done by the time the search proves its result, awaited when it ends unproven), always
+    /// (after the search, every cut included) or never.
+    #[arg(long, value_enum, default_value_t = LpBoundArg::Auto)]
+    pub lp_bound: LpBoundArg,
+    /// Same as --lp-bound never.
+    #[arg(long, conflicts_with = "lp_bound")]
     pub no_lp_bound: bool,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
@@ -216,7 +242,11 @@ impl PlanArgs {
             .max_passes(max_passes)
             .time_limit(self.time_limit)
             .threads(self.threads)
-            .lp_bound(!self.no_lp_bound)
+            .lp_bound(if self.no_lp_bound {
+                LpBound::Never
+            } else {
+                self.lp_bound.into()
+            })
             .connectivity(conn.into())
             .probe(self.probe.into())
             .memory_limit(agvplan::memory::limit())

@@ -96,9 +96,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
             (run_pareto(&config, &graph, progress)?, a.out)
         }
         BenchCommand::Tsplib(a) => {
-            let settings = SolveSettings::default()
-                .lp_bound(false)
-                .connectivity(a.connectivity.into());
+            let settings = SolveSettings::default().connectivity(a.connectivity.into());
             let bench = TsplibBench {
                 max_nodes: a.max_nodes,
                 small_nodes: a.small_nodes,

@@ -203,7 +203,7 @@ pub fn class_figures(
             apply_oracle(&mut g, teacher, inst.weather, CostKind::Expected)?;
             let settings = SolveSettings::default()
                 .objective(Objective::Lex { eps: HEADROOM_EPS })
-                .lp_bound(false);
+                .lp_bound(crate::planning::LpBound::Never);
             let report = solve(&g, &mission, &settings)?;
             let plan = report
                 .plan

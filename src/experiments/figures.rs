@@ -101,7 +101,11 @@ pub fn walk_map(
     learners: &Learners,
 ) -> Result<Vec<PathBuf>> {
     let mission = instance.mission(graph)?;
-    let pco = solve(graph, &mission, &SolveSettings::default().lp_bound(false))?;
+    let pco = solve(
+        graph,
+        &mission,
+        &SolveSettings::default().lp_bound(crate::planning::LpBound::Never),
+    )?;
     let g = graph_for(graph, Source::Learner(0), learners, instance.weather)?;
     let nn = solve(
         &g,
@@ -109,7 +113,7 @@ pub fn walk_map(
         &SolveSettings::default()
             .objective(Objective::Probe)
             .probe(TABLE_PROBE)
-            .lp_bound(false),
+            .lp_bound(crate::planning::LpBound::Never),
     )?;
     let (Some(a), Some(b)) = (pco.plan, nn.plan) else {
         return Err(Error::Internal(format!(

@@ -259,7 +259,7 @@ fn run_instance(
             .objective(method.objective)
             .probe(method.probe)
             .engine(Engine::Auto)
-            .lp_bound(false);
+            .lp_bound(crate::planning::LpBound::Never);
         let report = solve(g, &mission, &settings)?;
         let plan = report.plan.as_ref().ok_or_else(|| {
             Error::Internal(format!(

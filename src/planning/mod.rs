@@ -27,8 +27,10 @@ pub mod validation;
 pub use front::{Bounds, Front, FrontPoint, FrontStatus};
 pub use reduction::pieces::PieceCache;
 pub use replan::{Changes, ReplanRequest, Replanned, Replanner};
-pub use report::{Plan, SolveReport, SolveStatus, StageReport, StageStatus};
-pub use settings::{CheckedSettings, ConnectivityChoice, Engine, Objective, Probe, SolveSettings};
+pub use report::{LpBoundStatus, Plan, SolveReport, SolveStatus, StageReport, StageStatus};
+pub use settings::{
+    CheckedSettings, ConnectivityChoice, Engine, LpBound, Objective, Probe, SolveSettings,
+};
 pub use solve::{
     pareto_front, pareto_front_by, pareto_front_with, pareto_front_within, solve, solve_cached,
     solve_checked, FrontMethod,

@@ -60,6 +60,22 @@ pub enum StageStatus {
     Heuristic,
 }
 
+/// How a stage's LP relaxation bound (clarabel) ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LpBoundStatus {
+    /// Solved: `lp_bound` is a proven lower bound (to clarabel's tolerances).
+    Solved,
+    /// Stopped unsolved: the search proved its result first, or the time limit came.
+    Abandoned,
+    /// Not run (`never`; or `auto` on one core, on a model too large, or in an engine without
+    /// an LP).
+    #[default]
+    Skipped,
+    /// clarabel ended without a bound (numerical trouble); `lp_note` says how.
+    Failed,
+}
+
 /// One solved stage.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageReport {
@@ -77,9 +93,14 @@ pub struct StageReport {
     pub dual_bound: Option<f64>,
     /// Relative gap between the objective and the dual bound.
     pub mip_gap: Option<f64>,
-    /// The LP relaxation's optimum (clarabel).
+    /// The LP relaxation's optimum (clarabel), when `lp_status` is solved.
     pub lp_bound: Option<f64>,
-    /// Time spent on the LP relaxation (included in `seconds`).
+    /// How the LP relaxation ended.
+    pub lp_status: LpBoundStatus,
+    /// Why it was skipped, abandoned or failed.
+    pub lp_note: Option<String>,
+    /// Time the LP relaxation ran (beside the search in `auto`; after it, and included in
+    /// `seconds`, in `always`).
     pub lp_seconds: Option<f64>,
     /// Cut rounds solved (cut-round connectivity only).
     pub cut_rounds: Option<usize>,
@@ -127,6 +148,8 @@ impl StageReport {
             dual_bound: None,
             mip_gap: None,
             lp_bound: None,
+            lp_status: LpBoundStatus::Skipped,
+            lp_note: None,
             lp_seconds: None,
             cut_rounds: None,
             nodes: None,
@@ -151,8 +174,11 @@ pub struct SolveReport {
     pub plan: Option<Plan>,
     /// Value of the last stage's objective for the plan.
     pub objective: Option<f64>,
-    /// LP relaxation bound of the last stage (clarabel), if computed.
+    /// The best proven lower bound on the last stage's objective: the objective itself when
+    /// proven optimal, else the better of the search's dual bound and the LP bound.
     pub lower_bound: Option<f64>,
+    /// The LP relaxation bound of the plan's stage (clarabel): value, status and time.
+    pub lp_bound: LpBoundSummary,
     /// One report per stage, in order.
     pub stages: Vec<StageReport>,
     /// Why the mission is infeasible, when it is.
@@ -167,6 +193,32 @@ pub struct SolveReport {
     pub solve_seconds: f64,
 }
 
+/// The LP relaxation bound of a solve, as its own field: [`StageReport`]'s `lp_*` of the
+/// plan's stage.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct LpBoundSummary {
+    /// How it ended.
+    pub status: LpBoundStatus,
+    /// Its value, when solved.
+    pub value: Option<f64>,
+    /// Seconds it ran.
+    pub seconds: Option<f64>,
+    /// Why it was skipped, abandoned or failed.
+    pub note: Option<String>,
+}
+
+impl LpBoundSummary {
+    /// The summary of `stage`'s LP bound.
+    pub fn of(stage: &StageReport) -> Self {
+        Self {
+            status: stage.lp_status,
+            value: stage.lp_bound,
+            seconds: stage.lp_seconds,
+            note: stage.lp_note.clone(),
+        }
+    }
+}
+
 impl SolveReport {
     /// An infeasible report with nothing solved yet, for `objective` on `engine`.
     pub fn new(objective: Objective, engine: Engine) -> Self {
@@ -177,6 +229,7 @@ impl SolveReport {
             plan: None,
             objective: None,
             lower_bound: None,
+            lp_bound: LpBoundSummary::default(),
             stages: Vec::new(),
             infeasible_reason: None,
             notes: Vec::new(),
@@ -186,13 +239,14 @@ impl SolveReport {
         }
     }
 
-    /// Relative gap between the objective and the LP bound: `(objective - bound) / |objective|`.
+    /// Relative gap between the objective and the best proven bound: `(objective -
+    /// lower_bound) / |objective|`; 0 for a proven optimum.
     pub fn gap(&self) -> Option<f64> {
         let (o, b) = (self.objective?, self.lower_bound?);
         Some(if o.abs() < 1e-12 {
             (o - b).max(0.0)
         } else {
-            (o - b) / o.abs()
+            ((o - b) / o.abs()).max(0.0)
         })
     }
 
@@ -208,6 +262,7 @@ impl SolveReport {
             "walk": self.plan.as_ref().map(|p| p.labels(graph)),
             "lower_bound": self.lower_bound,
             "gap": self.gap(),
+            "lp_bound": self.lp_bound,
             "solve_seconds": self.solve_seconds,
             "reduction_seconds": self.reduction_seconds,
             "reused_searches": self.reused_searches,
@@ -262,9 +317,19 @@ impl SolveReport {
         if let (Some(lb), Some(gap)) = (self.lower_bound, self.gap()) {
             let _ = writeln!(
                 s,
-                "LP relaxation bound: {} (gap {:.3} %)",
+                "proven lower bound: {} (gap {:.3} %)",
                 number(lb),
                 100.0 * gap
+            );
+        }
+        let lp = &self.lp_bound;
+        if lp.status != LpBoundStatus::Skipped || lp.note.is_some() {
+            let _ = writeln!(
+                s,
+                "LP relaxation bound: {} ({}{})",
+                optional(lp.value),
+                format!("{:?}", lp.status).to_lowercase(),
+                lp.note.as_ref().map_or(String::new(), |n| format!(": {n}"))
             );
         }
         for st in &self.stages {

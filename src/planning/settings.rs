@@ -99,8 +99,32 @@ pub enum Engine {
     ScalarDp,
 }
 
+/// When the MILP engines solve a stage's LP relaxation with clarabel (the independent LP bound,
+/// reported as `lp_bound` with its status).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LpBound {
+    /// Beside the exact search, on a thread of its own at the lowest priority, on the stage's
+    /// model as the search starts (the cuts known by then): taken if it is done by the time
+    /// the search proves its result, abandoned otherwise; awaited when the search ends
+    /// unproven, where it may tighten the gap. Skipped on one core and on models over
+    /// [`LpBound::AUTO_MAX_NONZEROS`]. The default: it does not wait after a proof.
+    #[default]
+    Auto,
+    /// After the search, on the stage's final model (every cut found), within the time limit.
+    Always,
+    /// Never (`--no-lp-bound`).
+    Never,
+}
+
+impl LpBound {
+    /// The largest model `auto` solves beside the search, in nonzeros of its rows: above it,
+    /// clarabel's factorisation would take memory and time out of proportion to the search.
+    pub const AUTO_MAX_NONZEROS: usize = 2_000_000;
+}
+
 /// Settings of a solve. Defaults: `objective` Distance, `engine` Auto, no pass limit, no time
-/// limit, HiGHS's default threads, LP bound on, connectivity Auto, probe Greedy.
+/// limit, HiGHS's default threads, LP bound auto, connectivity Auto, probe Greedy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SolveSettings {
     /// What to optimise. Default: distance.
@@ -114,7 +138,7 @@ pub struct SolveSettings {
     /// HiGHS threads (`None`: HiGHS's default).
     pub threads: Option<u32>,
     /// Solve each stage's LP relaxation with clarabel and report it as the lower bound.
-    pub lp_bound: bool,
+    pub lp_bound: LpBound,
     /// The full MILP's connectivity. Default: auto.
     pub connectivity: ConnectivityChoice,
     /// The probe of [`Objective::Probe`]. Default: greedy.
@@ -174,7 +198,7 @@ impl Default for SolveSettings {
             max_passes: None,
             time_limit: None,
             threads: None,
-            lp_bound: true,
+            lp_bound: LpBound::Auto,
             connectivity: ConnectivityChoice::Auto,
             memory_limit: default_memory_limit(),
             probe: Probe::Greedy,
@@ -240,9 +264,9 @@ impl SolveSettings {
         self.threads = t;
         self
     }
-    /// Turns the LP relaxation bound on or off.
-    pub fn lp_bound(mut self, on: bool) -> Self {
-        self.lp_bound = on;
+    /// Sets when the LP relaxation bound is solved.
+    pub fn lp_bound(mut self, when: LpBound) -> Self {
+        self.lp_bound = when;
         self
     }
     /// Sets how the full MILP's connectivity is chosen.

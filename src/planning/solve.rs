@@ -295,7 +295,7 @@ pub fn pareto_front_within(
     } else {
         let left = deadline.map(|d| d.saturating_duration_since(std::time::Instant::now()));
         let settings = SolveSettings::default()
-            .lp_bound(false)
+            .lp_bound(crate::planning::LpBound::Never)
             .time_limit(left.map(|l| l.as_secs_f64()));
         front_by_epsilon_constraint(graph, mission, &settings)?
     };

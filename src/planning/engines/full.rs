@@ -3,6 +3,7 @@
 //! integer solutions, optionally first the cuts the LP relaxation violates, by maximum flow).
 //! The only engine exact with a pass limit.
 
+use super::lp_bound::StageLp;
 use super::stages::{StageResult, StageSolution, StageSolver};
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
@@ -10,10 +11,10 @@ use crate::mission::Mission;
 use crate::planning::model::formulation::{
     Cap, CompiledModel, Connectivity, FlowFormulation, StageObjective,
 };
+use crate::planning::model::linear::LinearModel;
 use crate::planning::model::walk::{arc_counts, extract_walk};
 use crate::planning::report::StageReport;
-use crate::planning::settings::SolveSettings;
-use crate::planning::solvers::clarabel::lp_relaxation;
+use crate::planning::settings::{LpBound, SolveSettings};
 use crate::planning::solvers::highs::{self as milp, MilpSettings, MilpStatus};
 use petgraph::unionfind::UnionFind;
 use std::time::Instant;
@@ -170,6 +171,13 @@ impl StageSolver for MilpRun<'_> {
         if self.connectivity == Connectivity::LpCutRounds {
             self.fractional_cuts(objective, &caps)?;
         }
+        // The LP bound beside the search, on the model it starts from.
+        let model = if self.settings.lp_bound == LpBound::Auto {
+            self.compile(objective, &caps).model
+        } else {
+            LinearModel::default()
+        };
+        let lp = StageLp::start(self.settings.lp_bound, move || model);
         let (compiled, outcome) = loop {
             let compiled = self.compile(objective, &caps);
             let remaining = self.remaining();
@@ -207,15 +215,13 @@ impl StageSolver for MilpRun<'_> {
         if self.connectivity.uses_cuts() {
             report.cut_rounds = Some(rounds);
         }
-        // The bound is skipped once time is out (clarabel checks its limit only between
-        // iterations): the time limit covers the whole command.
-        let time_left = self.remaining().is_none_or(|r| r >= 1.0);
-        if self.settings.lp_bound && outcome.status == MilpStatus::Optimal && time_left {
-            let lp_started = Instant::now();
-            let lp = lp_relaxation(&compiled.model, self.remaining())?;
-            report.lp_bound = lp.bound().map(|b| b.value);
-            report.lp_seconds = Some(lp_started.elapsed().as_secs_f64());
-        }
+        lp.finish(
+            &mut report,
+            outcome.status == MilpStatus::Optimal,
+            started.elapsed().as_secs_f64(),
+            self.remaining(),
+            || compiled.model.clone(),
+        )?;
         let solution = match outcome.values {
             None => None,
             Some(values) => {

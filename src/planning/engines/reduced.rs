@@ -7,6 +7,7 @@
 //! distance cap (bi-objective label setting bounded by it). Cut sets are sets of terminals, so
 //! they stay valid from stage to stage.
 
+use super::lp_bound::{nonzeros, StageLp};
 use super::stages::{StageResult, StageSolution, StageSolver};
 use super::uncapped_tour::{available, least_distance_steps, tour_values, PairCosts};
 use crate::algo::Lex;
@@ -19,11 +20,11 @@ use crate::planning::model::tour::{compile, cut_shortfall, Cut, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::{Piece, TerminalGraph};
 use crate::planning::report::StageReport;
-use crate::planning::settings::SolveSettings;
+use crate::planning::settings::{LpBound, SolveSettings};
 use crate::planning::solvers::branch_cut::{RootLp, SearchLimits};
-use crate::planning::solvers::clarabel::lp_relaxation;
 use crate::planning::solvers::highs::{check_point, MilpStatus};
 use crate::planning::solvers::restricted::{branch_and_cut_restricted, COLUMNS_PER_TERMINAL};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The reduced engine for one solve: terminal graphs built so far, cuts (sets of terminals,
@@ -378,6 +379,28 @@ pub(crate) fn improve_pieces(
     }
 }
 
+/// The tour model of a stage on `tg` with `cuts`, the `excluded` pieces' columns fixed at zero.
+fn stage_model(
+    tg: &TerminalGraph,
+    objective: StageObjective,
+    caps: &[Cap],
+    cuts: &[Cut],
+    excluded: Option<&[bool]>,
+) -> TourModel {
+    let mut tour = compile(tg, objective, caps, cuts);
+    for (col, _) in tour
+        .piece_cols
+        .iter()
+        .zip(excluded.into_iter().flatten())
+        .filter(|(_, &e)| e)
+    {
+        if let Some(c) = col {
+            tour.model.columns[c.0].upper = 0.0;
+        }
+    }
+    tour
+}
+
 impl StageSolver for ReducedRun<'_> {
     fn stage(
         &mut self,
@@ -395,7 +418,7 @@ impl StageSolver for ReducedRun<'_> {
             model_caps.extend(prev.caps.iter().cloned());
         }
         // Owned: the search below borrows `self` mutably.
-        let tg = self.terminal_graph(objective, &model_caps)?.clone();
+        let tg = Arc::new(self.terminal_graph(objective, &model_caps)?.clone());
         let by_pairs = self
             .pair_bounds
             .as_ref()
@@ -407,18 +430,23 @@ impl StageSolver for ReducedRun<'_> {
         };
         // The stage's model (the branch and cut adds the cuts), the excluded pieces' columns
         // fixed at zero.
-        let mut tour = compile(&tg, objective, &model_caps, &[]);
-        for (col, _) in tour
-            .piece_cols
-            .iter()
-            .zip(excluded.iter().flatten())
-            .filter(|(_, &e)| e)
-        {
-            if let Some(c) = col {
-                tour.model.columns[c.0].upper = 0.0;
-            }
-        }
+        let tour = stage_model(&tg, objective, &model_caps, &[], excluded.as_deref());
         report.excluded_pieces = excluded.as_ref().map(|e| e.iter().filter(|&&e| e).count());
+        // The LP bound beside the search, built on its own thread: the stage's model with the
+        // cuts known now, or without them where their rows (up to n^2/4 terms each) are too
+        // many.
+        let lp = {
+            let (tg, caps, cuts) = (Arc::clone(&tg), model_caps.clone(), self.cuts.clone());
+            let excluded = excluded.clone();
+            StageLp::start(self.settings.lp_bound, move || {
+                let with_cuts = stage_model(&tg, objective, &caps, &cuts, excluded.as_deref());
+                if cuts.is_empty() || nonzeros(&with_cuts.model) <= LpBound::AUTO_MAX_NONZEROS {
+                    with_cuts.model
+                } else {
+                    stage_model(&tg, objective, &caps, &[], excluded.as_deref()).model
+                }
+            })
+        };
         // A local search gets at most a third of the time left; the search the rest.
         let until = || {
             self.deadline.map(|d| {
@@ -485,16 +513,13 @@ impl StageSolver for ReducedRun<'_> {
         report.columns = Some(tour.model.columns.len());
         report.rows = Some(tour.model.rows.len() + self.cuts.len());
         report.nodes = Some(outcome.nodes);
-        // The bound is skipped once time is out (clarabel checks its limit only between
-        // iterations): the time limit covers the whole command.
-        let time_left = self.remaining().is_none_or(|r| r >= 1.0);
-        if self.settings.lp_bound && outcome.status == MilpStatus::Optimal && time_left {
-            let lp_started = Instant::now();
-            let with_cuts = compile(&tg, objective, &model_caps, &self.cuts);
-            let lp = lp_relaxation(&with_cuts.model, self.remaining())?;
-            report.lp_bound = lp.bound().map(|b| b.value);
-            report.lp_seconds = Some(lp_started.elapsed().as_secs_f64());
-        }
+        lp.finish(
+            &mut report,
+            outcome.status == MilpStatus::Optimal,
+            started.elapsed().as_secs_f64(),
+            self.remaining(),
+            || compile(&tg, objective, &model_caps, &self.cuts).model,
+        )?;
         let solution = match &outcome.values {
             None => None,
             Some(x) => {

@@ -102,7 +102,8 @@ pub(crate) fn solve_scalar_dp(
         &Requirements::default(),
     )?;
     report.objective = answer.stages.last().and_then(|s| s.objective);
-    report.lower_bound = None;
+    // Held-Karp is exact: the optimum is its own bound.
+    report.lower_bound = report.objective;
     report.stages = answer.stages;
     report.status = SolveStatus::Optimal;
     report.plan = Some(plan);

@@ -209,7 +209,8 @@ fn finish_stages(
                 &req,
             )?);
             report.objective = best.report.objective;
-            report.lower_bound = best.report.lp_bound;
+            report.lower_bound = proven_bound(&best.report);
+            report.lp_bound = crate::planning::report::LpBoundSummary::of(&best.report);
             if !std::ptr::eq(best, *milp_stages.last().expect("non-empty")) {
                 report.notes.push(format!(
                     "the last stage found no solution; the plan is that of stage '{}'",
@@ -220,6 +221,21 @@ fn finish_stages(
     }
     report.stages = stages.into_iter().map(|s| s.report).collect();
     Ok(())
+}
+
+/// The best proven lower bound on a stage's objective: the objective when the stage is proven
+/// optimal, else the better of the search's dual bound and the LP bound (each at most the
+/// objective).
+fn proven_bound(stage: &StageReport) -> Option<f64> {
+    if stage.status == StageStatus::Optimal {
+        return stage.objective;
+    }
+    let best = [stage.dual_bound, stage.lp_bound]
+        .into_iter()
+        .flatten()
+        .filter(|b| b.is_finite())
+        .reduce(f64::max)?;
+    Some(stage.objective.map_or(best, |o| best.min(o)))
 }
 
 /// Validates a walk and turns it into a plan; a failure is a bug.

@@ -10,6 +10,8 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// The LP relaxation's optimum.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -53,14 +55,14 @@ impl LpOutcome {
 /// passes (`NotSolved`): the thread then stops at clarabel's next check.
 pub fn lp_relaxation(model: &LinearModel, time_limit: Option<f64>) -> Result<LpOutcome> {
     let Some(limit) = time_limit else {
-        return lp_relaxation_here(model, None);
+        return lp_relaxation_here(model, None, None);
     };
     let limit = limit.max(0.0);
     let model = model.clone();
     let (send, receive) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         // The receiver is gone when the caller gave up: nothing to report then.
-        let _ = send.send(lp_relaxation_here(&model, Some(limit)));
+        let _ = send.send(lp_relaxation_here(&model, Some(limit), None));
     });
     match receive.recv_timeout(std::time::Duration::from_secs_f64(limit)) {
         Ok(outcome) => outcome,
@@ -70,8 +72,21 @@ pub fn lp_relaxation(model: &LinearModel, time_limit: Option<f64>) -> Result<LpO
     }
 }
 
-/// [`lp_relaxation`] on the calling thread.
-fn lp_relaxation_here(model: &LinearModel, time_limit: Option<f64>) -> Result<LpOutcome> {
+/// [`lp_relaxation`] on the calling thread without a time limit, stopped between iterations
+/// once `cancel` is set (then `NotSolved`).
+pub fn lp_relaxation_cancellable(
+    model: &LinearModel,
+    cancel: Arc<AtomicBool>,
+) -> Result<LpOutcome> {
+    lp_relaxation_here(model, None, Some(cancel))
+}
+
+/// [`lp_relaxation`] on the calling thread; `cancel` stops it between iterations.
+fn lp_relaxation_here(
+    model: &LinearModel,
+    time_limit: Option<f64>,
+    cancel: Option<Arc<AtomicBool>>,
+) -> Result<LpOutcome> {
     let n = model.columns.len();
     if n == 0 {
         // Nothing to solve (clarabel needs a variable): the zero point decides it.
@@ -136,6 +151,9 @@ fn lp_relaxation_here(model: &LinearModel, time_limit: Option<f64>) -> Result<Lp
         .map_err(|e| Error::Solver(format!("clarabel settings: {e:?}")))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
         .map_err(|e| Error::Solver(format!("clarabel setup: {e:?}")))?;
+    if let Some(cancel) = cancel {
+        solver.set_termination_callback(move |_| cancel.load(Ordering::Relaxed));
+    }
     solver.solve();
     let sol = &solver.solution;
     match sol.status {
