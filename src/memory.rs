@@ -18,9 +18,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// The budget set by [`set_limit`]; 0: not set (the default applies).
 static LIMIT: AtomicU64 = AtomicU64::new(0);
 
-/// The default budget: half the machine's physical memory (from `/proc/meminfo`), or 4 GiB
-/// where that cannot be read.
+/// The default budget: half the machine's physical memory (from `/proc/meminfo`, read once),
+/// or 4 GiB where that cannot be read.
 pub fn default_limit() -> u64 {
+    static DEFAULT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *DEFAULT.get_or_init(half_the_physical_memory)
+}
+
+fn half_the_physical_memory() -> u64 {
     let total_kb = std::fs::read_to_string("/proc/meminfo").ok().and_then(|m| {
         m.lines()
             .find(|l| l.starts_with("MemTotal:"))
