@@ -111,6 +111,13 @@ fn a_proven_optimum_has_gap_zero_and_the_lp_bound_its_own_status() {
         .as_str()
         .unwrap()
         .contains("never"));
+    // The Pareto DP is exact: its optimum is its own bound.
+    let dp = solve_json(SAMPLE, ["depot", "goal", "c,d"], &["--objective", "lex"]);
+    assert_eq!(dp["engine"], "dp");
+    assert_eq!(
+        (dp["status"].as_str(), dp["gap"].as_f64()),
+        (Some("optimal"), Some(0.0))
+    );
     // The default runs it beside the search: solved or abandoned, never holding up the answer.
     let auto = solve_json(berlin, all, &[]);
     assert_eq!(auto["gap"], 0.0);

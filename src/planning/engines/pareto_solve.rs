@@ -197,6 +197,11 @@ pub(crate) fn solve_pareto(
         )?);
     }
     report.objective = stages.last().and_then(|s| s.objective);
+    // The DP is exact: a proven optimum is its own bound (gap 0).
+    report.lower_bound = match report.status {
+        SolveStatus::Optimal => report.objective,
+        _ => None,
+    };
     report.stages = stages;
     Ok(())
 }

@@ -1,0 +1,26 @@
+//! `agvplan` for Python: the library's graphs, solves, fronts and features, with numpy arrays in
+//! and out. A thin layer: every pipeline is the Rust library's; this crate converts arguments,
+//! releases the GIL while agvplan works, and maps its errors to Python exceptions.
+
+mod errors;
+mod features;
+mod front;
+mod graph;
+mod plan;
+mod solve;
+
+use pyo3::prelude::*;
+
+/// The compiled core of the `agvplan` package (import `agvplan`, not this module).
+#[pymodule]
+fn _agvplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<graph::Graph>()?;
+    m.add_class::<plan::Plan>()?;
+    m.add_class::<front::Front>()?;
+    m.add_function(wrap_pyfunction!(solve::solve, m)?)?;
+    m.add_function(wrap_pyfunction!(solve::solve_many, m)?)?;
+    m.add_function(wrap_pyfunction!(front::pareto_front, m)?)?;
+    m.add_function(wrap_pyfunction!(features::features, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

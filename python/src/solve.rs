@@ -1,0 +1,222 @@
+//! `agvplan.solve` and `agvplan.solve_many`: a mission solved with the library's settings, the
+//! GIL released while agvplan works; many missions in parallel over the cores.
+
+use crate::errors::{bad_argument, to_py};
+use crate::graph::Graph;
+use crate::plan::Plan;
+use agvplan::mission::{MandatorySpec, Mission};
+use agvplan::planning::{Engine, LpBound, Objective, Probe, SolveSettings};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+
+/// The mandatory nodes as given: a list of labels, or the string `all` (or a comma list).
+#[derive(FromPyObject)]
+pub enum Mandatory {
+    /// `"all"` or `"a,b,c"`.
+    Text(String),
+    /// Labels.
+    Labels(Vec<String>),
+}
+
+impl Mandatory {
+    /// The library's mandatory set.
+    pub fn spec(&self) -> MandatorySpec {
+        match self {
+            Mandatory::Text(t) => MandatorySpec::parse(t),
+            Mandatory::Labels(l) => MandatorySpec::Labels(l.clone()),
+        }
+    }
+}
+
+/// Solve settings from the keyword arguments shared by `solve` and `solve_many`.
+pub struct Options {
+    /// The settings.
+    pub settings: SolveSettings,
+}
+
+impl Options {
+    /// Checks and converts the keywords.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        objective: &str,
+        eps: f64,
+        lam: f64,
+        probe: &str,
+        engine: &str,
+        time_limit: Option<f64>,
+        max_passes: Option<u32>,
+        lp_bound: &str,
+    ) -> PyResult<Self> {
+        let objective = match objective {
+            "distance" => Objective::Distance,
+            "lex" => Objective::Lex { eps },
+            "probe" => Objective::Probe,
+            "weighted" => Objective::Weighted { lambda: lam },
+            other => {
+                return Err(bad_argument(format!(
+                    "objective '{other}' is not one of distance, lex, probe, weighted"
+                )))
+            }
+        };
+        let engine = match engine {
+            "auto" => Engine::Auto,
+            "full" | "milp" => Engine::Full,
+            "reduced" => Engine::Reduced,
+            "dp" => Engine::Dp,
+            "scalar-dp" => Engine::ScalarDp,
+            other => {
+                return Err(bad_argument(format!(
+                    "engine '{other}' is not one of auto, full, reduced, dp, scalar-dp"
+                )))
+            }
+        };
+        let probe = match probe {
+            "greedy" => Probe::Greedy,
+            "ordered" => Probe::Ordered,
+            "exact" => Probe::Exact,
+            other => {
+                return Err(bad_argument(format!(
+                    "probe '{other}' is not one of greedy, ordered, exact"
+                )))
+            }
+        };
+        let lp_bound = match lp_bound {
+            "auto" => LpBound::Auto,
+            "always" => LpBound::Always,
+            "never" => LpBound::Never,
+            other => {
+                return Err(bad_argument(format!(
+                    "lp_bound '{other}' is not one of auto, always, never"
+                )))
+            }
+        };
+        let settings = SolveSettings::default()
+            .objective(objective)
+            .engine(engine)
+            .probe(probe)
+            .time_limit(time_limit)
+            .max_passes(max_passes)
+            .lp_bound(lp_bound);
+        settings.check().map_err(to_py)?;
+        Ok(Options { settings })
+    }
+}
+
+/// Solves one mission on `graph` (its own preferences, or `preferences`); the GIL is released.
+fn solve_one(
+    graph: &agvplan::graph::Graph,
+    start: &str,
+    end: &str,
+    mandatory: &MandatorySpec,
+    settings: &SolveSettings,
+) -> agvplan::error::Result<agvplan::planning::SolveReport> {
+    let mission = Mission::from_labels(graph, start, end, mandatory)?;
+    agvplan::planning::solve(graph, &mission, settings)
+}
+
+/// Plans a walk from `start` to `end` through every `mandatory` node (labels, or `"all"`).
+///
+/// `preferences`: a numpy array of per-edge costs (finite, >= 0; by edge id) that replaces the
+/// graph's own. The keywords are those of `agvplan solve`. Bad input raises `ValueError`, a
+/// solver failure `RuntimeError`; an infeasible mission is a plan with status `infeasible`.
+#[pyfunction]
+#[pyo3(signature = (graph, start, end, mandatory=Mandatory::Labels(Vec::new()), *, objective="lex", eps=0.0, lam=1.0, probe="greedy", preferences=None, engine="auto", time_limit=None, max_passes=None, lp_bound="auto"))]
+#[allow(clippy::too_many_arguments)]
+pub fn solve(
+    py: Python<'_>,
+    graph: &Graph,
+    start: &str,
+    end: &str,
+    mandatory: Mandatory,
+    objective: &str,
+    eps: f64,
+    lam: f64,
+    probe: &str,
+    preferences: Option<PyReadonlyArray1<'_, f64>>,
+    engine: &str,
+    time_limit: Option<f64>,
+    max_passes: Option<u32>,
+    lp_bound: &str,
+) -> PyResult<Plan> {
+    let options = Options::new(
+        objective, eps, lam, probe, engine, time_limit, max_passes, lp_bound,
+    )?;
+    let spec = mandatory.spec();
+    let owned = match &preferences {
+        Some(p) => Some(graph.with_preferences(p.as_slice()?)?),
+        None => None,
+    };
+    let g = owned.as_ref().unwrap_or(&graph.inner);
+    let report = py
+        .detach(|| solve_one(g, start, end, &spec, &options.settings))
+        .map_err(to_py)?;
+    Ok(Plan::of(g, &report))
+}
+
+/// Solves many missions on one graph in parallel over the cores (the GIL released), in input
+/// order. `missions`: `(start, end, mandatory)` tuples; `preferences`: an array of shape
+/// `[len(missions), edge_count]`, row `i` the costs of mission `i` (or None: the graph's own).
+#[pyfunction]
+#[pyo3(signature = (graph, missions, preferences=None, *, objective="lex", eps=0.0, lam=1.0, probe="greedy", engine="auto", time_limit=None, max_passes=None, lp_bound="auto"))]
+#[allow(clippy::too_many_arguments)]
+pub fn solve_many(
+    py: Python<'_>,
+    graph: &Graph,
+    missions: Vec<(String, String, Mandatory)>,
+    preferences: Option<PyReadonlyArray2<'_, f64>>,
+    objective: &str,
+    eps: f64,
+    lam: f64,
+    probe: &str,
+    engine: &str,
+    time_limit: Option<f64>,
+    max_passes: Option<u32>,
+    lp_bound: &str,
+) -> PyResult<Vec<Plan>> {
+    let options = Options::new(
+        objective, eps, lam, probe, engine, time_limit, max_passes, lp_bound,
+    )?;
+    let graphs: Option<Vec<agvplan::graph::Graph>> = match &preferences {
+        None => None,
+        Some(p) => {
+            let p = p.as_array();
+            if p.nrows() != missions.len() {
+                return Err(bad_argument(format!(
+                    "preferences has {} rows, there are {} missions",
+                    p.nrows(),
+                    missions.len()
+                )));
+            }
+            Some(
+                p.rows()
+                    .into_iter()
+                    .map(|row| graph.with_preferences(&row.to_vec()))
+                    .collect::<PyResult<_>>()?,
+            )
+        }
+    };
+    let specs: Vec<(String, String, MandatorySpec)> = missions
+        .into_iter()
+        .map(|(s, e, m)| (s, e, m.spec()))
+        .collect();
+    let settings = options.settings;
+    let reports = py.detach(|| {
+        specs
+            .par_iter()
+            .enumerate()
+            .map(|(i, (s, e, m))| {
+                let g = graphs.as_ref().map_or(&graph.inner, |gs| &gs[i]);
+                solve_one(g, s, e, m, &settings)
+            })
+            .collect::<Vec<_>>()
+    });
+    reports
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let g = graphs.as_ref().map_or(&graph.inner, |gs| &gs[i]);
+            r.map(|r| Plan::of(g, &r)).map_err(to_py)
+        })
+        .collect()
+}

@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""The Python package's speed (issue 28): per-call overhead, solve_many against a Python loop on
+the 200 benchmark missions, memory over 10,000 solves. Writes results/bench-python.md.
+
+Sets up its own virtual environment (target/bench-python-venv) with the package built from this
+tree by pip, then runs inside it. One run on this machine: compare the ratios, not the times.
+"""
+
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+VENV = REPO / "target" / "bench-python-venv"
+
+
+def ensure_venv():
+    python = VENV / "bin" / "python"
+    if pathlib.Path(sys.executable).resolve() == python.resolve():
+        return
+    if not python.exists():
+        subprocess.run([sys.executable, "-m", "venv", str(VENV)], check=True)
+    subprocess.run([str(python), "-m", "pip", "install", "--quiet", str(REPO)], check=True)
+    os.execv(str(python), [str(python), __file__, *sys.argv[1:]])
+
+
+def rss_bytes():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def main():
+    import json
+
+    import numpy as np
+
+    import agvplan
+
+    lines = ["# Python package: overhead, batch solves, memory", ""]
+    lines.append(
+        "Written by `python3 scripts/bench_python.py` (the package built from this tree by pip into "
+        "`target/bench-python-venv`; one run on this 2-core machine; compare the ratios)."
+    )
+    lines.append("")
+
+    # 1. Per-call overhead: the Python call's time minus agvplan's own solve time.
+    sample = agvplan.Graph.read(str(REPO / "instances" / "sample.tsv"))
+    n = 3000
+    for _ in range(200):
+        agvplan.solve(sample, "depot", "goal", ["c", "d"], objective="distance")
+    inner = 0.0
+    started = time.perf_counter()
+    for _ in range(n):
+        inner += agvplan.solve(sample, "depot", "goal", ["c", "d"], objective="distance").solve_seconds
+    outer = time.perf_counter() - started
+    overhead_us = (outer - inner) / n * 1e6
+    lines += [
+        "## Per-call overhead",
+        "",
+        f"`solve` on `instances/sample.tsv` (depot to goal through c, d; distance), {n} calls: "
+        f"{outer / n * 1e6:.1f} us a call in Python, of which agvplan's solve {inner / n * 1e6:.1f} us; "
+        f"overhead (argument conversion, the mission's labels, the plan and its JSON report): "
+        f"**{overhead_us:.1f} us** (target 50 us).",
+        "",
+    ]
+
+    # 2. solve_many against a loop, on the 200 benchmark missions of the default graph.
+    graph = agvplan.Graph.read(str(REPO / "instances" / "jacksboro.json"))
+    bench = json.loads((REPO / "instances" / "benchmarks" / "instances.json").read_text())["instances"]
+    missions = [(b["start"], b["end"], b["mandatory"]) for b in bench]
+    # Preferences: a stand-in for a learner's predictions (a fixed logistic function of the
+    # paper's features at each mission's weather), as a [missions, edges] array.
+    prefs = []
+    for b in bench:
+        w = b["weather"]
+        x, names = agvplan.features(graph, (w["rain"], w["fog"], w["wind"]))
+        z = 3.0 - 0.15 * x[:, 3] - 0.08 * (x[:, 0] + x[:, 1] + x[:, 2]) - 0.002 * x[:, 4]
+        prefs.append(1.0 - 1.0 / (1.0 + np.exp(-z)))
+    prefs = np.asarray(prefs)
+    started = time.perf_counter()
+    loop = [agvplan.solve(graph, s, e, m, objective="lex", eps=0.1, preferences=p) for (s, e, m), p in zip(missions, prefs)]
+    loop_s = time.perf_counter() - started
+    started = time.perf_counter()
+    many = agvplan.solve_many(graph, missions, prefs, objective="lex", eps=0.1)
+    many_s = time.perf_counter() - started
+    same = all((a.walk, a.distance, a.preference) == (b.walk, b.distance, b.preference) for a, b in zip(loop, many))
+    lines += [
+        "## solve_many against a Python loop",
+        "",
+        f"The 200 benchmark missions (`instances/benchmarks/instances.json`) on `instances/jacksboro.json`, "
+        f"lex with 10 % slack, each with its own preferences row: a loop of `solve` {loop_s:.2f} s, "
+        f"`solve_many` {many_s:.2f} s on {os.cpu_count()} cores: **{loop_s / many_s:.2f}x** (target 1.7x); "
+        f"the same plans: {same}.",
+        "",
+    ]
+
+    # 3. Memory over 10,000 solves.
+    marks = {}
+    for i in range(1, 10_001):
+        agvplan.solve(sample, "depot", "goal", ["c", "d"], objective="lex")
+        if i in (1_000, 10_000):
+            marks[i] = rss_bytes()
+    growth = marks[10_000] - marks[1_000]
+    lines += [
+        "## Memory over 10,000 solves",
+        "",
+        f"Resident memory after 1,000 solves {marks[1_000] / 1e6:.1f} MB, after 10,000 "
+        f"{marks[10_000] / 1e6:.1f} MB: growth **{growth / 1e6:.2f} MB** over 9,000 solves.",
+        "",
+    ]
+    out = REPO / "results" / "bench-python.md"
+    out.write_text("\n".join(lines))
+    print("\n".join(lines))
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    ensure_venv()
+    main()
