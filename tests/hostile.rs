@@ -635,3 +635,75 @@ fn standard_input_over_the_memory_limit_is_refused_while_read() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("memory limit"), "{err}");
 }
+
+/// Datasets and model files are text held whole (so `--memory-limit` bounds them); what they
+/// hold is checked: bytes, numbers, nesting and shapes.
+#[test]
+fn datasets_and_model_files_with_bad_bytes_numbers_or_shapes_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = "rain,fog,wind,max_slope,distance,label,mission,edge,weather_class\n";
+    let datasets: [(&str, Vec<u8>, &str); 4] = [
+        (
+            "latin1.csv",
+            [header.as_bytes(), b"1,2,3,4.0,5.0,1,0,0,fin\xe9\n"].concat(),
+            "latin1.csv",
+        ),
+        (
+            "inf.csv",
+            format!("{header}1,2,3,1e999,5.0,1,0,0,fine\n").into_bytes(),
+            "inf.csv",
+        ),
+        (
+            "label.csv",
+            format!("{header}1,2,3,4.0,5.0,7,0,0,fine\n").into_bytes(),
+            "label.csv",
+        ),
+        ("empty.csv", header.as_bytes().to_vec(), "empty.csv"),
+    ];
+    for (name, bytes, names) in datasets {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let (code, err) = run_limited(
+            &[
+                "train", "--model", "logistic", "--data", name, "--out", "m.json",
+            ],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(err.contains(names), "{name}: {err}");
+    }
+    std::fs::write(
+        dir.path().join("ok.csv"),
+        format!("{header}1,2,3,4.0,5.0,1,0,0,fine\n"),
+    )
+    .unwrap();
+    // One mission cannot fill the three splits (by mission): an error, not a panic.
+    let (code, err) = run_limited(
+        &[
+            "train", "--model", "mlp", "--data", "ok.csv", "--out", "m.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, Some(2), "one mission: exit {code:?}, stderr {err}");
+    assert!(err.contains("--data 1 rows in 1 missions"), "{err}");
+    let models: [(&str, Vec<u8>); 3] = [
+        ("deep.json", "[".repeat(200_000).into_bytes()),
+        (
+            "latin1.json",
+            b"{\"kind\": \"logistic\", \"name\": \"caf\xe9\"}".to_vec(),
+        ),
+        (
+            "shape.json",
+            br#"{"kind": "mlp", "layers": [{"weights": [[1.0, 2.0]], "bias": [0.0, 0.0, 0.0]}]}"#
+                .to_vec(),
+        ),
+    ];
+    for (name, bytes) in models {
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let (code, err) = run_limited(
+            &["evaluate", "--model", name, "--data", "ok.csv"],
+            dir.path(),
+        );
+        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
+        assert!(err.contains(name), "{name}: {err}");
+    }
+}

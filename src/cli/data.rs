@@ -291,6 +291,9 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         check_writable(m, args.force)?;
     }
     let rows = read_csv(&args.data)?;
+    if rows.is_empty() {
+        anyhow::bail!("{}: the dataset has no rows", args.data.display());
+    }
     let kind = match args.model {
         LearnerArg::Mlp => LearnerKind::Mlp,
         LearnerArg::Logistic => LearnerKind::Logistic,

@@ -75,6 +75,17 @@ pub fn train(
 ) -> Result<(ModelFile, Metrics)> {
     let (mlp, logistic, forest) = (&params.mlp, &params.logistic, &params.forest);
     let [tr, va, te] = split_by_mission(rows, SPLIT, seed);
+    if tr.is_empty() || va.is_empty() || te.is_empty() {
+        let missions: std::collections::BTreeSet<u32> = rows.iter().map(|r| r.mission).collect();
+        return Err(crate::Error::setting(
+            "data",
+            format!(
+                "{} rows in {} missions: training needs rows in each of the training, validation and test splits (split by mission; simulate more missions)",
+                rows.len(),
+                missions.len()
+            ),
+        ));
+    }
     let (train, valid, test) = (
         Samples::from_rows(rows, &tr, set)?,
         Samples::from_rows(rows, &va, set)?,
