@@ -177,7 +177,8 @@ impl StageSolver for MilpRun<'_> {
         } else {
             LinearModel::default()
         };
-        let lp = StageLp::start(self.settings.lp_bound, move || model);
+        let nonzeros = super::lp_bound::nonzeros(&model);
+        let lp = StageLp::start(self.settings.lp_bound, nonzeros, move || model);
         let (compiled, outcome) = loop {
             let compiled = self.compile(objective, &caps);
             let remaining = self.remaining();

@@ -16,6 +16,10 @@ use std::time::{Duration, Instant};
 /// none, the proof is the answer.
 const AUTO_WAIT_SHARE: f64 = 0.0;
 
+/// Why `auto` skips a model.
+const TOO_LARGE: &str =
+    "auto: the LP has more nonzeros than it solves beside the search (--lp-bound always solves it)";
+
 /// A stage's LP bound from the search's start to its end.
 pub(crate) enum StageLp {
     /// Solving beside the search.
@@ -29,8 +33,11 @@ pub(crate) enum StageLp {
 impl StageLp {
     /// Starts the LP bound as `mode` asks, as the search starts; `model` builds the stage's
     /// model as it stands, on the LP's own thread (so the search does not wait for it).
+    /// `least_nonzeros`, a lower bound on the model's nonzeros, skips a model too large
+    /// before it is built.
     pub(crate) fn start(
         mode: LpBound,
+        least_nonzeros: usize,
         model: impl FnOnce() -> LinearModel + Send + 'static,
     ) -> Self {
         match mode {
@@ -40,6 +47,9 @@ impl StageLp {
                 let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
                 if cores < 2 {
                     return StageLp::Skipped("auto on one core: it would slow the search");
+                }
+                if least_nonzeros > LpBound::AUTO_MAX_NONZEROS {
+                    return StageLp::Skipped(TOO_LARGE);
                 }
                 StageLp::Beside(LpBeside::spawn(model))
             }
@@ -89,7 +99,7 @@ impl StageLp {
                     Taken::Done(outcome, seconds) => (Some(outcome), seconds),
                     Taken::TooLarge => {
                         report.lp_status = LpBoundStatus::Skipped;
-                        report.lp_note = Some("auto: the LP has more nonzeros than it solves beside the search (--lp-bound always solves it)".into());
+                        report.lp_note = Some(TOO_LARGE.into());
                         return Ok(());
                     }
                     Taken::NotYet => (None, ran + waiting.elapsed().as_secs_f64()),

@@ -438,7 +438,8 @@ impl StageSolver for ReducedRun<'_> {
         let lp = {
             let (tg, caps, cuts) = (Arc::clone(&tg), model_caps.clone(), self.cuts.clone());
             let excluded = excluded.clone();
-            StageLp::start(self.settings.lp_bound, move || {
+            // Every piece's column is in its ends' degree rows.
+            StageLp::start(self.settings.lp_bound, tg.pieces.len(), move || {
                 let with_cuts = stage_model(&tg, objective, &caps, &cuts, excluded.as_deref());
                 if cuts.is_empty() || nonzeros(&with_cuts.model) <= LpBound::AUTO_MAX_NONZEROS {
                     with_cuts.model
