@@ -107,16 +107,8 @@ fn tsplib_headers_that_promise_more_than_the_body_are_refused_before_allocating(
         ),
     ];
     for (name, body, names) in cases {
-        std::fs::write(dir.path().join(name), body).unwrap();
-        let (code, err) = run_limited(
-            &["solve", "--graph", name, "--start", "1", "--end", "1"],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(
-            err.contains(names),
-            "{name}: the message does not name {names}: {err}"
-        );
+        let args = ["solve", "--graph", name, "--start", "1", "--end", "1"];
+        let err = refuses(dir.path(), name, body.as_bytes(), &args, names);
         assert!(!err.contains("memory allocation"), "{name}: {err}");
     }
 }
@@ -151,19 +143,24 @@ fn the_limit_lets_a_real_instance_through() {
 /// Runs `agvplan terrain --dem NAME` on `bytes` under the limits and checks that it ends with
 /// exit code 2 and a message naming the file.
 fn refuses_dem(dir: &std::path::Path, name: &str, bytes: &[u8]) -> String {
+    let args = [
+        "terrain", "--dem", name, "--window", "full", "--out", "out.json",
+    ];
+    let err = refuses(dir, name, bytes, &args, name);
+    assert!(!err.contains("memory allocation"), "{name}: {err}");
+    err
+}
+
+/// Writes `bytes` to `dir/name`, runs agvplan with `args` under the limits and checks that it
+/// ends with exit code 2 and a message containing `says`; returns the message.
+fn refuses(dir: &std::path::Path, name: &str, bytes: &[u8], args: &[&str], says: &str) -> String {
     std::fs::write(dir.join(name), bytes).unwrap();
-    let (code, err) = run_limited(
-        &[
-            "terrain", "--dem", name, "--window", "full", "--out", "out.json",
-        ],
-        dir,
-    );
+    let (code, err) = run_limited(args, dir);
     assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
     assert!(
-        err.contains(name),
-        "{name}: the message does not name it: {err}"
+        err.contains(says),
+        "{name}: the message does not say {says:?}: {err}"
     );
-    assert!(!err.contains("memory allocation"), "{name}: {err}");
     err
 }
 
@@ -221,13 +218,8 @@ fn deeply_nested_and_non_utf8_graphs_are_refused() {
         ),
     ];
     for (name, bytes) in cases {
-        std::fs::write(dir.path().join(name), bytes).unwrap();
-        let (code, err) = run_limited(
-            &["solve", "--graph", name, "--start", "a", "--end", "b"],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(err.contains(name), "{name}: {err}");
+        let args = ["solve", "--graph", name, "--start", "a", "--end", "b"];
+        refuses(dir.path(), name, &bytes, &args, name);
     }
 }
 
@@ -426,13 +418,8 @@ fn edge_lists_with_bad_bytes_or_numbers_are_refused() {
         ("nan.tsv", b"a b NaN\n", "nan.tsv:1"),
     ];
     for (name, bytes, names) in cases {
-        std::fs::write(dir.path().join(name), bytes).unwrap();
-        let (code, err) = run_limited(
-            &["solve", "--graph", name, "--start", "a", "--end", "b"],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(err.contains(names), "{name}: {err}");
+        let args = ["solve", "--graph", name, "--start", "a", "--end", "b"];
+        refuses(dir.path(), name, bytes, &args, names);
     }
 }
 
@@ -502,13 +489,8 @@ fn nav2_graphs_with_bad_ids_references_numbers_or_bytes_are_refused() {
         ),
     ];
     for (name, bytes, says) in cases {
-        std::fs::write(dir.path().join(name), bytes).unwrap();
-        let (code, err) = run_limited(
-            &["solve", "--graph", name, "--start", "1", "--end", "2"],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(err.contains(name), "{name}: {err}");
+        let args = ["solve", "--graph", name, "--start", "1", "--end", "2"];
+        let err = refuses(dir.path(), name, &bytes, &args, name);
         assert!(err.contains(says), "{name}: does not say {says:?}: {err}");
     }
 }
@@ -661,15 +643,10 @@ fn datasets_and_model_files_with_bad_bytes_numbers_or_shapes_are_refused() {
         ("empty.csv", header.as_bytes().to_vec(), "empty.csv"),
     ];
     for (name, bytes, names) in datasets {
-        std::fs::write(dir.path().join(name), bytes).unwrap();
-        let (code, err) = run_limited(
-            &[
-                "train", "--model", "logistic", "--data", name, "--out", "m.json",
-            ],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(err.contains(names), "{name}: {err}");
+        let args = [
+            "train", "--model", "logistic", "--data", name, "--out", "m.json",
+        ];
+        refuses(dir.path(), name, &bytes, &args, names);
     }
     std::fs::write(
         dir.path().join("ok.csv"),
@@ -698,12 +675,7 @@ fn datasets_and_model_files_with_bad_bytes_numbers_or_shapes_are_refused() {
         ),
     ];
     for (name, bytes) in models {
-        std::fs::write(dir.path().join(name), bytes).unwrap();
-        let (code, err) = run_limited(
-            &["evaluate", "--model", name, "--data", "ok.csv"],
-            dir.path(),
-        );
-        assert_eq!(code, Some(2), "{name}: exit {code:?}, stderr {err}");
-        assert!(err.contains(name), "{name}: {err}");
+        let args = ["evaluate", "--model", name, "--data", "ok.csv"];
+        refuses(dir.path(), name, &bytes, &args, name);
     }
 }

@@ -48,49 +48,49 @@ impl Options {
         max_passes: Option<u32>,
         lp_bound: &str,
     ) -> PyResult<Self> {
-        let objective = match objective {
-            "distance" => Objective::Distance,
-            "lex" => Objective::Lex { eps },
-            "probe" => Objective::Probe,
-            "weighted" => Objective::Weighted { lambda: lam },
-            other => {
-                return Err(bad_argument(format!(
-                    "objective '{other}' is not one of distance, lex, probe, weighted"
-                )))
-            }
-        };
+        let objective = pick(
+            "objective",
+            objective,
+            &[
+                ("distance", Objective::Distance),
+                ("lex", Objective::Lex { eps }),
+                ("probe", Objective::Probe),
+                ("weighted", Objective::Weighted { lambda: lam }),
+            ],
+        )?;
         let engine = match engine {
-            "auto" => Engine::Auto,
-            "full" | "milp" => Engine::Full,
-            "reduced" => Engine::Reduced,
-            "dp" => Engine::Dp,
-            "scalar-dp" => Engine::ScalarDp,
-            other => {
-                return Err(bad_argument(format!(
-                    "engine '{other}' is not one of auto, full, reduced, dp, scalar-dp"
-                )))
-            }
+            // The command line's old name of the full MILP.
+            "milp" => Engine::Full,
+            name => pick(
+                "engine",
+                name,
+                &[
+                    ("auto", Engine::Auto),
+                    ("full", Engine::Full),
+                    ("reduced", Engine::Reduced),
+                    ("dp", Engine::Dp),
+                    ("scalar-dp", Engine::ScalarDp),
+                ],
+            )?,
         };
-        let probe = match probe {
-            "greedy" => Probe::Greedy,
-            "ordered" => Probe::Ordered,
-            "exact" => Probe::Exact,
-            other => {
-                return Err(bad_argument(format!(
-                    "probe '{other}' is not one of greedy, ordered, exact"
-                )))
-            }
-        };
-        let lp_bound = match lp_bound {
-            "auto" => LpBound::Auto,
-            "always" => LpBound::Always,
-            "never" => LpBound::Never,
-            other => {
-                return Err(bad_argument(format!(
-                    "lp_bound '{other}' is not one of auto, always, never"
-                )))
-            }
-        };
+        let probe = pick(
+            "probe",
+            probe,
+            &[
+                ("greedy", Probe::Greedy),
+                ("ordered", Probe::Ordered),
+                ("exact", Probe::Exact),
+            ],
+        )?;
+        let lp_bound = pick(
+            "lp_bound",
+            lp_bound,
+            &[
+                ("auto", LpBound::Auto),
+                ("always", LpBound::Always),
+                ("never", LpBound::Never),
+            ],
+        )?;
         let settings = SolveSettings::default()
             .objective(objective)
             .engine(engine)
@@ -100,6 +100,20 @@ impl Options {
             .lp_bound(lp_bound);
         settings.check().map_err(to_py)?;
         Ok(Options { settings })
+    }
+}
+
+/// The value named `name` among `choices`; a `ValueError` listing them otherwise.
+fn pick<T: Copy>(keyword: &str, name: &str, choices: &[(&str, T)]) -> PyResult<T> {
+    match choices.iter().find(|(n, _)| *n == name) {
+        Some(&(_, value)) => Ok(value),
+        None => {
+            let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+            Err(bad_argument(format!(
+                "{keyword} '{name}' is not one of {}",
+                names.join(", ")
+            )))
+        }
     }
 }
 

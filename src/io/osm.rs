@@ -153,16 +153,14 @@ pub fn read(path: &Path, filter: &HighwayFilter) -> Result<OsmExtract> {
             }
         })
         .map_err(bad)?;
-    if over_budget {
-        let m = crate::memory::check(
-            refs_kept.saturating_mul(BYTES_PER_REF),
-            &format!(
-                "the {} ways kept so far ({refs_kept} node references)",
-                out.ways.len()
-            ),
-        )
-        .err()
-        .unwrap_or_default();
+    // The count stopped growing once over the budget: this check is the loop's last one.
+    if let Err(m) = crate::memory::check(
+        refs_kept.saturating_mul(BYTES_PER_REF),
+        &format!(
+            "the {} ways kept so far ({refs_kept} node references)",
+            out.ways.len()
+        ),
+    ) {
         return Err(Error::parse(
             Location::new(Some(path.to_path_buf()), None),
             format!("{m}; keep fewer highway types (--highways)"),

@@ -171,16 +171,20 @@ impl StageSolver for MilpRun<'_> {
         if self.connectivity == Connectivity::LpCutRounds {
             self.fractional_cuts(objective, &caps)?;
         }
-        // The LP bound beside the search, on the model it starts from.
-        let model = if self.settings.lp_bound == LpBound::Auto {
-            self.compile(objective, &caps).model
-        } else {
-            LinearModel::default()
+        // The first round's model; the LP bound beside the search solves a copy of it.
+        let mut first = Some(self.compile(objective, &caps));
+        let lp = {
+            let model = match (&first, self.settings.lp_bound) {
+                (Some(c), LpBound::Auto) => c.model.clone(),
+                _ => LinearModel::default(),
+            };
+            let nonzeros = super::lp_bound::nonzeros(&model);
+            StageLp::start(self.settings.lp_bound, nonzeros, move || model)
         };
-        let nonzeros = super::lp_bound::nonzeros(&model);
-        let lp = StageLp::start(self.settings.lp_bound, nonzeros, move || model);
         let (compiled, outcome) = loop {
-            let compiled = self.compile(objective, &caps);
+            let compiled = first
+                .take()
+                .unwrap_or_else(|| self.compile(objective, &caps));
             let remaining = self.remaining();
             let settings = MilpSettings {
                 time_limit: remaining,
