@@ -79,20 +79,32 @@ def main():
         z = 3.0 - 0.15 * x[:, 3] - 0.08 * (x[:, 0] + x[:, 1] + x[:, 2]) - 0.002 * x[:, 4]
         prefs.append(1.0 - 1.0 / (1.0 + np.exp(-z)))
     prefs = np.asarray(prefs)
-    started = time.perf_counter()
-    loop = [agvplan.solve(graph, s, e, m, objective="lex", eps=0.1, preferences=p) for (s, e, m), p in zip(missions, prefs)]
-    loop_s = time.perf_counter() - started
-    started = time.perf_counter()
-    many = agvplan.solve_many(graph, missions, prefs, objective="lex", eps=0.1)
-    many_s = time.perf_counter() - started
+    # Best of three rounds each, alternating; CPU time by the process clock (every thread).
+    loop_s, many_s, loop_cpu, many_cpu = [], [], [], []
+    for _ in range(3):
+        started, cpu = time.perf_counter(), time.process_time()
+        loop = [agvplan.solve(graph, s, e, m, objective="lex", eps=0.1, preferences=p) for (s, e, m), p in zip(missions, prefs)]
+        loop_s.append(time.perf_counter() - started)
+        loop_cpu.append(time.process_time() - cpu)
+        started, cpu = time.perf_counter(), time.process_time()
+        many = agvplan.solve_many(graph, missions, prefs, objective="lex", eps=0.1)
+        many_s.append(time.perf_counter() - started)
+        many_cpu.append(time.process_time() - cpu)
     same = all((a.walk, a.distance, a.preference) == (b.walk, b.distance, b.preference) for a, b in zip(loop, many))
+    i, j = loop_s.index(min(loop_s)), many_s.index(min(many_s))
     lines += [
         "## solve_many against a Python loop",
         "",
         f"The 200 benchmark missions (`instances/benchmarks/instances.json`) on `instances/jacksboro.json`, "
-        f"lex with 10 % slack, each with its own preferences row: a loop of `solve` {loop_s:.2f} s, "
-        f"`solve_many` {many_s:.2f} s on {os.cpu_count()} cores: **{loop_s / many_s:.2f}x** (target 1.7x); "
-        f"the same plans: {same}.",
+        f"lex with 10 % slack, each with its own preferences row, best of three rounds: a loop of `solve` "
+        f"{loop_s[i]:.3f} s, `solve_many` {many_s[j]:.3f} s on {os.cpu_count()} cores: "
+        f"**{loop_s[i] / many_s[j]:.2f}x** (target 1.7x); the same plans: {same}.",
+        "",
+        f"Cores busy on average (CPU seconds of every thread / wall seconds): the loop {loop_cpu[i] / loop_s[i]:.2f} "
+        f"(one solve already runs its searches on the pool), `solve_many` {many_cpu[j] / many_s[j]:.2f}. "
+        f"CPU seconds: the loop {loop_cpu[i]:.3f}, `solve_many` {many_cpu[j]:.3f}; on {os.cpu_count()} cores "
+        f"`solve_many` can be at most {loop_s[i] / (many_cpu[j] / os.cpu_count()):.2f}x faster than this loop "
+        f"for the work it does.",
         "",
     ]
 

@@ -98,6 +98,9 @@ pub enum Error {
         /// The budget.
         limit: u64,
     },
+    /// A stop was requested while the solve ran ([`crate::interrupt`]: Ctrl-C in a host).
+    #[error("interrupted")]
+    Interrupted,
     /// An exact method would need more memory than its budget (`--memory-limit`).
     #[error("memory limit: the exact search would hold {}, over the {} budget (raise --memory-limit, or drop mandatory nodes)", crate::display::bytes(*bytes), crate::display::bytes(*limit))]
     MemoryLimit {
@@ -119,6 +122,8 @@ pub enum ErrorKind {
     Bug,
     /// A resource budget (memory) ran out before an answer.
     Limit,
+    /// A stop was requested ([`crate::interrupt`]).
+    Interrupted,
 }
 
 impl Error {
@@ -143,6 +148,7 @@ impl Error {
             Error::Solver(_) => ErrorKind::SolverFailure,
             Error::Validation(_) | Error::Internal(_) => ErrorKind::Bug,
             Error::MemoryLimit { .. } | Error::PieceMemoryLimit { .. } => ErrorKind::Limit,
+            Error::Interrupted => ErrorKind::Interrupted,
             _ => ErrorKind::BadInput,
         }
     }

@@ -27,7 +27,8 @@
 //!   reports, validation, replanning) over the model layer, solvers, reduction and engines;
 //! - [`experiments`], [`mod@bench`], [`plot`], [`display`]: the paper's experiment, the
 //!   benchmarks, pictures, and numbers for people;
-//! - [`memory`]: the run's memory budget, which readers and solvers keep to.
+//! - [`memory`], [`interrupt`]: the run's memory budget, which readers and solvers keep to,
+//!   and the request to stop (Ctrl-C in a host).
 
 #![warn(missing_docs)]
 
@@ -38,6 +39,7 @@ pub mod error;
 pub mod experiments;
 pub mod geo;
 pub mod graph;
+pub mod interrupt;
 pub mod io;
 pub mod learn;
 pub mod memory;

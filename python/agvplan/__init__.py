@@ -9,15 +9,32 @@ Python's own: the networkx bridge.
 7542.0
 """
 
-from ._agvplan import Front, Graph, Plan, __version__, features, pareto_front, solve, solve_many
+from ._agvplan import (
+    Front,
+    Graph,
+    Plan,
+    Replanner,
+    __version__,
+    experiment,
+    features,
+    join_tables,
+    merge,
+    pareto_front,
+    solve,
+    solve_many,
+)
 
 __all__ = [
     "Front",
     "Graph",
     "Plan",
+    "Replanner",
     "__version__",
+    "experiment",
     "features",
     "from_networkx",
+    "join_tables",
+    "merge",
     "pareto_front",
     "solve",
     "solve_many",

@@ -101,3 +101,50 @@ def pareto_front(
 def features(
     graph: Graph, weather: Tuple[int, int, int], set: str = "paper"
 ) -> Tuple[npt.NDArray[np.float64], list[str]]: ...
+
+class Replanner:
+    """Plans and replans missions on one graph, keeping the Pareto searches still valid."""
+
+    def __init__(
+        self,
+        graph: Graph,
+        *,
+        objective: str = "lex",
+        eps: float = 0.0,
+        lam: float = 1.0,
+        probe: str = "greedy",
+        preferences: Optional[npt.NDArray[np.float64]] = None,
+        engine: str = "auto",
+        time_limit: Optional[float] = None,
+        lp_bound: str = "auto",
+    ) -> None: ...
+    def plan(self, start: str, end: str, mandatory: Mandatory = ...) -> Plan: ...
+    def replan(
+        self,
+        current: str,
+        end: str,
+        mandatory: Sequence[str],
+        *,
+        visited: Sequence[str] = ...,
+        blocked: Sequence[Tuple[str, str]] = ...,
+        recost: Optional[
+            Union[dict[Tuple[str, str], float], Sequence[Tuple[Tuple[str, str], float]]]
+        ] = None,
+        new_mandatory: Sequence[str] = ...,
+    ) -> Plan: ...
+    @property
+    def graph(self) -> Graph: ...
+
+def experiment(
+    protocol: Optional[str] = "new-map",
+    *,
+    learners: Optional[Sequence[Tuple[str, str]]] = None,
+    shard: Optional[Tuple[int, int]] = None,
+    graph: Optional[str] = None,
+    instances: Optional[str] = None,
+    models: str = "results",
+    out_dir: str = "results",
+    force: bool = False,
+) -> dict[str, Any]: ...
+def merge(shards: Sequence[str], out_dir: str, *, force: bool = False) -> list[str]: ...
+def join_tables(out_dir: str, *, force: bool = False) -> list[str]: ...

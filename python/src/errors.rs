@@ -1,9 +1,9 @@
 //! agvplan's errors as Python exceptions: bad input and usage become `ValueError` with the
-//! message the command line prints, a solver failure or a bug `RuntimeError`. Infeasibility is
-//! not an error: it is a plan's status, as in Rust.
+//! message the command line prints, a solver failure or a bug `RuntimeError`, a stop on Ctrl-C
+//! `KeyboardInterrupt`. Infeasibility is not an error: it is a plan's status, as in Rust.
 
 use agvplan::error::ErrorKind;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::PyErr;
 
 /// The Python exception for an agvplan error.
@@ -13,6 +13,8 @@ pub fn to_py(e: agvplan::Error) -> PyErr {
         ErrorKind::Bug | ErrorKind::SolverFailure | ErrorKind::Limit => {
             PyRuntimeError::new_err(message)
         }
+        // A solve stopped by Ctrl-C in another thread's call.
+        ErrorKind::Interrupted => PyKeyboardInterrupt::new_err(message),
         _ => PyValueError::new_err(message),
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::errors::to_py;
 use crate::graph::Graph;
+use crate::interruptible;
 use crate::solve::Mandatory;
 use agvplan::mission::Mission;
 use agvplan::planning::{FrontMethod, FrontStatus};
@@ -82,18 +83,17 @@ pub fn pareto_front(
     };
     let g = owned.as_ref().unwrap_or(&graph.inner);
     let spec = mandatory.spec();
-    let front = py
-        .detach(|| {
-            let mission = Mission::from_labels(g, start, end, &spec)?;
-            agvplan::planning::pareto_front_within(
-                g,
-                &mission,
-                FrontMethod::Auto,
-                agvplan::memory::limit(),
-                time_limit,
-            )
-        })
-        .map_err(to_py)?;
+    let front = interruptible::run(py, || {
+        let mission = Mission::from_labels(g, start, end, &spec)?;
+        agvplan::planning::pareto_front_within(
+            g,
+            &mission,
+            FrontMethod::Auto,
+            agvplan::memory::limit(),
+            time_limit,
+        )
+    })?
+    .map_err(to_py)?;
     let status = match front.status {
         FrontStatus::Complete => "complete",
         FrontStatus::TimeLimit => "time-limit",

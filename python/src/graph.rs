@@ -7,12 +7,17 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 /// An undirected graph with a distance (and optionally a preference) on every edge, nodes
 /// named by labels. Edge ids are positions `0..edge_count` in the order the edges were given.
 #[pyclass(module = "agvplan", frozen)]
 pub struct Graph {
     pub(crate) inner: agvplan::graph::Graph,
+    /// `inner` without the edges' extra attributes and shapes, which no solve reads: the copy
+    /// that per-call preferences are written into (cloning a terrain graph's attribute maps
+    /// cost about a millisecond a call). Made on first use.
+    plain: OnceLock<agvplan::graph::Graph>,
 }
 
 #[pymethods]
@@ -33,7 +38,7 @@ impl Graph {
         let inner = py
             .detach(|| agvplan::io::read_graph(&path, format))
             .map_err(to_py)?;
-        Ok(Graph { inner })
+        Ok(Graph::of(inner))
     }
 
     /// A graph from its edges: `u[i]`-`v[i]` (labels, any objects turned into strings) with
@@ -76,7 +81,7 @@ impl Graph {
             b.add_edge(a, c, edge)
                 .map_err(|e| bad_argument(format!("edge {i}: {e}")))?;
         }
-        Ok(Graph { inner: b.build() })
+        Ok(Graph::of(b.build()))
     }
 
     /// Nodes of the graph.
@@ -144,8 +149,16 @@ impl Graph {
 }
 
 impl Graph {
-    /// A copy with `costs[e]` as edge `e`'s preference.
-    pub(crate) fn with_preferences(&self, costs: &[f64]) -> PyResult<agvplan::graph::Graph> {
+    /// The Python graph of a library graph.
+    pub(crate) fn of(inner: agvplan::graph::Graph) -> Self {
+        Graph {
+            inner,
+            plain: OnceLock::new(),
+        }
+    }
+
+    /// Checks `costs` as preferences by edge id: one an edge, each finite and >= 0.
+    pub(crate) fn check_preferences(&self, costs: &[f64]) -> PyResult<()> {
         if costs.len() != self.inner.edge_count() {
             return Err(bad_argument(format!(
                 "preferences has {} entries, the graph {} edges",
@@ -159,10 +172,31 @@ impl Graph {
                 costs[i]
             )));
         }
-        let mut g = self.inner.clone();
+        Ok(())
+    }
+
+    /// A copy for planning with `costs` (checked by [`Graph::check_preferences`]) as edge `e`'s
+    /// preference: the nodes, distances and slopes, not the extra attributes.
+    pub(crate) fn with_checked_preferences(&self, costs: &[f64]) -> agvplan::graph::Graph {
+        let plain = self.plain.get_or_init(|| {
+            let mut g = self.inner.clone();
+            for e in self.inner.edge_ids() {
+                let edge = g.edge_mut(e);
+                edge.attributes.clear();
+                edge.geometry.clear();
+            }
+            g
+        });
+        let mut g = plain.clone();
         for (i, &c) in costs.iter().enumerate() {
             g.edge_mut(EdgeId::new(i)).preference = Some(c);
         }
-        Ok(g)
+        g
+    }
+
+    /// [`Graph::check_preferences`], then [`Graph::with_checked_preferences`].
+    pub(crate) fn with_preferences(&self, costs: &[f64]) -> PyResult<agvplan::graph::Graph> {
+        self.check_preferences(costs)?;
+        Ok(self.with_checked_preferences(costs))
     }
 }

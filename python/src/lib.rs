@@ -3,10 +3,13 @@
 //! releases the GIL while agvplan works, and maps its errors to Python exceptions.
 
 mod errors;
+mod experiment;
 mod features;
 mod front;
 mod graph;
+mod interruptible;
 mod plan;
+mod replan;
 mod solve;
 
 use pyo3::prelude::*;
@@ -17,10 +20,14 @@ fn _agvplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<graph::Graph>()?;
     m.add_class::<plan::Plan>()?;
     m.add_class::<front::Front>()?;
+    m.add_class::<replan::Replanner>()?;
     m.add_function(wrap_pyfunction!(solve::solve, m)?)?;
     m.add_function(wrap_pyfunction!(solve::solve_many, m)?)?;
     m.add_function(wrap_pyfunction!(front::pareto_front, m)?)?;
     m.add_function(wrap_pyfunction!(features::features, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::merge, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::join_tables, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,8 +1,10 @@
 //! `agvplan.solve` and `agvplan.solve_many`: a mission solved with the library's settings, the
-//! GIL released while agvplan works; many missions in parallel over the cores.
+//! GIL released while agvplan works and Ctrl-C stopping it; many missions in parallel over the
+//! cores.
 
 use crate::errors::{bad_argument, to_py};
 use crate::graph::Graph;
+use crate::interruptible;
 use crate::plan::Plan;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::{Engine, LpBound, Objective, Probe, SolveSettings};
@@ -162,8 +164,7 @@ pub fn solve(
         None => None,
     };
     let g = owned.as_ref().unwrap_or(&graph.inner);
-    let report = py
-        .detach(|| solve_one(g, start, end, &spec, &options.settings))
+    let report = interruptible::run(py, || solve_one(g, start, end, &spec, &options.settings))?
         .map_err(to_py)?;
     Ok(Plan::of(g, &report))
 }
@@ -191,7 +192,7 @@ pub fn solve_many(
     let options = Options::new(
         objective, eps, lam, probe, engine, time_limit, max_passes, lp_bound,
     )?;
-    let graphs: Option<Vec<agvplan::graph::Graph>> = match &preferences {
+    let rows = match &preferences {
         None => None,
         Some(p) => {
             let p = p.as_array();
@@ -202,12 +203,13 @@ pub fn solve_many(
                     missions.len()
                 )));
             }
-            Some(
-                p.rows()
-                    .into_iter()
-                    .map(|row| graph.with_preferences(&row.to_vec()))
-                    .collect::<PyResult<_>>()?,
-            )
+            let rows: Vec<Vec<f64>> = p.rows().into_iter().map(|r| r.to_vec()).collect();
+            for (i, row) in rows.iter().enumerate() {
+                graph
+                    .check_preferences(row)
+                    .map_err(|e| bad_argument(format!("mission {i}: {e}")))?;
+            }
+            Some(rows)
         }
     };
     let specs: Vec<(String, String, MandatorySpec)> = missions
@@ -215,22 +217,17 @@ pub fn solve_many(
         .map(|(s, e, m)| (s, e, m.spec()))
         .collect();
     let settings = options.settings;
-    let reports = py.detach(|| {
+    // Each mission's graph copy, solve and plan on the pool: nothing of it needs the GIL.
+    let plans = interruptible::run(py, || {
         specs
             .par_iter()
             .enumerate()
             .map(|(i, (s, e, m))| {
-                let g = graphs.as_ref().map_or(&graph.inner, |gs| &gs[i]);
-                solve_one(g, s, e, m, &settings)
+                let owned = rows.as_ref().map(|r| graph.with_checked_preferences(&r[i]));
+                let g = owned.as_ref().unwrap_or(&graph.inner);
+                solve_one(g, s, e, m, &settings).map(|r| Plan::of(g, &r))
             })
             .collect::<Vec<_>>()
-    });
-    reports
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let g = graphs.as_ref().map_or(&graph.inner, |gs| &gs[i]);
-            r.map(|r| Plan::of(g, &r)).map_err(to_py)
-        })
-        .collect()
+    })?;
+    plans.into_iter().map(|p| p.map_err(to_py)).collect()
 }

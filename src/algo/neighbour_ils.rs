@@ -374,7 +374,7 @@ pub fn improve_cycle(
     let span = KICK_SPAN.min((n - 2) / 3).max(1);
     let mut saved_tour = cycle.tour.clone();
     for kick in 0..kicks {
-        if kick % 64 == 0 && until.is_some_and(|u| std::time::Instant::now() >= u) {
+        if kick % 64 == 0 && crate::interrupt::should_stop(until) {
             break;
         }
         // Swap two adjacent segments: a [b .. c] [d .. e] f -> a [d .. e] [b .. c] f.

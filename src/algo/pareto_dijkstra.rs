@@ -172,7 +172,7 @@ fn search(
     while let Some((v, (distance, preference))) = heap.pop() {
         pops = pops.wrapping_add(1);
         if pops.is_multiple_of(4096) {
-            if until.is_some_and(|u| std::time::Instant::now() >= u) {
+            if crate::interrupt::should_stop(until) {
                 return Err(Stopped::Deadline);
             }
             let new = (labels.len() - reported) as u64;

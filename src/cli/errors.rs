@@ -13,6 +13,8 @@ const BUG: u8 = 3;
 const NO_ANSWER: u8 = 1;
 /// Exit code of a solver back end's failure.
 const SOLVER_FAILURE: u8 = 4;
+/// Exit code of a run stopped on request (the shells' code for SIGINT).
+const INTERRUPTED: u8 = 130;
 
 /// The flag that sets a library setting, where it is not `--` and the setting's name.
 fn flag_of(setting: &str) -> String {
@@ -41,13 +43,14 @@ pub fn message(e: &anyhow::Error) -> String {
     }
 }
 
-/// The exit code for `e`: 3 for a bug, 4 for a solver failure, 1 for a budget that ran out, 2
-/// for everything else (bad input, usage, files).
+/// The exit code for `e`: 3 for a bug, 4 for a solver failure, 1 for a budget that ran out, 130
+/// for a stop on request, 2 for everything else (bad input, usage, files).
 pub fn exit_code(e: &anyhow::Error) -> ExitCode {
     ExitCode::from(match e.downcast_ref::<Error>().map(Error::kind) {
         Some(ErrorKind::Bug) => BUG,
         Some(ErrorKind::SolverFailure) => SOLVER_FAILURE,
         Some(ErrorKind::Limit) => NO_ANSWER,
+        Some(ErrorKind::Interrupted) => INTERRUPTED,
         _ => BAD_INPUT,
     })
 }

@@ -51,6 +51,21 @@ pub fn solve_cached(
     checked: &CheckedSettings,
     cache: Option<&mut PieceCache>,
 ) -> Result<SolveReport> {
+    // A stop requested meanwhile outranks whatever the engine returned: a search it stopped
+    // looks like one stopped by its deadline (`crate::interrupt`).
+    let _running = crate::interrupt::enter();
+    crate::interrupt::check()?;
+    let result = solve_uninterrupted(graph, mission, checked, cache);
+    crate::interrupt::check()?;
+    result
+}
+
+fn solve_uninterrupted(
+    graph: &Graph,
+    mission: &Mission,
+    checked: &CheckedSettings,
+    cache: Option<&mut PieceCache>,
+) -> Result<SolveReport> {
     let settings = checked.get();
     let started = Instant::now();
     check_mission(graph, mission)?;
@@ -252,6 +267,20 @@ pub fn pareto_front_with(
 /// [`FrontStatus::TimeLimit`] (the DP's supported points; the epsilon-constraint loop's points
 /// from the least-preference end).
 pub fn pareto_front_within(
+    graph: &Graph,
+    mission: &Mission,
+    method: FrontMethod,
+    memory_limit: u64,
+    time_limit: Option<f64>,
+) -> Result<Front> {
+    let _running = crate::interrupt::enter();
+    crate::interrupt::check()?;
+    let result = front_uninterrupted(graph, mission, method, memory_limit, time_limit);
+    crate::interrupt::check()?;
+    result
+}
+
+fn front_uninterrupted(
     graph: &Graph,
     mission: &Mission,
     method: FrontMethod,

@@ -64,7 +64,7 @@ pub(crate) fn supported_points(
         let mut found = vec![last];
         let mut solves = 0;
         while let Some((a, b)) = stack.pop() {
-            if solves >= max_solves || deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            if solves >= max_solves || crate::interrupt::should_stop(deadline) {
                 break;
             }
             let l = (b.distance - a.distance) / (a.preference - b.preference);

@@ -76,6 +76,11 @@ impl StageLp {
             StageLp::After => {
                 // clarabel checks its limit only between iterations: none is started with
                 // less than a second left.
+                if crate::interrupt::requested() {
+                    report.lp_status = LpBoundStatus::Skipped;
+                    report.lp_note = Some("a stop was requested".into());
+                    return Ok(());
+                }
                 if remaining.is_some_and(|r| r < 1.0) {
                     report.lp_status = LpBoundStatus::Skipped;
                     report.lp_note = Some("less than a second of the time limit was left".into());
@@ -88,7 +93,7 @@ impl StageLp {
             StageLp::Beside(lp) => {
                 // After a proof, the bound cannot change the answer: no wait. Unproven, it may
                 // tighten the gap: until the time limit.
-                let wait = if proven {
+                let wait = if proven || crate::interrupt::requested() {
                     Some(AUTO_WAIT_SHARE * search_seconds)
                 } else {
                     remaining

@@ -236,7 +236,7 @@ fn front_with_supported(
     supported: SupportedPoints,
 ) -> Result<DpOutcome> {
     let started = std::time::Instant::now();
-    let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
+    let out_of_time = || crate::interrupt::should_stop(deadline);
     let incumbents: Vec<FrontPoint> = supported
         .points
         .iter()

@@ -193,7 +193,7 @@ fn search(
             node_limited = true;
             break;
         }
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if crate::interrupt::should_stop(deadline) {
             heap.push(node);
             timed_out = true;
             break;
@@ -259,7 +259,7 @@ fn search(
             };
             if add_cuts(&mut lp, cuts, &mut in_lp, found) > 0 {
                 rounds += 1;
-                if deadline.is_some_and(|d| Instant::now() >= d) {
+                if crate::interrupt::should_stop(deadline) {
                     break None;
                 }
                 if over_memory(&lp, heap.bytes(), cuts) {
@@ -337,7 +337,7 @@ fn search(
             break Some((objective, x, integral, reduced));
         };
         let Some((objective, x, integral, reduced)) = solved else {
-            if memory_limited || deadline.is_some_and(|d| Instant::now() >= d) {
+            if memory_limited || crate::interrupt::should_stop(deadline) {
                 // Not finished: keep the node open with its parent's bound.
                 heap.push(node);
                 timed_out = true;

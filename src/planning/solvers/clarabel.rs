@@ -151,9 +151,10 @@ fn lp_relaxation_here(
         .map_err(|e| Error::Solver(format!("clarabel settings: {e:?}")))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
         .map_err(|e| Error::Solver(format!("clarabel setup: {e:?}")))?;
-    if let Some(cancel) = cancel {
-        solver.set_termination_callback(move |_| cancel.load(Ordering::Relaxed));
-    }
+    // Stopped by its caller, or by a request to stop every solve (`crate::interrupt`).
+    solver.set_termination_callback(move |_| {
+        crate::interrupt::requested() || cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed))
+    });
     solver.solve();
     let sol = &solver.solution;
     match sol.status {

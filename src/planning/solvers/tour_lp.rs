@@ -442,7 +442,7 @@ impl Lp {
     /// numerical trouble) is repeated once from a fresh instance, without the old basis.
     pub(super) fn solve(&mut self) -> Result<LpResult> {
         let deadline = self.deadline;
-        let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
+        let out_of_time = || crate::interrupt::should_stop(deadline);
         if out_of_time() {
             return Ok(LpResult::TimedOut);
         }
