@@ -168,6 +168,49 @@ pub fn run_scale(
     }
     // Procedural terrain graphs, preferences from the simulator's true failure probabilities.
     let oracle = ["--oracle", "--weather", "6,2,3"];
+    // The default terrain graph: lex with slack at |M| = 10, the solve's own time (a child
+    // process reads the graph and predicts first).
+    let default_graph = pbf
+        .parent()
+        .and_then(|p| p.parent())
+        .map(|p| p.join("jacksboro.json"))
+        .ok_or_else(|| Error::Internal("no instances folder".into()))?;
+    let default_doc = crate::io::read_graph_document(&default_graph, None)?;
+    let default_labels: Vec<String> = default_doc
+        .graph
+        .node_ids()
+        .map(|v| default_doc.graph.label(v).to_string())
+        .collect();
+    table.push_str(&format!(
+        "| *the default terrain graph ({} waypoints, {} edges), oracle preferences at weather 6,2,3; seconds: the solve's own (`solve_seconds` of `--json`), `engine only` likewise* | | | | | |\n",
+        default_doc.graph.node_count(),
+        default_doc.graph.edge_count()
+    ));
+    let mut times = Vec::new();
+    for _ in 0..2 * lex_missions {
+        let mut l = default_labels.clone();
+        l.shuffle(&mut rng);
+        l.truncate(12);
+        let graph_arg = default_graph.display().to_string();
+        let args = lex_args(&graph_arg, &l, "0.1", &[&oracle[..], &["--json"]].concat());
+        let seconds = solve_seconds(program, &args)?;
+        let mut never = args.clone();
+        never.extend(["--lp-bound", "never"].map(String::from));
+        let engine = solve_seconds(program, &never)?;
+        let line = format!(
+            "| default terrain lex eps 0.1 | 10 | {:.4} | {engine:.4} | | optimal (proven) |\n",
+            seconds
+        );
+        progress(line.trim().to_string());
+        table.push_str(&line);
+        times.push(seconds);
+    }
+    let max = times.iter().copied().fold(f64::NAN, f64::max);
+    table.push_str(&format!(
+        "| default terrain lex eps 0.1: median of {} (max {max:.4}) | 10 | {:.4} | | | |\n",
+        times.len(),
+        super::median(times).unwrap_or(f64::NAN)
+    ));
     for (waypoints, size) in [(2000usize, 300usize), (10_000, 600)] {
         let params = WaypointParams {
             waypoints,
@@ -212,6 +255,25 @@ pub fn run_scale(
         }
     }
     Ok(table)
+}
+
+/// The solve's own seconds of `agvplan solve ... --json` in a child process; an error unless
+/// it is proven optimal.
+fn solve_seconds(program: &Path, args: &[String]) -> Result<f64> {
+    let out = std::process::Command::new(program)
+        .args(args)
+        .output()
+        .map_err(|e| Error::Internal(format!("cannot run {}: {e}", program.display())))?;
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .map_err(|e| Error::Internal(format!("agvplan solve --json gave no report: {e}")))?;
+    match (report["status"].as_str(), report["solve_seconds"].as_f64()) {
+        (Some("optimal"), Some(s)) => Ok(s),
+        _ => Err(Error::Internal(format!(
+            "agvplan solve ended {}: {}",
+            report["status"],
+            String::from_utf8_lossy(&out.stderr)
+        ))),
+    }
 }
 
 /// Writes a graph document to `path` for the child processes; returns its node labels.

@@ -1,7 +1,7 @@
 //! `agvplan bench tsplib`: closed walks through every node of each TSPLIB instance.
 
 use crate::error::Result;
-use crate::planning::{solve, SolveSettings, SolveStatus};
+use crate::planning::{solve, LpBound, SolveSettings, SolveStatus};
 use std::fmt::Write;
 
 /// Published optimal tour lengths of the TSPLIB95 instances shipped in `instances/tsplib/`.
@@ -141,6 +141,8 @@ pub fn run_tsplib(
     instances.sort_by(|a, b| a.1.node_count().cmp(&b.1.node_count()).then(a.0.cmp(&b.0)));
     let mut rows = String::new();
     let (mut proven_small, mut small, mut proven, mut within) = (0, 0, 0, 0);
+    // Seconds of the proven instances, default and engine only; the worst ratio.
+    let (mut totals, mut worst) = ((0.0, 0.0), 0.0f64);
     for (name, graph, (start, end)) in &instances {
         let n = graph.node_count();
         let limit = if n <= bench.small_nodes {
@@ -153,6 +155,20 @@ pub fn run_tsplib(
         let started = std::time::Instant::now();
         let report = solve(graph, &mission, &(*settings).time_limit(Some(limit)))?;
         let seconds = started.elapsed().as_secs_f64();
+        // The same solve without the clarabel bound beside the search, so that the default's
+        // cost shows (issue 27). An unproven solve ran to its limit either way: not repeated.
+        let engine_only = if report.status == SolveStatus::Optimal {
+            let started = std::time::Instant::now();
+            let never = (*settings).time_limit(Some(limit)).lp_bound(LpBound::Never);
+            solve(graph, &mission, &never)?;
+            let engine = started.elapsed().as_secs_f64();
+            totals.0 += seconds;
+            totals.1 += engine;
+            worst = worst.max(seconds / engine.max(1e-9));
+            format!("{engine:.2} s")
+        } else {
+            "-".to_string()
+        };
         let optimum = optima.iter().find(|(o, _)| o == name).map(|x| x.1);
         let d = report.plan.as_ref().map(|p| p.distance);
         let optimal = report.status == SolveStatus::Optimal;
@@ -206,7 +222,7 @@ pub fn run_tsplib(
             .reduce(|a, b| a + b);
         let _ = writeln!(
             rows,
-            "| {} | {n} | {} | {:?} | {} | {lower_bound} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {} | {verdict} |",
+            "| {} | {n} | {} | {:?} | {} | {lower_bound} | {gap} | {} | {limit:.0} s | {seconds:.2} s | {engine_only} | {} | {verdict} |",
             // A file name from the user's folder.
             crate::plot::escape::markdown_cell(name),
             format!("{:?}", report.engine).to_lowercase(),
@@ -223,11 +239,14 @@ pub fn run_tsplib(
          start = end = node 1 (an instance with one fixed edge `(a, b)`, linhp318: from a to b, its problem being \
          the Hamiltonian path), every node mandatory, engine {:?} (auto: dp up to 16 targets, reduced above), \
          connectivity {:?}; time limit {:.0} s per instance up to {} nodes, {:.0} s above. Time is the whole \
-         solve, wall clock. `lower bound` is the search's proven bound (the walk when optimal), `gap` the proven relative gap of the best walk \
+         solve, wall clock, of the default command (the LP bound `auto`); `engine only` is the same solve with \
+         `--lp-bound never`, run right after (proven instances only: an unproven one runs to its limit either \
+         way). `lower bound` is the search's proven bound (the walk when optimal), `gap` the proven relative gap of the best walk \
          to it (0 when optimal; two significant digits below 0.1 %). The tour \
          optimum is the published one (`optima.txt`; for linhp318 the path's); a walk may be shorter, never longer.\n\n\
          Proven optimal: {proven_small} of {small} instances up to {} nodes, {proven} of {} in all \
-         ({within} within their limit).\n",
+         ({within} within their limit). Default against engine only, over the proven instances: {:.1} s and \
+         {:.1} s in all ({:.2}x), at most {:.2}x on one instance.\n",
         dir.display(),
         bench.max_nodes,
         settings.engine,
@@ -236,9 +255,13 @@ pub fn run_tsplib(
         bench.small_nodes,
         bench.large_time_limit,
         bench.small_nodes,
-        instances.len()
+        instances.len(),
+        totals.0,
+        totals.1,
+        totals.0 / totals.1.max(1e-9),
+        worst
     );
-    out.push_str("| instance | nodes | engine | status | closed walk | lower bound | gap | tour optimum | limit | time | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("| instance | nodes | engine | status | closed walk | lower bound | gap | tour optimum | limit | time | engine only | branch-and-cut nodes | |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     out.push_str(&rows);
     Ok(out)
 }

@@ -15,7 +15,7 @@ use crate::algo::held_karp::terminal_walk;
 use crate::algo::Lex;
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
-use crate::planning::front::FrontPoint;
+use crate::planning::front::{Bounds, FrontPoint};
 
 /// The supported points found, by increasing distance, and the weights that found them.
 pub(crate) struct SupportedPoints {
@@ -33,10 +33,18 @@ fn sums(graph: &Graph, walk: &[NodeId]) -> (f64, f64) {
 /// (fewer if `deadline` passes)
 /// (each a scalar Held-Karp over shortest paths: exact, so every point is non-dominated).
 /// `None` when a terminal is unreachable.
+///
+/// Only segments that reach into `bounds` are refined: between supported points `a` and `b`
+/// (by distance) lie only points of distance above `a`'s and preference above `b`'s, so with
+/// `a` at or past the distance bound, or `b` at or past the preference bound, nothing there is
+/// wanted. The corners the DP's boxes are cut from, clipped to the bounds, cover the same
+/// region either way, and fewer incumbents and weights only prune less: the front within the
+/// bounds is the same, for less work (lex with slack wants a sliver of the front).
 pub(crate) fn supported_points(
     graph: &Graph,
     mission: &Mission,
     max_solves: usize,
+    bounds: Bounds,
     deadline: Option<std::time::Instant>,
 ) -> Option<SupportedPoints> {
     let point = |walk: Vec<NodeId>| {
@@ -66,6 +74,9 @@ pub(crate) fn supported_points(
         while let Some((a, b)) = stack.pop() {
             if solves >= max_solves || crate::interrupt::should_stop(deadline) {
                 break;
+            }
+            if a.distance >= bounds.distance || b.preference >= bounds.preference {
+                continue;
             }
             let l = (b.distance - a.distance) / (a.preference - b.preference);
             weights.push(l);

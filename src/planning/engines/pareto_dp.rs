@@ -158,7 +158,7 @@ pub(crate) fn front_within(
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
-    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, deadline)
+    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, bounds, deadline)
         .ok_or_else(unreachable_terminal)?;
     // Every front point within the bounds lies in a box below a local nadir of the supported
     // points (or at a supported point): only pieces of walks in those boxes are searched for.
@@ -220,7 +220,7 @@ pub(crate) fn front_from_trees(
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
-    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, deadline)
+    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, bounds, deadline)
         .ok_or_else(unreachable_terminal)?;
     front_with_supported(trees, mission, bounds, memory_limit, deadline, supported)
 }
