@@ -141,16 +141,23 @@ def cpsat_lex(terms, pieces, eps, scale):
     return d_star / scale, solver.ObjectiveValue() / scale, time.time() - started, status
 
 
-def agvplan_lex(graph, s, d, mandatory, eps):
+def timed(args):
+    """The whole process: its output and wall seconds."""
     started = time.time()
-    out = subprocess.run([AGV, "solve", "--graph", graph, "--start", s, "--end", d, "--mandatory", ",".join(mandatory),
-                          "--objective", "lex", "--eps", str(eps), "--no-lp-bound", "--time-limit", str(TIME_LIMIT), "--json"],
-                         capture_output=True, text=True)
-    secs = time.time() - started
+    out = subprocess.run(args, capture_output=True, text=True)
+    return out, time.time() - started
+
+
+def agvplan_lex(graph, s, d, mandatory, eps):
+    """The default command, then the same with `--lp-bound never` (the engine alone)."""
+    args = [AGV, "solve", "--graph", graph, "--start", s, "--end", d, "--mandatory", ",".join(mandatory),
+            "--objective", "lex", "--eps", str(eps), "--time-limit", str(TIME_LIMIT), "--json"]
+    out, secs = timed(args)
+    _, engine = timed(args + ["--lp-bound", "never"])
     if out.returncode != 0:
-        return None, None, secs, out.stderr.strip()[-80:]
+        return None, None, secs, out.stderr.strip()[-80:], engine
     v = json.loads(out.stdout)
-    return v["distance"], v["preference"], secs, v["status"]
+    return v["distance"], v["preference"], secs, v["status"], engine
 
 
 def with_integer_preferences(src, dst, seed):
@@ -200,14 +207,15 @@ def cpsat_closed_walk(path):
 
 
 def agvplan_closed_walk(path):
-    started = time.time()
-    out = subprocess.run([AGV, "solve", "--graph", path, "--start", "1", "--end", "1", "--mandatory", "all",
-                          "--no-lp-bound", "--time-limit", str(TIME_LIMIT), "--json"], capture_output=True, text=True)
-    secs = time.time() - started
+    """The default command, then the same with `--lp-bound never` (the engine alone)."""
+    args = [AGV, "solve", "--graph", path, "--start", "1", "--end", "1", "--mandatory", "all",
+            "--time-limit", str(TIME_LIMIT), "--json"]
+    out, secs = timed(args)
+    _, engine = timed(args + ["--lp-bound", "never"])
     if out.returncode != 0:
-        return None, secs, out.stderr.strip()[-80:]
+        return None, secs, out.stderr.strip()[-80:], engine
     v = json.loads(out.stdout)
-    return v["distance"], secs, v["status"]
+    return v["distance"], secs, v["status"], engine
 
 
 def tsplib_rows():
@@ -224,11 +232,12 @@ def tsplib_rows():
 def tsplib_section(rows):
     lines = ["## TSPLIB closed walks", "",
              f"Every city of each instance, start and end at city 1, revisits allowed. agvplan: `solve --mandatory all "
-             f"--no-lp-bound --time-limit {TIME_LIMIT:.0f}` on the `.tsp` file, the whole process. CP-SAT (9.11, 2 workers): "
+             f"--time-limit {TIME_LIMIT:.0f}` on the `.tsp` file, the whole process (the default command; `engine only`: "
+             "the same with `--lp-bound never`, run right after). CP-SAT (9.11, 2 workers): "
              "the circuit on the shortest-path closure of tsplib95's distances (see the script), from model building "
              "on (reading and the closure, in Python, not counted). Limit {:.0f} s each.".format(TIME_LIMIT), "",
-             "| instance | agvplan s | agvplan status | agvplan walk | CP-SAT s | CP-SAT status | CP-SAT walk | CP-SAT / agvplan | same answer |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| instance | agvplan s | engine only s | agvplan status | agvplan walk | CP-SAT s | CP-SAT status | CP-SAT walk | CP-SAT / agvplan | same answer |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name, a, c in rows:
         proven = c[2] == "OPTIMAL" and a[2] == "optimal"
         same = "-" if not proven else ("yes" if abs(a[0] - c[0]) < 0.5 else "NO")
@@ -236,10 +245,21 @@ def tsplib_section(rows):
         # A peer stopped by the limit took at least that long: the ratio is a lower bound.
         shown = f"{ratio:.2f}" if c[2] == "OPTIMAL" else f">= {ratio:.2f}"
         fmt = lambda v: "-" if v is None else f"{v:.0f}"
-        lines.append(f"| {name} | {a[1]:.2f} | {a[2]} | {fmt(a[0])} | {c[1]:.2f} | {c[2]} | {fmt(c[0])} | {shown} | {same} |")
+        engine = f"{a[3]:.2f}" if len(a) > 3 else "-"
+        lines.append(f"| {name} | {a[1]:.2f} | {engine} | {a[2]} | {fmt(a[0])} | {c[1]:.2f} | {c[2]} | {fmt(c[0])} | {shown} | {same} |")
     faster = [r for r in rows if r[2][1] < r[1][1] and r[2][2] == "OPTIMAL"]
     lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} instances" + (": " + ", ".join(r[0] for r in faster) if faster else "") + "."]
+    lines += against_engine([r[1][1] for r in rows if len(r[1]) > 3], [r[1][3] for r in rows if len(r[1]) > 3])
     return "\n".join(lines) + "\n"
+
+
+def against_engine(default, engine):
+    """A line on the default command's time against the engine alone (issue 27)."""
+    if not default:
+        return []
+    ratios = [a / b for a, b in zip(default, engine) if b > 0]
+    return ["", f"The default command against the engine alone: {sum(default):.2f} s and {sum(engine):.2f} s in all "
+            f"({sum(default) / sum(engine):.2f}x), {min(ratios):.2f}-{max(ratios):.2f}x a case."]
 
 
 def with_tsplib(text, section):
@@ -312,13 +332,14 @@ def write(rows):
     lines = ["# Peers: agvplan and OR-Tools CP-SAT on the same missions", "",
              "Written by `python3 scripts/bench_peers.py` (one run, this 2-core machine). Lex (distance, then "
              "preference within (1 + eps) of the shortest distance), seeded integer preferences 0..9, seeded "
-             "random mandatory sets. agvplan: `solve --objective lex --no-lp-bound`, the whole process. CP-SAT "
+             "random mandatory sets. agvplan: `solve --objective lex`, the whole process (the default command; "
+             "`engine only`: the same with `--lp-bound never`, run right after). CP-SAT "
              "(9.11, 2 workers): our model on the terminals' Pareto pieces (see the script), model building and "
              "both stages; the pieces' search (Python) is listed apart and not counted. Limit 120 s per case "
              "(a CP-SAT status other than OPTIMAL: not proven within it, no answer compared). The machine is "
              "noisy: read the ratios.", "",
-             "| graph | case | \\|M\\| | agvplan s | agvplan status | CP-SAT s | CP-SAT status | CP-SAT / agvplan | same answer | pieces s |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| graph | case | \\|M\\| | agvplan s | engine only s | agvplan status | CP-SAT s | CP-SAT status | CP-SAT / agvplan | same answer | pieces s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, case, k, a, c, ps in rows:
         # Stage 1 (D*) is compared for eps 0, where it is the lex distance; the lex preference
         # always. A CP-SAT stage that did not finish has no answer to compare.
@@ -329,9 +350,11 @@ def write(rows):
         ratio = c[2] / a[2] if a[2] > 0 else float("nan")
         # CP-SAT stopped at its limit: the ratio is only a lower bound.
         bound = "" if proven else ">= "
-        lines.append(f"| {name} | {case} | {k} | {a[2]:.2f} | {a[3]} | {c[2]:.2f} | {c[3]} | {bound}{ratio:.2f} | {same} | {ps:.2f} |")
+        engine = f"{a[4]:.2f}" if len(a) > 4 else "-"
+        lines.append(f"| {name} | {case} | {k} | {a[2]:.2f} | {engine} | {a[3]} | {c[2]:.2f} | {c[3]} | {bound}{ratio:.2f} | {same} | {ps:.2f} |")
     faster = [r for r in rows if r[4][2] < r[3][2] and r[4][3] == "OPTIMAL"]
     lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} cases" + (": " + ", ".join(f"{r[0]} {r[1]} |M|={r[2]}" for r in faster) if faster else "") + "."]
+    lines += against_engine([r[3][2] for r in rows if len(r[3]) > 4], [r[3][4] for r in rows if len(r[3]) > 4])
     open("results/bench-peers.md", "w").write("\n".join(lines) + "\n")
     print("wrote results/bench-peers.md")
 

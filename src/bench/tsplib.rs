@@ -160,12 +160,16 @@ pub fn run_tsplib(
         let engine_only = if report.status == SolveStatus::Optimal {
             let started = std::time::Instant::now();
             let never = (*settings).time_limit(Some(limit)).lp_bound(LpBound::Never);
-            solve(graph, &mission, &never)?;
+            let alone = solve(graph, &mission, &never)?;
             let engine = started.elapsed().as_secs_f64();
             totals.0 += seconds;
             totals.1 += engine;
             worst = worst.max(seconds / engine.max(1e-9));
-            format!("{engine:.2} s")
+            match alone.status {
+                SolveStatus::Optimal => format!("{engine:.2} s"),
+                // Near the limit the engine alone may not prove it: say so.
+                other => format!("{engine:.2} s ({other:?})"),
+            }
         } else {
             "-".to_string()
         };
