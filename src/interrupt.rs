@@ -73,12 +73,22 @@ pub fn should_stop(deadline: Option<Instant>) -> bool {
     requested() || deadline.is_some_and(|d| Instant::now() >= d)
 }
 
-/// `Err(Error::Interrupted)` when a stop was requested: a solve's last word over whatever its
-/// engine returned (a search stopped by the request looks like one stopped by its deadline).
+/// `Err(Error::Interrupted)` when a stop was requested.
 pub fn check() -> Result<()> {
     if requested() {
         Err(Error::Interrupted)
     } else {
         Ok(())
     }
+}
+
+/// Runs `work` as a running call (a [`Running`] guard held): not at all if a stop was already
+/// requested, and `Err(Error::Interrupted)` over whatever it returned if one was requested
+/// meanwhile (a search stopped by the request looks like one stopped by its deadline).
+pub fn guarded<T>(work: impl FnOnce() -> Result<T>) -> Result<T> {
+    let _running = enter();
+    check()?;
+    let result = work();
+    check()?;
+    result
 }

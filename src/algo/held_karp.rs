@@ -20,56 +20,6 @@ const NONE: u8 = u8::MAX;
 /// A state reached straight from the start.
 const FROM_START: u8 = u8::MAX - 1;
 
-/// The legs of a Held-Karp table.
-struct Table<C> {
-    k: usize,
-    starts: Vec<Option<C>>,
-    legs: Vec<Option<C>>,
-}
-
-impl<C: PathCost> Table<C> {
-    /// The states `(j, cost, predecessor)` of subset `mask`, pulled from those one target
-    /// smaller: each is read in a row of `k`, where pushing to the larger subsets wrote all
-    /// over a table far larger than the caches at 20 targets (a street front at 20 mandatory
-    /// nodes took 13.1 s instead of 18.2 s). Ties
-    /// keep the smallest predecessor, as pushing in order did.
-    fn pull(&self, mask: usize, best: &[C], parent: &[u8], out: &mut Vec<(usize, C, u8)>) {
-        let k = self.k;
-        let mut ends = mask;
-        while ends != 0 {
-            let j = ends.trailing_zeros() as usize;
-            ends &= ends - 1;
-            let before = mask ^ (1 << j);
-            if before == 0 {
-                if let Some(c) = self.starts[j] {
-                    out.push((j, c, FROM_START));
-                }
-                continue;
-            }
-            let mut found: Option<(C, u8)> = None;
-            let mut from = before;
-            while from != 0 {
-                let i = from.trailing_zeros() as usize;
-                from &= from - 1;
-                let prev = before * k + i;
-                if parent[prev] == NONE {
-                    continue;
-                }
-                let Some(leg) = self.legs[i * k + j] else {
-                    continue;
-                };
-                let cand = best[prev] + leg;
-                if found.is_none_or(|(old, _)| cand.total_cmp(&old) == Ordering::Less) {
-                    found = Some((cand, i as u8));
-                }
-            }
-            if let Some((c, i)) = found {
-                out.push((j, c, i));
-            }
-        }
-    }
-}
-
 /// Cheapest visiting order of `k` targets: returns `(total cost, order)`, or `None` when some
 /// leg is impossible (`None` costs). `k = 0` gives the direct start-to-end cost.
 ///
@@ -93,32 +43,53 @@ pub fn held_karp<C: PathCost>(
         return start_to_end.map(|c| (c, Vec::new()));
     }
     let full = (1usize << k) - 1;
+    let less = |a: &C, b: &C| a.total_cmp(b) == Ordering::Less;
     // best[mask * k + j]: cheapest walk from the start through exactly the targets in `mask`,
-    // ending at target j (j in mask), valid where `parent` is not NONE.
+    // ending at target j (j in mask), valid where `parent` is not NONE. Each state is pulled
+    // from those one target smaller, read in a row of `k`, where pushing to the larger subsets
+    // wrote all over a table far larger than the caches at 20 targets (a street front at 20
+    // mandatory nodes took 13.1 s instead of 18.2 s). Ties keep the smallest predecessor, as
+    // pushing in order did.
     let mut best: Vec<C> = vec![C::zero(); (full + 1) * k];
     let mut parent: Vec<u8> = vec![NONE; (full + 1) * k];
-    let table = Table {
-        k,
-        starts: (0..k).map(&from_start).collect(),
-        legs: (0..k * k).map(|x| between(x / k, x % k)).collect(),
-    };
-    let mut states = Vec::with_capacity(k);
+    let legs: Vec<Option<C>> = (0..k * k).map(|x| between(x / k, x % k)).collect();
     for mask in 1..=full {
-        states.clear();
-        table.pull(mask, &best, &parent, &mut states);
-        for &(j, c, from) in &states {
-            best[mask * k + j] = c;
-            parent[mask * k + j] = from;
+        let mut ends = mask;
+        while ends != 0 {
+            let j = ends.trailing_zeros() as usize;
+            ends &= ends - 1;
+            let slot = mask * k + j;
+            let before = mask ^ (1 << j);
+            if before == 0 {
+                if let Some(c) = from_start(j) {
+                    best[slot] = c;
+                    parent[slot] = FROM_START;
+                }
+                continue;
+            }
+            let mut from = before;
+            while from != 0 {
+                let i = from.trailing_zeros() as usize;
+                from &= from - 1;
+                let prev = before * k + i;
+                let Some(leg) = legs[i * k + j].filter(|_| parent[prev] != NONE) else {
+                    continue;
+                };
+                let cand = best[prev] + leg;
+                if parent[slot] == NONE || less(&cand, &best[slot]) {
+                    best[slot] = cand;
+                    parent[slot] = i as u8;
+                }
+            }
         }
     }
-    let less = |a: &C, b: &C| a.total_cmp(b) == Ordering::Less;
     let mut answer: Option<(C, usize)> = None;
     for j in 0..k {
         if parent[full * k + j] == NONE {
             continue;
         }
-        if let (c, Some(e)) = (best[full * k + j], to_end(j)) {
-            let total = c + e;
+        if let Some(e) = to_end(j) {
+            let total = best[full * k + j] + e;
             if answer.is_none_or(|(old, _)| less(&total, &old)) {
                 answer = Some((total, j));
             }

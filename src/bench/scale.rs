@@ -76,11 +76,12 @@ pub fn run_scale(
     (lex_missions, front_missions): (usize, usize),
     progress: &mut dyn FnMut(String),
 ) -> Result<String> {
-    let pbf = crate::terrain::default_dem_path()
+    let instances = crate::terrain::default_dem_path()
         .parent()
         .and_then(|p| p.parent())
-        .map(|p| p.join("osm/helsinki.osm.pbf"))
+        .map(Path::to_path_buf)
         .ok_or_else(|| Error::Internal("no instances folder".into()))?;
+    let pbf = instances.join("osm/helsinki.osm.pbf");
     let extract = read(&pbf, &HighwayFilter::All)?;
     let mut doc = track_graph(&extract, None, &TrackParams::default())?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -136,10 +137,11 @@ pub fn run_scale(
         Ok(m.seconds)
     };
     let front_out = work.join("bench-front.json").display().to_string();
-    let median_row = |case: &str, k: usize, times: Vec<f64>, table: &mut String| {
+    // `digits`: decimals of the seconds (4 for the default terrain's milliseconds).
+    let median_row = |case: &str, k: usize, times: Vec<f64>, digits: usize, table: &mut String| {
         let max = times.iter().copied().fold(f64::NAN, f64::max);
         table.push_str(&format!(
-            "| {case}: median of {} (max {max:.2}) | {k} | {:.2} | | | |\n",
+            "| {case}: median of {} (max {max:.digits$}) | {k} | {:.digits$} | | | |\n",
             times.len(),
             super::median(times).unwrap_or(f64::NAN)
         ));
@@ -150,7 +152,7 @@ pub fn run_scale(
             let args = front_args(&graph_arg, &pick(k), &front_out, &[]);
             times.push(row("exact front", k, args, &mut table, progress)?);
         }
-        median_row("exact front", k, times, &mut table);
+        median_row("exact front", k, times, 2, &mut table);
     }
     for eps in ["0", "0.1"] {
         let mut times = Vec::new();
@@ -164,17 +166,14 @@ pub fn run_scale(
                 progress,
             )?);
         }
-        median_row(&format!("lex eps {eps}"), 30, times, &mut table);
+        median_row(&format!("lex eps {eps}"), 30, times, 2, &mut table);
     }
     // Procedural terrain graphs, preferences from the simulator's true failure probabilities.
     let oracle = ["--oracle", "--weather", "6,2,3"];
     // The default terrain graph: lex with slack at |M| = 10, the solve's own time (a child
     // process reads the graph and predicts first).
-    let default_graph = pbf
-        .parent()
-        .and_then(|p| p.parent())
-        .map(|p| p.join("jacksboro.json"))
-        .ok_or_else(|| Error::Internal("no instances folder".into()))?;
+    let default_graph = instances.join("jacksboro.json");
+    let default_arg = default_graph.display().to_string();
     let default_doc = crate::io::read_graph_document(&default_graph, None)?;
     let default_labels: Vec<String> = default_doc
         .graph
@@ -191,8 +190,12 @@ pub fn run_scale(
         let mut l = default_labels.clone();
         l.shuffle(&mut rng);
         l.truncate(12);
-        let graph_arg = default_graph.display().to_string();
-        let args = lex_args(&graph_arg, &l, "0.1", &[&oracle[..], &["--json"]].concat());
+        let args = lex_args(
+            &default_arg,
+            &l,
+            "0.1",
+            &[&oracle[..], &["--json"]].concat(),
+        );
         let seconds = solve_seconds(program, &args)?;
         let mut never = args.clone();
         never.extend(["--lp-bound", "never"].map(String::from));
@@ -205,12 +208,7 @@ pub fn run_scale(
         table.push_str(&line);
         times.push(seconds);
     }
-    let max = times.iter().copied().fold(f64::NAN, f64::max);
-    table.push_str(&format!(
-        "| default terrain lex eps 0.1: median of {} (max {max:.4}) | 10 | {:.4} | | | |\n",
-        times.len(),
-        super::median(times).unwrap_or(f64::NAN)
-    ));
+    median_row("default terrain lex eps 0.1", 10, times, 4, &mut table);
     for (waypoints, size) in [(2000usize, 300usize), (10_000, 600)] {
         let params = WaypointParams {
             waypoints,
@@ -239,7 +237,7 @@ pub fn run_scale(
                     let case = format!("terrain lex eps {eps}");
                     times.push(row(&case, 50, args, &mut table, progress)?);
                 }
-                median_row(&format!("terrain lex eps {eps}"), 50, times, &mut table);
+                median_row(&format!("terrain lex eps {eps}"), 50, times, 2, &mut table);
             }
         } else {
             // Bounded: the fronts here have thousands of points.
@@ -250,7 +248,7 @@ pub fn run_scale(
                     let args = front_args(&terrain_arg, &pick_terrain(k), &front_out, &bounded);
                     times.push(row("terrain exact front", k, args, &mut table, progress)?);
                 }
-                median_row("terrain exact front", k, times, &mut table);
+                median_row("terrain exact front", k, times, 2, &mut table);
             }
         }
     }

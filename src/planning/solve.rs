@@ -51,13 +51,7 @@ pub fn solve_cached(
     checked: &CheckedSettings,
     cache: Option<&mut PieceCache>,
 ) -> Result<SolveReport> {
-    // A stop requested meanwhile outranks whatever the engine returned: a search it stopped
-    // looks like one stopped by its deadline (`crate::interrupt`).
-    let _running = crate::interrupt::enter();
-    crate::interrupt::check()?;
-    let result = solve_uninterrupted(graph, mission, checked, cache);
-    crate::interrupt::check()?;
-    result
+    crate::interrupt::guarded(|| solve_uninterrupted(graph, mission, checked, cache))
 }
 
 fn solve_uninterrupted(
@@ -273,11 +267,9 @@ pub fn pareto_front_within(
     memory_limit: u64,
     time_limit: Option<f64>,
 ) -> Result<Front> {
-    let _running = crate::interrupt::enter();
-    crate::interrupt::check()?;
-    let result = front_uninterrupted(graph, mission, method, memory_limit, time_limit);
-    crate::interrupt::check()?;
-    result
+    crate::interrupt::guarded(|| {
+        front_uninterrupted(graph, mission, method, memory_limit, time_limit)
+    })
 }
 
 fn front_uninterrupted(
