@@ -18,7 +18,8 @@ VENV = REPO / "target" / "bench-python-venv"
 
 def ensure_venv():
     python = VENV / "bin" / "python"
-    if pathlib.Path(sys.executable).resolve() == python.resolve():
+    # sys.prefix, not the interpreter's path: a venv's python is a symlink to the system one.
+    if pathlib.Path(sys.prefix).resolve() == VENV.resolve():
         return
     if not python.exists():
         subprocess.run([sys.executable, "-m", "venv", str(VENV)], check=True)

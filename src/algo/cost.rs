@@ -8,6 +8,8 @@ use std::ops::Add;
 pub trait PathCost: Copy + PartialOrd + Add<Output = Self> + std::fmt::Debug {
     /// The cost of the empty path.
     fn zero() -> Self;
+    /// A cost above every path's (a sentinel for "no path").
+    fn infinity() -> Self;
     /// A total order (floats compared with `total_cmp`).
     fn total_cmp(&self, other: &Self) -> Ordering;
 }
@@ -15,6 +17,9 @@ pub trait PathCost: Copy + PartialOrd + Add<Output = Self> + std::fmt::Debug {
 impl PathCost for f64 {
     fn zero() -> Self {
         0.0
+    }
+    fn infinity() -> Self {
+        f64::INFINITY
     }
     fn total_cmp(&self, other: &Self) -> Ordering {
         f64::total_cmp(self, other)
@@ -47,6 +52,9 @@ impl PartialOrd for Lex {
 impl PathCost for Lex {
     fn zero() -> Self {
         Lex(0.0, 0.0)
+    }
+    fn infinity() -> Self {
+        Lex(f64::INFINITY, f64::INFINITY)
     }
     fn total_cmp(&self, other: &Self) -> Ordering {
         self.0.total_cmp(&other.0).then(self.1.total_cmp(&other.1))

@@ -50,9 +50,12 @@ pub fn held_karp<C: PathCost>(
     // wrote all over a table far larger than the caches at 20 targets (a street front at 20
     // mandatory nodes took 13.1 s instead of 18.2 s). Ties keep the smallest predecessor, as
     // pushing in order did.
-    let mut best: Vec<C> = vec![C::zero(); (full + 1) * k];
+    let mut best: Vec<C> = vec![C::infinity(); (full + 1) * k];
     let mut parent: Vec<u8> = vec![NONE; (full + 1) * k];
-    let legs: Vec<Option<C>> = (0..k * k).map(|x| between(x / k, x % k)).collect();
+    // An impossible leg costs infinity: it never wins, so the inner loop needs no test.
+    let legs: Vec<C> = (0..k * k)
+        .map(|x| between(x / k, x % k).unwrap_or_else(C::infinity))
+        .collect();
     for mask in 1..=full {
         let mut ends = mask;
         while ends != 0 {
@@ -67,20 +70,19 @@ pub fn held_karp<C: PathCost>(
                 }
                 continue;
             }
+            let (mut cost, mut from_best) = (C::infinity(), NONE);
             let mut from = before;
             while from != 0 {
                 let i = from.trailing_zeros() as usize;
                 from &= from - 1;
-                let prev = before * k + i;
-                let Some(leg) = legs[i * k + j].filter(|_| parent[prev] != NONE) else {
-                    continue;
-                };
-                let cand = best[prev] + leg;
-                if parent[slot] == NONE || less(&cand, &best[slot]) {
-                    best[slot] = cand;
-                    parent[slot] = i as u8;
+                let cand = best[before * k + i] + legs[i * k + j];
+                if less(&cand, &cost) {
+                    cost = cand;
+                    from_best = i as u8;
                 }
             }
+            best[slot] = cost;
+            parent[slot] = from_best;
         }
     }
     let mut answer: Option<(C, usize)> = None;
@@ -107,46 +109,96 @@ pub fn held_karp<C: PathCost>(
     order.reverse();
     Some((total, order))
 }
+/// Shortest-path trees under one edge cost from some terminals of a mission (Dijkstra), so
+/// that the searches one solve needs each run once, and the cheapest walk over them.
+#[derive(Debug, Clone)]
+pub struct TerminalTrees<C> {
+    /// The sources, sorted.
+    sources: Vec<NodeId>,
+    /// `trees[i]`: the tree from `sources[i]`.
+    trees: Vec<ShortestPaths<C>>,
+}
+
+impl<C: PathCost + Send + Sync> TerminalTrees<C> {
+    /// The trees from each of `sources` (duplicates taken once), on a graph given by its
+    /// adjacency ([`Graph::adjacency`]). `O(|sources| (V + E) log V)`, the searches in parallel.
+    pub fn compute(
+        adjacency: &[Vec<(NodeId, EdgeId)>],
+        sources: &[NodeId],
+        cost: impl Fn(EdgeId) -> C + Copy + Sync,
+    ) -> Self {
+        use rayon::prelude::*;
+        let mut sources = sources.to_vec();
+        sources.sort();
+        sources.dedup();
+        let trees = sources
+            .par_iter()
+            .map(|&t| dijkstra_with_adjacency(adjacency, t, cost))
+            .collect();
+        Self { sources, trees }
+    }
+
+    /// The trees a walk of `mission` needs: from the start and from each target.
+    pub fn for_walk(
+        adjacency: &[Vec<(NodeId, EdgeId)>],
+        mission: &Mission,
+        cost: impl Fn(EdgeId) -> C + Copy + Sync,
+    ) -> Self {
+        let sources: Vec<NodeId> = mission.targets().chain([mission.start]).collect();
+        Self::compute(adjacency, &sources, cost)
+    }
+
+    /// The tree from `source`, if it is one of the sources.
+    pub fn tree(&self, source: NodeId) -> Option<&ShortestPaths<C>> {
+        self.sources
+            .binary_search(&source)
+            .ok()
+            .map(|i| &self.trees[i])
+    }
+
+    /// The cheapest walk of `mission` (its start and targets among the sources): [`held_karp`]
+    /// over the targets, the legs expanded. `None` when a terminal is unreachable.
+    ///
+    /// # Panics
+    /// If the start or a target is not a source.
+    pub fn walk(&self, mission: &Mission) -> Option<(C, Vec<NodeId>)> {
+        let targets: Vec<NodeId> = mission.targets().collect();
+        let tree = |v: NodeId| self.tree(v).expect("the walk's terminals are sources");
+        let from_start = tree(mission.start);
+        let from_target: Vec<&ShortestPaths<C>> = targets.iter().map(|&t| tree(t)).collect();
+        let (total, order) = held_karp(
+            targets.len(),
+            |j| from_start.cost[targets[j].index()],
+            |i, j| from_target[i].cost[targets[j].index()],
+            |j| from_target[j].cost[mission.end.index()],
+            from_start.cost[mission.end.index()],
+        )?;
+        let mut walk = vec![mission.start];
+        let mut legs: Vec<(&ShortestPaths<C>, NodeId)> = Vec::new();
+        let mut tree = from_start;
+        for &j in &order {
+            legs.push((tree, targets[j]));
+            tree = from_target[j];
+        }
+        legs.push((tree, mission.end));
+        for (tree, to) in legs {
+            let path = tree.path_to(to)?;
+            walk.extend_from_slice(&path[1..]);
+        }
+        Some((total, walk))
+    }
+}
+
 /// The cheapest walk of a mission under the additive edge cost `cost`, without a pass limit:
 /// shortest paths from the start and from each target (Dijkstra), then [`held_karp`] over the
 /// targets, the legs expanded. Exact: cut a walk at the first visit of each target and replace
 /// each piece by a cheapest path between its ends. `None` when a terminal is unreachable.
 /// Complexity `O(k (V + E) log V + 2^k k^2)` for `k` targets (at most [`MAX_TARGETS`]),
-/// the Dijkstras in parallel.
+/// the Dijkstras in parallel. [`TerminalTrees`] keeps the trees for other walks.
 pub fn terminal_walk<C: PathCost + Send + Sync>(
     graph: &Graph,
     mission: &Mission,
     cost: impl Fn(EdgeId) -> C + Copy + Sync,
 ) -> Option<(C, Vec<NodeId>)> {
-    use rayon::prelude::*;
-    let targets: Vec<NodeId> = mission.targets().collect();
-    let adjacency = graph.adjacency();
-    // The start's tree last; the searches run in parallel.
-    let mut trees: Vec<ShortestPaths<C>> = targets
-        .par_iter()
-        .chain([mission.start].par_iter())
-        .map(|&t| dijkstra_with_adjacency(&adjacency, t, cost))
-        .collect();
-    let from_start = trees.pop().expect("the start's tree");
-    let from_target = trees;
-    let (total, order) = held_karp(
-        targets.len(),
-        |j| from_start.cost[targets[j].index()],
-        |i, j| from_target[i].cost[targets[j].index()],
-        |j| from_target[j].cost[mission.end.index()],
-        from_start.cost[mission.end.index()],
-    )?;
-    let mut walk = vec![mission.start];
-    let mut legs: Vec<(&ShortestPaths<C>, NodeId)> = Vec::new();
-    let mut tree = &from_start;
-    for &j in &order {
-        legs.push((tree, targets[j]));
-        tree = &from_target[j];
-    }
-    legs.push((tree, mission.end));
-    for (tree, to) in legs {
-        let path = tree.path_to(to)?;
-        walk.extend_from_slice(&path[1..]);
-    }
-    Some((total, walk))
+    TerminalTrees::for_walk(&graph.adjacency(), mission, cost).walk(mission)
 }

@@ -24,7 +24,10 @@ pub struct Measured {
     pub outcome: String,
 }
 
-/// Runs `program args` and measures it.
+/// Seconds given to each exact front at 25 mandatory nodes (the target for it).
+const FRONT_25_LIMIT: u32 = 60;
+
+/// Runs `program args` and measures it: wall time, peak memory, the last status line.
 #[cfg(unix)]
 pub fn measure(program: &Path, args: &[String]) -> Result<Measured> {
     use std::os::unix::process::ExitStatusExt;
@@ -153,6 +156,19 @@ pub fn run_scale(
             times.push(row("exact front", k, args, &mut table, progress)?);
         }
         median_row("exact front", k, times, 2, &mut table);
+    }
+    // Above the DP's 20 targets the front is the epsilon-constraint loop of branch and cuts:
+    // stopped at the 60 s, with the points proven by then.
+    let limit = FRONT_25_LIMIT.to_string();
+    for _ in 0..front_missions {
+        let args = front_args(&graph_arg, &pick(25), &front_out, &["--time-limit", &limit]);
+        row(
+            &format!("exact front (--time-limit {limit})"),
+            25,
+            args,
+            &mut table,
+            progress,
+        )?;
     }
     for eps in ["0", "0.1"] {
         let mut times = Vec::new();

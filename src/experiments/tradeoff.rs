@@ -15,6 +15,7 @@ use crate::planning::engines::pareto_solve::complete;
 use crate::planning::engines::scalar_dp::scalar_dp;
 use crate::planning::front::Bounds;
 use crate::planning::model::formulation::with_slack;
+use crate::planning::reduction::lex_trees::LexTrees;
 use crate::planning::validation::{validate, Requirements};
 use crate::planning::Objective;
 use crate::plot::chart::{write_chart, Chart, Series};
@@ -62,9 +63,11 @@ fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result
         let g = graph_for(graph, source, learners, instance.weather)?;
         // The front within the largest budget is all any budget needs.
         let limit = crate::planning::settings::default_memory_limit();
+        let lex = LexTrees::new(&g, &mission);
         let outcome = front_within(
             &g,
             &mission,
+            &lex,
             Bounds {
                 distance: with_slack((1.0 + BUDGETS[BUDGETS.len() - 1]) * d_star),
                 preference: f64::INFINITY,

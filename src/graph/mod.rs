@@ -173,6 +173,14 @@ impl Graph {
     pub fn adjacency(&self) -> Vec<Vec<(NodeId, EdgeId)>> {
         self.node_ids().map(|v| self.neighbours(v)).collect()
     }
+    /// Every edge's `(distance, preference)` by edge index (preference 0 when unset), packed
+    /// for searches that read many edges.
+    pub fn edge_costs(&self) -> Vec<(f64, f64)> {
+        self.inner
+            .edge_weights()
+            .map(|e| (e.distance, e.preference.unwrap_or(0.0)))
+            .collect()
+    }
     /// True when every edge has a preference cost.
     pub fn has_preferences(&self) -> bool {
         self.inner.edge_weights().all(|e| e.preference.is_some())

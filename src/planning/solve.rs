@@ -9,6 +9,7 @@ use super::engines::reduced::ReducedRun;
 use super::engines::scalar_dp::solve_scalar_dp;
 use super::engines::stages::run_stages;
 use super::front::{Bounds, Front, FrontStatus};
+use super::reduction::lex_trees::LexTrees;
 use super::reduction::pieces::PieceCache;
 use super::report::SolveReport;
 use super::settings::{default_memory_limit, CheckedSettings, Engine, SolveSettings};
@@ -296,7 +297,8 @@ fn front_uninterrupted(
         FrontMethod::EpsilonConstraint => false,
     };
     let front = if use_dp {
-        match front_within(graph, mission, Bounds::NONE, memory_limit, deadline)? {
+        let lex = LexTrees::new(graph, mission);
+        match front_within(graph, mission, &lex, Bounds::NONE, memory_limit, deadline)? {
             DpOutcome::Complete(front) => front,
             DpOutcome::TimeLimit { supported } => Front {
                 points: supported,

@@ -11,11 +11,11 @@
 //! dropped when no nadir lies strictly inside `R`: everything it could still reach is matched
 //! or beaten by a known walk, and the known walks are added to the front at the end.
 
-use crate::algo::held_karp::terminal_walk;
-use crate::algo::Lex;
-use crate::graph::{Graph, NodeId};
+use crate::algo::held_karp::TerminalTrees;
+use crate::graph::{EdgeId, Graph, NodeId};
 use crate::mission::Mission;
 use crate::planning::front::{Bounds, FrontPoint};
+use crate::planning::reduction::lex_trees::LexTrees;
 
 /// The supported points found, by increasing distance, and the weights that found them.
 pub(crate) struct SupportedPoints {
@@ -29,10 +29,11 @@ fn sums(graph: &Graph, walk: &[NodeId]) -> (f64, f64) {
     graph.walk_costs(walk).expect("walks follow edges")
 }
 
-/// The two lexicographic extremes and up to `max_solves` weighted-sum optima between them
-/// (fewer if `deadline` passes)
-/// (each a scalar Held-Karp over shortest paths: exact, so every point is non-dominated).
-/// `None` when a terminal is unreachable.
+/// The two lexicographic extremes (from `trees`) and up to `max_solves` weighted-sum optima
+/// between them (fewer if `deadline` passes), each a scalar Held-Karp over shortest paths:
+/// exact, so every point is non-dominated (a weight `l > 0` makes any optimum of `distance +
+/// l * preference` non-dominated, so a plain `f64` sum does: half the table of a
+/// lexicographic one). `None` when a terminal is unreachable.
 ///
 /// Only segments that reach into `bounds` are refined: between supported points `a` and `b`
 /// (by distance) lie only points of distance above `a`'s and preference above `b`'s, so with
@@ -43,6 +44,7 @@ fn sums(graph: &Graph, walk: &[NodeId]) -> (f64, f64) {
 pub(crate) fn supported_points(
     graph: &Graph,
     mission: &Mission,
+    trees: &LexTrees,
     max_solves: usize,
     bounds: Bounds,
     deadline: Option<std::time::Instant>,
@@ -55,14 +57,9 @@ pub(crate) fn supported_points(
             walk,
         }
     };
-    let (_, w) = terminal_walk(graph, mission, |e| {
-        Lex(graph.distance(e), graph.preference(e))
-    })?;
-    let first = point(w);
-    let (_, w) = terminal_walk(graph, mission, |e| {
-        Lex(graph.preference(e), graph.distance(e))
-    })?;
-    let last = point(w);
+    // The two extremes side by side: at 20 targets each Held-Karp takes a second or more.
+    let (first, last) = rayon::join(|| trees.shortest_walk(), || trees.least_preference_walk());
+    let (first, last) = (point(first?.1), point(last?.1));
     let mut points = vec![first.clone()];
     let mut weights = Vec::new();
     if last.distance > first.distance && last.preference < first.preference {
@@ -81,12 +78,12 @@ pub(crate) fn supported_points(
             let l = (b.distance - a.distance) / (a.preference - b.preference);
             weights.push(l);
             solves += 1;
-            let Some((_, w)) = terminal_walk(graph, mission, |e| {
-                Lex(
-                    graph.distance(e) + l * graph.preference(e),
-                    graph.preference(e),
-                )
-            }) else {
+            let costs = &trees.costs;
+            let weighted = TerminalTrees::for_walk(&trees.adjacency, mission, |e: EdgeId| {
+                let (d, p) = costs[e.index()];
+                d + l * p
+            });
+            let Some((_, w)) = weighted.walk(mission) else {
                 break;
             };
             let c = point(w);

@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
 use crate::planning::front::{Bounds, Front, FrontPoint, FrontStatus};
+use crate::planning::reduction::lex_trees::LexTrees;
 use crate::planning::reduction::piece_boxes::FrontBoxes;
 use crate::planning::reduction::pieces::ParetoTrees;
 use rayon::prelude::*;
@@ -31,8 +32,13 @@ use std::time::Instant;
 /// Largest number of targets (mandatory nodes besides the start) the DP accepts.
 pub(crate) const MAX_TARGETS: usize = 20;
 
-/// Weighted-sum solves spent on the supported points that bound the DP.
-const SUPPORTED_SOLVES: usize = 8;
+/// Weighted-sum solves spent on the supported points that bound the DP: one, the weight of
+/// the segment between the two lexicographic extremes. Each solve is a Held-Karp (a second at
+/// 20 targets) and each weight a backward DP and a test per label; measured on street fronts
+/// at 12 to 20 targets and lex with slack on the default terrain, one solve was faster than
+/// 2, 4 or 8 (8: 1.6 to 1.8 times slower at 18 and 20 targets, with 1.2 GB instead of 0.75 GB
+/// at 20) and than none (no weighted bound: 10 to 80 times slower on fronts).
+const SUPPORTED_SOLVES: usize = 1;
 
 /// Weighted sums whose completion bounds the DP keeps per state.
 const LOWER_BOUND_WEIGHTS: usize = 4;
@@ -104,6 +110,56 @@ fn extend_label(
     }
 }
 
+/// What a label new at a DP state must pass to be kept: it may end within the bounds (its
+/// costs plus the least rest of the walk from the state) and may add a point no incumbent has
+/// ([`may_improve`]).
+struct LabelTest<'a> {
+    /// The state's least rest of the walk in distance, preference and each weighted sum.
+    rest_d: f64,
+    rest_p: f64,
+    rest_w: Vec<f64>,
+    bounds: Bounds,
+    nadirs: &'a [(f64, f64)],
+    weights: &'a [f64],
+}
+
+/// As [`extend_label`], keeping the labels that pass `test`. The pieces come by increasing
+/// distance, so once one ends past the distance bound, or at or past the last nadir's
+/// distance (no nadir is then beyond it: [`may_improve`] fails), every later one does too:
+/// the loop stops there (on a street front at 18 targets, 94 % of the labels were tested
+/// only to be dropped, most of them past that point).
+fn extend_kept(
+    search: &ParetoPaths,
+    to: NodeId,
+    (prev, d0, p0): (u32, f64, f64),
+    tag: usize,
+    test: &LabelTest,
+    out: &mut Vec<DpLabel>,
+) {
+    let last_nadir = test.nadirs.last().map_or(f64::NEG_INFINITY, |n| n.0);
+    for &pi in &search.at[to.index()] {
+        let l = search.labels[pi as usize];
+        let (d, p) = (d0 + l.distance, p0 + l.preference);
+        let (lo_d, lo_p) = (d + test.rest_d, p + test.rest_p);
+        if lo_d > test.bounds.distance || lo_d >= last_nadir {
+            break;
+        }
+        let weights = test.weights;
+        if lo_p <= test.bounds.preference
+            && may_improve(test.nadirs, weights, lo_d, lo_p, |w| {
+                d + weights[w] * p + test.rest_w[w]
+            })
+        {
+            out.push(DpLabel {
+                distance: d,
+                preference: p,
+                prev,
+                piece_and_target: pi | ((tag as u32) << TARGET_SHIFT),
+            });
+        }
+    }
+}
+
 /// Keeps the non-dominated labels, sorted by distance then preference.
 fn pareto_filter(v: &mut Vec<DpLabel>) {
     keep_non_dominated(v, |l| (l.distance, l.preference));
@@ -149,16 +205,18 @@ pub(crate) enum DpOutcome {
 }
 
 /// The non-dominated points within `bounds` (all of them, with [`Bounds::NONE`]), in at most
-/// `memory_limit` bytes of searches and DP.
+/// `memory_limit` bytes of searches and DP; `lex` holds the mission's trees
+/// ([`LexTrees::new`]).
 pub(crate) fn front_within(
     graph: &Graph,
     mission: &Mission,
+    lex: &LexTrees,
     bounds: Bounds,
     memory_limit: u64,
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
-    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, bounds, deadline)
+    let supported = supported_points(graph, mission, lex, SUPPORTED_SOLVES, bounds, deadline)
         .ok_or_else(unreachable_terminal)?;
     // Every front point within the bounds lies in a box below a local nadir of the supported
     // points (or at a supported point): only pieces of walks in those boxes are searched for.
@@ -182,6 +240,7 @@ pub(crate) fn front_within(
     let trees = ParetoTrees::compute_in_boxes(
         graph,
         mission,
+        lex,
         bounds.distance,
         boxes,
         deadline,
@@ -213,6 +272,7 @@ fn unreachable_terminal() -> Error {
 #[allow(clippy::needless_range_loop)]
 pub(crate) fn front_from_trees(
     graph: &Graph,
+    lex: &LexTrees,
     trees: &ParetoTrees,
     mission: &Mission,
     bounds: Bounds,
@@ -220,7 +280,7 @@ pub(crate) fn front_from_trees(
     deadline: Option<Instant>,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
-    let supported = supported_points(graph, mission, SUPPORTED_SOLVES, bounds, deadline)
+    let supported = supported_points(graph, mission, lex, SUPPORTED_SOLVES, bounds, deadline)
         .ok_or_else(unreachable_terminal)?;
     front_with_supported(trees, mission, bounds, memory_limit, deadline, supported)
 }
@@ -301,18 +361,34 @@ fn front_with_supported(
         })
         .collect();
     let mut rest = vec![vec![f64::INFINITY; states]; criteria];
-    // One backward DP per criterion, in parallel.
+    // One backward DP per criterion, in parallel. The rest after stepping to t, from a
+    // larger set, is the same for every j of the set: read once a set. The sets' members are
+    // walked bit by bit (testing every bit mispredicted half the branches).
+    let members = |mut set: usize| {
+        std::iter::from_fn(move || {
+            (set != 0).then(|| {
+                let i = set.trailing_zeros() as usize;
+                set &= set - 1;
+                i
+            })
+        })
+    };
     rest.par_iter_mut().enumerate().for_each(|(c, rest_c)| {
         let cheap = &cheap[c];
+        let mut after = vec![f64::INFINITY; k];
         for mask in (1..=full).rev() {
-            for j in (0..k).filter(|j| mask & (1 << j) != 0) {
+            let missing = full & !mask;
+            for t in members(missing) {
+                after[t] = rest_c[(mask | (1 << t)) * k + t];
+            }
+            for j in members(mask) {
                 let row = &cheap[j * (k + 1)..(j + 1) * (k + 1)];
                 rest_c[mask * k + j] = if mask == full {
                     row[k]
                 } else {
                     let mut best = f64::INFINITY;
-                    for t in (0..k).filter(|t| mask & (1 << t) == 0) {
-                        best = best.min(row[t] + rest_c[(mask | (1 << t)) * k + t]);
+                    for t in members(missing) {
+                        best = best.min(row[t] + after[t]);
                     }
                     best
                 };
@@ -325,13 +401,13 @@ fn front_with_supported(
         });
     }
     // A label is kept if it may end within the bounds and may add a point no incumbent has.
-    let useful = |state: usize, d: f64, p: f64| {
-        let (lo_d, lo_p) = (d + rest[0][state], p + rest[1][state]);
-        lo_d <= bounds.distance
-            && lo_p <= bounds.preference
-            && may_improve(&nadir, weights, lo_d, lo_p, |w| {
-                d + weights[w] * p + rest[2 + w][state]
-            })
+    let mut test = LabelTest {
+        rest_d: 0.0,
+        rest_p: 0.0,
+        rest_w: vec![0.0; weights.len()],
+        bounds,
+        nadirs: &nadir,
+        weights,
     };
     let label_bytes = std::mem::size_of::<DpLabel>() as u64;
     let mut arena: Vec<DpLabel> = Vec::new();
@@ -348,10 +424,15 @@ fn front_with_supported(
             if mask & (1 << t) != 0 {
                 let prev_mask = mask ^ (1 << t);
                 cand.clear();
-                let keep = |d: f64, p: f64| useful(state, d, p);
+                test.rest_d = rest[0][state];
+                test.rest_p = rest[1][state];
+                for (w, r) in test.rest_w.iter_mut().enumerate() {
+                    *r = rest[2 + w][state];
+                }
+                let test = &test;
                 let mut extend = |prev: u32, d0: f64, p0: f64, tree: usize| {
                     let from = (prev, d0, p0);
-                    extend_label(&trees[tree], targets[t], from, t, keep, &mut cand);
+                    extend_kept(&trees[tree], targets[t], from, t, test, &mut cand);
                 };
                 if prev_mask == 0 {
                     extend(u32::MAX, 0.0, 0.0, start_tree);

@@ -11,6 +11,7 @@ use crate::graph::Graph;
 use crate::mission::Mission;
 use crate::planning::front::{Bounds, Front, FrontStatus};
 use crate::planning::model::formulation::with_slack;
+use crate::planning::reduction::lex_trees::LexTrees;
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::report::{SolveReport, SolveStatus};
 use crate::planning::settings::{Objective, Probe, SolveSettings};
@@ -56,14 +57,18 @@ pub(crate) fn solve_pareto(
         .time_limit
         .map(|t| started + std::time::Duration::from_secs_f64(t));
     let mut timed_out = false;
+    // The terminals' trees, shared by the scalar optimum, the supported points and the
+    // searches' bounds.
+    let lex = LexTrees::new(graph, mission);
+    let lex = &lex;
     let mut front_within = |b: Bounds| -> Result<Front> {
         let outcome = match cache.as_deref_mut() {
             Some(c) => {
                 let trees = ParetoTrees::cached(graph, mission, c, limit)?;
                 reused = Some(trees.reused);
-                front_from_trees(graph, &trees, mission, b, limit, deadline)?
+                front_from_trees(graph, lex, &trees, mission, b, limit, deadline)?
             }
-            None => front_within(graph, mission, b, limit, deadline)?,
+            None => front_within(graph, mission, lex, b, limit, deadline)?,
         };
         let front = complete(outcome, limit, b)?;
         timed_out |= front.status == FrontStatus::TimeLimit;
@@ -73,8 +78,8 @@ pub(crate) fn solve_pareto(
     let unreachable =
         || Error::Internal("a terminal is unreachable after the reachability check".into());
     let lex_optimum = || -> Result<(f64, f64)> {
-        scalar_dp(graph, mission, Objective::Distance)?
-            .map(|a| (a.distance, a.preference))
+        lex.shortest_walk()
+            .map(|(c, _)| (c.0, c.1))
             .ok_or_else(unreachable)
     };
     let bounds = |d: f64, p: f64| Bounds {
@@ -136,11 +141,7 @@ pub(crate) fn solve_pareto(
         }
         Objective::Probe => {
             let reference = match settings.probe {
-                Probe::Ordered => Some(
-                    scalar_dp(graph, mission, Objective::Distance)?
-                        .ok_or_else(unreachable)?
-                        .walk,
-                ),
+                Probe::Ordered => Some(lex.shortest_walk().ok_or_else(unreachable)?.1),
                 _ => None,
             };
             let (probe, r) = probe_stage(graph, mission, settings.probe, reference.as_deref())?;

@@ -11,6 +11,7 @@
 //! a changed edge: those pieces keep their costs and every other path only gets worse. A change
 //! that makes an edge cheaper can create new Pareto pieces anywhere, so it empties the cache.
 
+use super::lex_trees::LexTrees;
 use super::piece_boxes::{piece_boxes, FrontBoxes};
 use crate::algo::label_budget::LabelBudget;
 use crate::algo::pareto_dijkstra::{
@@ -54,16 +55,27 @@ impl ParetoTrees {
         max_distance: f64,
         memory_limit: u64,
     ) -> Result<ParetoTrees> {
-        Self::build(graph, mission, max_distance, None, None, None, memory_limit)
-            .map_err(over_budget)
+        Self::build(
+            graph,
+            mission,
+            None,
+            max_distance,
+            None,
+            None,
+            None,
+            memory_limit,
+        )
+        .map_err(over_budget)
     }
 
     /// As [`ParetoTrees::compute`], only the pieces of walks below the `front`'s corners
-    /// (the boxes of [`piece_boxes`], leg by leg) if there is a front. Stops if `until` passes
-    /// first or the searches would hold more than `memory_limit` bytes of labels.
-    pub fn compute_in_boxes(
+    /// (the boxes of [`piece_boxes`], leg by leg) if there is a front, the completion bounds
+    /// read off `lex`. Stops if `until` passes first or the searches would hold more than
+    /// `memory_limit` bytes of labels.
+    pub(crate) fn compute_in_boxes(
         graph: &Graph,
         mission: &Mission,
+        lex: &LexTrees,
         max_distance: f64,
         front: Option<&FrontBoxes>,
         until: Option<Instant>,
@@ -72,6 +84,7 @@ impl ParetoTrees {
         Self::build(
             graph,
             mission,
+            Some(lex),
             max_distance,
             front,
             None,
@@ -91,6 +104,7 @@ impl ParetoTrees {
         Self::build(
             graph,
             mission,
+            None,
             f64::INFINITY,
             None,
             Some(cache),
@@ -100,9 +114,11 @@ impl ParetoTrees {
         .map_err(over_budget)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn build(
         graph: &Graph,
         mission: &Mission,
+        lex: Option<&LexTrees>,
         max_distance: f64,
         front: Option<&FrontBoxes>,
         mut cache: Option<&mut PieceCache>,
@@ -113,15 +129,26 @@ impl ParetoTrees {
         let budget = LabelBudget::new(memory_limit);
         let targets: Vec<NodeId> = mission.targets().collect();
         let needed = mission.terminals();
-        let adjacency = graph.adjacency();
-        let cost = |e| (graph.distance(e), graph.preference(e));
+        let (own_adjacency, own_costs);
+        let (adjacency, costs) = match lex {
+            Some(l) => (&l.adjacency, &l.costs),
+            None => {
+                own_adjacency = graph.adjacency();
+                own_costs = graph.edge_costs();
+                (&own_adjacency, &own_costs)
+            }
+        };
+        let cost = |e: crate::graph::EdgeId| costs[e.index()];
         let mut reused = 0;
         let sources: Vec<NodeId> = targets.iter().chain([&mission.start]).copied().collect();
         if cache.is_none() {
             // Exact at the terminals only (target pruning), so not for the cache: a replan may
             // ask a search for a node that was not a terminal. Searches run in parallel.
             use rayon::prelude::*;
-            let mut bounds = TargetBounds::new(&adjacency, &needed, cost, front.is_some());
+            let mut bounds = match lex {
+                Some(l) => l.target_bounds(&needed, front.is_some()),
+                None => TargetBounds::new(adjacency, &needed, cost, front.is_some()),
+            };
             if let Some(front) = front {
                 bounds.boxes = piece_boxes(&bounds, mission, &sources, front);
             }
@@ -130,7 +157,7 @@ impl ParetoTrees {
                 .map(|&source| {
                     let bounds = &bounds;
                     pareto_paths_to(
-                        &adjacency,
+                        adjacency,
                         source,
                         cost,
                         max_distance,
@@ -158,7 +185,7 @@ impl ParetoTrees {
                     }
                 }
                 let tree = Arc::new(pareto_paths(
-                    &adjacency,
+                    adjacency,
                     source,
                     cost,
                     max_distance,
