@@ -27,16 +27,48 @@ def ensure_venv():
     os.execv(str(python), [str(python), __file__, *sys.argv[1:]])
 
 
+def benchmark_missions():
+    """The default graph, its 200 benchmark missions and a [missions, edges] preference array."""
+    import json
+
+    import numpy as np
+
+    import agvplan
+
+    graph = agvplan.Graph.read(str(REPO / "instances" / "jacksboro.json"))
+    bench = json.loads((REPO / "instances" / "benchmarks" / "instances.json").read_text())["instances"]
+    missions = [(b["start"], b["end"], b["mandatory"]) for b in bench]
+    # Preferences: a stand-in for a learner's predictions (a fixed logistic function of the
+    # paper's features at each mission's weather).
+    prefs = []
+    for b in bench:
+        w = b["weather"]
+        x, _ = agvplan.features(graph, (w["rain"], w["fog"], w["wind"]))
+        z = 3.0 - 0.15 * x[:, 3] - 0.08 * (x[:, 0] + x[:, 1] + x[:, 2]) - 0.002 * x[:, 4]
+        prefs.append(1.0 - 1.0 / (1.0 + np.exp(-z)))
+    return graph, missions, np.asarray(prefs)
+
+
+def loop_seconds():
+    """Best of three rounds of a Python loop of `solve` over the benchmark missions."""
+    import agvplan
+
+    graph, missions, prefs = benchmark_missions()
+    best = float("inf")
+    for _ in range(3):
+        started = time.perf_counter()
+        for (s, e, m), p in zip(missions, prefs):
+            agvplan.solve(graph, s, e, m, objective="lex", eps=0.1, preferences=p)
+        best = min(best, time.perf_counter() - started)
+    return best
+
+
 def rss_bytes():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
 def main():
-    import json
-
-    import numpy as np
-
     import agvplan
 
     lines = ["# Python package: overhead, batch solves, memory", ""]
@@ -68,18 +100,17 @@ def main():
     ]
 
     # 2. solve_many against a loop, on the 200 benchmark missions of the default graph.
-    graph = agvplan.Graph.read(str(REPO / "instances" / "jacksboro.json"))
-    bench = json.loads((REPO / "instances" / "benchmarks" / "instances.json").read_text())["instances"]
-    missions = [(b["start"], b["end"], b["mandatory"]) for b in bench]
-    # Preferences: a stand-in for a learner's predictions (a fixed logistic function of the
-    # paper's features at each mission's weather), as a [missions, edges] array.
-    prefs = []
-    for b in bench:
-        w = b["weather"]
-        x, names = agvplan.features(graph, (w["rain"], w["fog"], w["wind"]))
-        z = 3.0 - 0.15 * x[:, 3] - 0.08 * (x[:, 0] + x[:, 1] + x[:, 2]) - 0.002 * x[:, 4]
-        prefs.append(1.0 - 1.0 / (1.0 + np.exp(-z)))
-    prefs = np.asarray(prefs)
+    graph, missions, prefs = benchmark_missions()
+    # The same loop with one thread for agvplan's pool, in a process of its own (the pool's
+    # size is fixed when it starts): how much one solve gains from the second core.
+    one_thread = subprocess.run(
+        [sys.executable, __file__, "--loop-seconds"],
+        env={**os.environ, "RAYON_NUM_THREADS": "1"},
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    loop_one = float(one_thread.stdout.strip())
     # Best of three rounds each, alternating; CPU time by the process clock (every thread).
     loop_s, many_s, loop_cpu, many_cpu = [], [], [], []
     for _ in range(3):
@@ -107,6 +138,13 @@ def main():
         f"`solve_many` can be at most {loop_s[i] / (many_cpu[j] / os.cpu_count()):.2f}x faster than this loop "
         f"for the work it does.",
         "",
+        f"Why the target is out of reach on {os.cpu_count()} cores: the same loop with agvplan's pool at one thread "
+        f"(`RAYON_NUM_THREADS=1`, best of three) takes {loop_one:.3f} s, so one solve already runs "
+        f"{loop_one / loop_s[i]:.2f}x faster on {os.cpu_count()} cores than on one (its Dijkstras, Pareto searches and "
+        f"lexicographic extremes run side by side). `solve_many` gets at most {os.cpu_count()}x over the one-thread "
+        f"loop (measured {loop_one / many_s[j]:.2f}x), so at most {os.cpu_count()} / {loop_one / loop_s[i]:.2f} = "
+        f"{os.cpu_count() / (loop_one / loop_s[i]):.2f}x over the loop that uses both cores.",
+        "",
     ]
 
     # 3. Memory over 10,000 solves.
@@ -131,4 +169,7 @@ def main():
 
 if __name__ == "__main__":
     ensure_venv()
-    main()
+    if sys.argv[1:] == ["--loop-seconds"]:
+        print(loop_seconds())
+    else:
+        main()

@@ -158,10 +158,15 @@ pub fn run_scale(
         median_row("exact front", k, times, 2, &mut table);
     }
     // Above the DP's 20 targets the front is the epsilon-constraint loop of branch and cuts:
-    // stopped at the 60 s, with the points proven by then.
+    // stopped at the 60 s, with the points proven by then. Its missions come from a
+    // generator of their own, so the later cases' missions are those of runs without it.
     let limit = FRONT_25_LIMIT.to_string();
+    let mut rng_25 = ChaCha8Rng::seed_from_u64(seed.wrapping_add(25));
     for _ in 0..front_missions {
-        let args = front_args(&graph_arg, &pick(25), &front_out, &["--time-limit", &limit]);
+        let mut mission = labels.clone();
+        mission.shuffle(&mut rng_25);
+        mission.truncate(25 + 2);
+        let args = front_args(&graph_arg, &mission, &front_out, &["--time-limit", &limit]);
         row(
             &format!("exact front (--time-limit {limit})"),
             25,

@@ -40,19 +40,6 @@ pub(crate) const MAX_TARGETS: usize = 20;
 /// at 20) and than none (no weighted bound: 10 to 80 times slower on fronts).
 const SUPPORTED_SOLVES: usize = 1;
 
-/// Weighted sums whose completion bounds the DP keeps per state.
-const LOWER_BOUND_WEIGHTS: usize = 4;
-
-/// At most `n` of the sorted `values`, evenly spread (all of them if there are few).
-fn spread(values: &[f64], n: usize) -> Vec<f64> {
-    if values.len() <= n {
-        return values.to_vec();
-    }
-    (0..n)
-        .map(|i| values[(i * (values.len() - 1)) / (n - 1).max(1)])
-        .collect()
-}
-
 fn check_targets(mission: &Mission) -> Result<()> {
     let k = mission.targets().count();
     if k > MAX_TARGETS {
@@ -309,10 +296,8 @@ fn front_with_supported(
         });
     }
     let nadir = nadirs(&supported.points);
-    // A few weighted lower bounds, spread over the facets' weights: each costs a backward
-    // Held-Karp and one bound per state.
-    let weights: Vec<f64> = spread(&supported.weights, LOWER_BOUND_WEIGHTS);
-    let weights = &weights;
+    // The facets' weights: each costs a backward Held-Karp and one bound per state.
+    let weights: &[f64] = &supported.weights;
     let targets = &trees.targets;
     let k = targets.len();
     let start_tree = trees.start_tree();
