@@ -102,6 +102,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
                 small_nodes: a.small_nodes,
                 small_time_limit: a.time_limit,
                 large_time_limit: a.large_time_limit,
+                engine_pass: !a.no_engine_pass,
             };
             let section = run_tsplib(&a.dir, &settings, &bench, progress)?;
             // Into its section of an existing report (bench-solve.md), or a file of its own.
@@ -242,6 +243,10 @@ pub struct TsplibArgs {
     /// Instances with more nodes are skipped.
     #[arg(long, default_value_t = TsplibBench::default().max_nodes)]
     max_nodes: usize,
+    /// Skip the second solve of each proven instance with `--lp-bound never` (the `engine
+    /// only` column), which doubles a long run of large instances.
+    #[arg(long)]
+    no_engine_pass: bool,
     #[arg(long, value_enum, default_value_t = ConnectivityArg::Auto)]
     connectivity: ConnectivityArg,
     /// Markdown file to write (`-`: standard output); a report with sections (such as
