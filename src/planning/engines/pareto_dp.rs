@@ -73,26 +73,38 @@ impl DpLabel {
     }
 }
 
-/// Appends to `out` the label `(prev, d0, p0)` extended by each piece of `search` to `to` that
-/// `keep` accepts (by its costs), tagged with `tag`.
+/// What to do with a piece's extension of a label.
+enum Step {
+    /// Keep the extended label.
+    Keep,
+    /// Drop it.
+    Skip,
+    /// Drop it and every later piece's (they come by increasing distance).
+    Stop,
+}
+
+/// Appends to `out` the label `(prev, d0, p0)` extended by each piece of `search` to `to`
+/// that `step` keeps (by its costs), tagged with `tag`, until `step` says stop.
 fn extend_label(
     search: &ParetoPaths,
     to: NodeId,
     (prev, d0, p0): (u32, f64, f64),
     tag: usize,
-    keep: impl Fn(f64, f64) -> bool,
+    step: impl Fn(f64, f64) -> Step,
     out: &mut Vec<DpLabel>,
 ) {
     for &pi in &search.at[to.index()] {
         let l = search.labels[pi as usize];
         let (d, p) = (d0 + l.distance, p0 + l.preference);
-        if keep(d, p) {
-            out.push(DpLabel {
+        match step(d, p) {
+            Step::Keep => out.push(DpLabel {
                 distance: d,
                 preference: p,
                 prev,
                 piece_and_target: pi | ((tag as u32) << TARGET_SHIFT),
-            });
+            }),
+            Step::Skip => {}
+            Step::Stop => break,
         }
     }
 }
@@ -110,39 +122,27 @@ struct LabelTest<'a> {
     weights: &'a [f64],
 }
 
-/// As [`extend_label`], keeping the labels that pass `test`. The pieces come by increasing
-/// distance, so once one ends past the distance bound, or at or past the last nadir's
-/// distance (no nadir is then beyond it: [`may_improve`] fails), every later one does too:
-/// the loop stops there (on a street front at 18 targets, 94 % of the labels were tested
-/// only to be dropped, most of them past that point).
-fn extend_kept(
-    search: &ParetoPaths,
-    to: NodeId,
-    (prev, d0, p0): (u32, f64, f64),
-    tag: usize,
-    test: &LabelTest,
-    out: &mut Vec<DpLabel>,
-) {
-    let last_nadir = test.nadirs.last().map_or(f64::NEG_INFINITY, |n| n.0);
-    for &pi in &search.at[to.index()] {
-        let l = search.labels[pi as usize];
-        let (d, p) = (d0 + l.distance, p0 + l.preference);
-        let (lo_d, lo_p) = (d + test.rest_d, p + test.rest_p);
-        if lo_d > test.bounds.distance || lo_d >= last_nadir {
-            break;
+impl LabelTest<'_> {
+    /// The test for a label of costs `(d, p)`. Pieces come by increasing distance, so once
+    /// one ends past the distance bound, or at or past the last nadir's distance (no nadir is
+    /// then beyond it: [`may_improve`] fails), every later one does too: stop there (on a
+    /// street front at 18 targets, 94 % of the labels were tested only to be dropped, most of
+    /// them past that point).
+    fn step(&self, d: f64, p: f64) -> Step {
+        let last_nadir = self.nadirs.last().map_or(f64::NEG_INFINITY, |n| n.0);
+        let (lo_d, lo_p) = (d + self.rest_d, p + self.rest_p);
+        if lo_d > self.bounds.distance || lo_d >= last_nadir {
+            return Step::Stop;
         }
-        let weights = test.weights;
-        if lo_p <= test.bounds.preference
-            && may_improve(test.nadirs, weights, lo_d, lo_p, |w| {
-                d + weights[w] * p + test.rest_w[w]
-            })
-        {
-            out.push(DpLabel {
-                distance: d,
-                preference: p,
-                prev,
-                piece_and_target: pi | ((tag as u32) << TARGET_SHIFT),
+        let weights = self.weights;
+        let kept = lo_p <= self.bounds.preference
+            && may_improve(self.nadirs, weights, lo_d, lo_p, |w| {
+                d + weights[w] * p + self.rest_w[w]
             });
+        if kept {
+            Step::Keep
+        } else {
+            Step::Skip
         }
     }
 }
@@ -417,7 +417,14 @@ fn front_with_supported(
                 let test = &test;
                 let mut extend = |prev: u32, d0: f64, p0: f64, tree: usize| {
                     let from = (prev, d0, p0);
-                    extend_kept(&trees[tree], targets[t], from, t, test, &mut cand);
+                    extend_label(
+                        &trees[tree],
+                        targets[t],
+                        from,
+                        t,
+                        |d, p| test.step(d, p),
+                        &mut cand,
+                    );
                 };
                 if prev_mask == 0 {
                     extend(u32::MAX, 0.0, 0.0, start_tree);
@@ -446,7 +453,13 @@ fn front_with_supported(
     }
     // Last leg to the end.
     let mut finals: Vec<DpLabel> = Vec::new();
-    let within = |d: f64, p: f64| d <= bounds.distance && p <= bounds.preference;
+    let within = |d: f64, p: f64| {
+        if d <= bounds.distance && p <= bounds.preference {
+            Step::Keep
+        } else {
+            Step::Skip
+        }
+    };
     // Tagged with the tree the piece comes from: the last target's (or the start's).
     let mut to_end = |prev: u32, d0: f64, p0: f64, tree: usize, target: usize| {
         extend_label(
