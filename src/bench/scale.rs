@@ -24,6 +24,15 @@ pub struct Measured {
     pub outcome: String,
 }
 
+/// A seeded mission: the labels shuffled, the first two the start and the end, then `n`
+/// mandatory nodes.
+fn draw_mission(labels: &[String], n: usize, rng: &mut ChaCha8Rng) -> Vec<String> {
+    let mut l = labels.to_vec();
+    l.shuffle(rng);
+    l.truncate(n + 2);
+    l
+}
+
 /// Seconds given to each exact front at 25 mandatory nodes (the issue's target for it).
 const FRONT_25_LIMIT: u32 = 60;
 
@@ -95,12 +104,7 @@ pub fn run_scale(
     })?;
     let graph_path = work.join("bench-streets.json");
     let labels = write_graph(&doc, &graph_path)?;
-    let mut pick = |n: usize| {
-        let mut l = labels.clone();
-        l.shuffle(&mut rng);
-        l.truncate(n + 2);
-        l
-    };
+    let mut pick = |n: usize| draw_mission(&labels, n, &mut rng);
     let mut table = format!(
         "# Scale: exact fronts and lex with slack on street and terrain graphs\n\n\
          Street graph: `agvplan osm --pbf instances/osm/helsinki.osm.pbf --highways all` ({} nodes, {} edges), \
@@ -163,9 +167,7 @@ pub fn run_scale(
     let limit = FRONT_25_LIMIT.to_string();
     let mut rng_25 = ChaCha8Rng::seed_from_u64(seed.wrapping_add(25));
     for _ in 0..front_missions {
-        let mut mission = labels.clone();
-        mission.shuffle(&mut rng_25);
-        mission.truncate(25 + 2);
+        let mission = draw_mission(&labels, 25, &mut rng_25);
         let args = front_args(&graph_arg, &mission, &front_out, &["--time-limit", &limit]);
         row(
             &format!("exact front (--time-limit {limit})"),
@@ -208,9 +210,7 @@ pub fn run_scale(
     ));
     let mut times = Vec::new();
     for _ in 0..2 * lex_missions {
-        let mut l = default_labels.clone();
-        l.shuffle(&mut rng);
-        l.truncate(12);
+        let l = draw_mission(&default_labels, 10, &mut rng);
         let args = lex_args(
             &default_arg,
             &l,
@@ -244,12 +244,7 @@ pub fn run_scale(
             "| *procedural terrain: {waypoints} waypoints, {} edges ({size}x{size} cells, seed {seed}), oracle preferences at weather 6,2,3* | | | | | |\n",
             doc.graph.edge_count()
         ));
-        let mut pick_terrain = |n: usize| {
-            let mut l = labels.clone();
-            l.shuffle(&mut rng);
-            l.truncate(n + 2);
-            l
-        };
+        let mut pick_terrain = |n: usize| draw_mission(&labels, n, &mut rng);
         if waypoints == 2000 {
             for eps in ["0", "0.1"] {
                 let mut times = Vec::new();
