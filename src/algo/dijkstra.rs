@@ -84,7 +84,46 @@ pub fn dijkstra_with_adjacency<C: PathCost>(
     source: NodeId,
     cost: impl Fn(EdgeId) -> C,
 ) -> ShortestPaths<C> {
-    let n = adjacency.len();
+    search(adjacency.len(), source, |u| {
+        adjacency[u.index()].iter().map(|&(v, e)| (v, e, cost(e)))
+    })
+}
+
+/// As [`dijkstra`], on an adjacency that holds each edge's cost beside it
+/// ([`costed_adjacency`]): for many searches on a dense graph, where reading each edge's cost
+/// from the graph costs a cache miss per edge scanned.
+pub fn dijkstra_costed<C: PathCost>(
+    adjacency: &[Vec<(NodeId, EdgeId, C)>],
+    source: NodeId,
+) -> ShortestPaths<C> {
+    search(adjacency.len(), source, |u| {
+        adjacency[u.index()].iter().copied()
+    })
+}
+
+/// Each node's `(neighbour, edge, cost(edge))`, in [`Graph::adjacency`] order.
+pub fn costed_adjacency<C: PathCost>(
+    graph: &Graph,
+    cost: impl Fn(EdgeId) -> C,
+) -> Vec<Vec<(NodeId, EdgeId, C)>> {
+    graph
+        .node_ids()
+        .map(|u| {
+            graph
+                .neighbours(u)
+                .into_iter()
+                .map(|(v, e)| (v, e, cost(e)))
+                .collect()
+        })
+        .collect()
+}
+
+/// The search on `n` nodes, `neighbours(u)` giving each edge out of `u` with its cost.
+fn search<C: PathCost, I: Iterator<Item = (NodeId, EdgeId, C)>>(
+    n: usize,
+    source: NodeId,
+    neighbours: impl Fn(NodeId) -> I,
+) -> ShortestPaths<C> {
     let mut best: Vec<Option<C>> = vec![None; n];
     let mut pred = vec![None; n];
     let mut done = vec![false; n];
@@ -99,11 +138,11 @@ pub fn dijkstra_with_adjacency<C: PathCost>(
             continue;
         }
         done[u.index()] = true;
-        for &(v, e) in &adjacency[u.index()] {
+        for (v, e, w) in neighbours(u) {
             if done[v.index()] {
                 continue;
             }
-            let candidate = c + cost(e);
+            let candidate = c + w;
             let better = match best[v.index()] {
                 None => true,
                 Some(old) => candidate.total_cmp(&old) == Ordering::Less,

@@ -1,6 +1,7 @@
 //! Building a [`Graph`] while enforcing its rules; readers wrap the messages with file and line.
 
 use super::{Edge, Graph, Node, NodeId};
+use std::collections::HashSet;
 
 /// Adds nodes and edges one by one, rejecting whatever breaks the model's rules.
 ///
@@ -16,6 +17,9 @@ use super::{Edge, Graph, Node, NodeId};
 #[derive(Debug, Default)]
 pub struct GraphBuilder {
     graph: Graph,
+    /// The joined pairs `(min, max)` by node index: the graph's own lookup walks a node's
+    /// edge list, which on a complete graph makes building it cubic.
+    pairs: HashSet<(usize, usize)>,
 }
 
 impl GraphBuilder {
@@ -60,15 +64,14 @@ impl GraphBuilder {
 
     /// Adds an edge; self-loops, parallel edges and bad costs are errors.
     pub fn add_edge(&mut self, u: NodeId, v: NodeId, edge: Edge) -> Result<(), String> {
-        let (lu, lv) = (
-            self.graph.label(u).to_string(),
-            self.graph.label(v).to_string(),
-        );
+        // The labels only for a message: a complete graph adds n^2 / 2 edges.
+        let labels = || (self.graph.label(u), self.graph.label(v));
         if u == v {
-            return Err(format!("self-loop at node '{lu}'"));
+            return Err(format!("self-loop at node '{}'", labels().0));
         }
         // Zero is valid data (co-located waypoints, TSPLIB's a280); negative or infinite is not.
         if !(edge.distance.is_finite() && edge.distance >= 0.0) {
+            let (lu, lv) = labels();
             return Err(format!(
                 "edge {lu}-{lv}: distance must be finite and >= 0, got {}",
                 edge.distance
@@ -76,6 +79,7 @@ impl GraphBuilder {
         }
         if let Some(p) = edge.preference {
             if !(p.is_finite() && p >= 0.0) {
+                let (lu, lv) = labels();
                 return Err(format!(
                     "edge {lu}-{lv}: preference must be finite and >= 0, got {p}"
                 ));
@@ -83,15 +87,19 @@ impl GraphBuilder {
         }
         if let Some(s) = edge.max_slope {
             if !s.is_finite() {
+                let (lu, lv) = labels();
                 return Err(format!("edge {lu}-{lv}: max_slope must be finite, got {s}"));
             }
         }
         if let Some((k, x)) = edge.attributes.iter().find(|(_, x)| !x.is_finite()) {
+            let (lu, lv) = labels();
             return Err(format!(
                 "edge {lu}-{lv}: attribute '{k}' must be finite, got {x}"
             ));
         }
-        if self.graph.find_edge(u, v).is_some() {
+        let pair = (u.index().min(v.index()), u.index().max(v.index()));
+        if !self.pairs.insert(pair) {
+            let (lu, lv) = labels();
             return Err(format!(
                 "parallel edge {lu}-{lv}: the pair is already joined (parallel edges are not allowed)"
             ));

@@ -16,7 +16,7 @@ use crate::graph::Graph;
 use crate::mission::Mission;
 use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::linear::{LinearModel, Sense};
-use crate::planning::model::tour::{compile, cut_shortfall, Cut, TourModel};
+use crate::planning::model::tour::{compile, cut_shortfall, used_pieces, Cut, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::{Piece, TerminalGraph};
 use crate::planning::report::StageReport;
@@ -495,9 +495,9 @@ impl StageSolver for ReducedRun<'_> {
         let tour = compile(&tg, objective, &model_caps, &[]);
         if let (Some(x), Some(v)) = (&outcome.values, outcome.objective) {
             check_point(&tour.model, x, v)?;
-            let values = tour.piece_values(x);
+            let used = used_pieces(&tour.piece_values(x));
             if let Some(i) =
-                (0..self.cuts.len()).find(|&i| cut_shortfall(&tg, &values, &self.cuts[i]) > 1e-6)
+                (0..self.cuts.len()).find(|&i| cut_shortfall(&tg, &used, &self.cuts[i]) > 1e-6)
             {
                 return Err(Error::Solver(format!(
                     "the branch and cut's tour breaks its cut {i}"

@@ -13,6 +13,7 @@ use crate::algo::local_search::{good_order, improve_order, Ends};
 use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use crate::planning::solvers::branch_cut::RootLp;
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// Candidates a terminal's moves are tried towards in the search after the root LP.
@@ -129,29 +130,36 @@ fn pair_minimum(tg: &TerminalGraph, tour: &TourModel, value: impl Fn(usize) -> f
     least
 }
 
-/// The least-distance piece (then least preference) of each step of `order`, if every step
-/// has a piece in the model.
+/// The least-distance piece (then least preference; the first of equals) of each step of
+/// `order`, if every step has a piece in the model. One pass over the pieces: on a complete
+/// graph a pass per step would be cubic.
 pub(crate) fn least_distance_steps(
     tg: &TerminalGraph,
     tour: &TourModel,
     order: &[usize],
 ) -> Option<Vec<usize>> {
-    order
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
-            tg.pieces
-                .iter()
-                .enumerate()
-                .filter(|&(i, p)| (p.a, p.b) == (a, b) && available(tour, i))
-                .min_by(|(_, p), (_, q)| {
-                    p.distance
-                        .total_cmp(&q.distance)
-                        .then(p.preference.total_cmp(&q.preference))
-                })
-                .map(|(i, _)| i)
-        })
-        .collect()
+    let pair = |a: usize, b: usize| (a.min(b), a.max(b));
+    let mut best: HashMap<(usize, usize), Option<usize>> =
+        order.windows(2).map(|w| (pair(w[0], w[1]), None)).collect();
+    for (i, p) in tg.pieces.iter().enumerate() {
+        let Some(slot) = best.get_mut(&(p.a, p.b)) else {
+            continue;
+        };
+        if !available(tour, i) {
+            continue;
+        }
+        let better = slot.is_none_or(|k| {
+            let q = &tg.pieces[k];
+            p.distance
+                .total_cmp(&q.distance)
+                .then(p.preference.total_cmp(&q.preference))
+                .is_lt()
+        });
+        if better {
+            *slot = Some(i);
+        }
+    }
+    order.windows(2).map(|w| best[&pair(w[0], w[1])]).collect()
 }
 
 /// Whether piece `i` has a column that may be used.

@@ -168,21 +168,27 @@ pub fn cut_terms(
     (terms, cut_rhs(tg, cut))
 }
 
-/// How far the point with these piece values falls short of `cut` (at most zero when it
-/// meets it), evaluated on the pieces in use only.
-pub fn cut_shortfall(tg: &TerminalGraph, piece_values: &[f64], cut: &Cut) -> f64 {
-    let n = tg.nodes.len();
-    let used: Vec<(usize, f64)> = (0..tg.pieces.len())
+/// The pieces of nonzero value, with their values: what [`cut_shortfall`] reads.
+pub fn used_pieces(piece_values: &[f64]) -> Vec<(usize, f64)> {
+    (0..piece_values.len())
         .filter(|&p| piece_values[p] != 0.0)
         .map(|p| (p, piece_values[p]))
-        .collect();
+        .collect()
+}
+
+/// How far the point whose pieces in use are `used` ([`used_pieces`]) falls short of `cut`
+/// (at most zero when it meets it). Given the used pieces once, checking many cuts reads
+/// only them (a pass over every piece a cut is cubic on a complete graph).
+pub fn cut_shortfall(tg: &TerminalGraph, used: &[(usize, f64)], cut: &Cut) -> f64 {
+    let n = tg.nodes.len();
     let mut crossing = 0.0;
+    let mut inside = vec![false; n];
     for set in &cut.sets {
-        let mut inside = vec![false; n];
+        inside.iter_mut().for_each(|b| *b = false);
         for &v in set {
             inside[v] = true;
         }
-        for &(p, v) in &used {
+        for &(p, v) in used {
             if inside[tg.pieces[p].a] != inside[tg.pieces[p].b] {
                 crossing += v;
             }

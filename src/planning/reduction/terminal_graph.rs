@@ -7,7 +7,7 @@
 //! terminals are all an exact engine needs.
 
 use super::pieces::ParetoTrees;
-use crate::algo::dijkstra::dijkstra_with_adjacency;
+use crate::algo::dijkstra::{costed_adjacency, dijkstra_costed};
 use crate::algo::PathCost;
 use crate::error::{Error, Result};
 use crate::graph::{EdgeId, Graph, NodeId};
@@ -88,19 +88,22 @@ impl TerminalGraph {
     }
 
     /// One least-`cost` piece per terminal pair (Dijkstra from every terminal but a separate
-    /// end), with its distance and preference summed along it. Exact for objectives that
-    /// `cost` orders, e.g. distance (with preference breaking ties) or a weighted sum.
-    pub fn cheapest<C: PathCost>(
+    /// end, in parallel), with its distance and preference summed along it. Exact for
+    /// objectives that `cost` orders, e.g. distance (with preference breaking ties) or a
+    /// weighted sum.
+    pub fn cheapest<C: PathCost + Send + Sync>(
         graph: &Graph,
         mission: &Mission,
-        cost: impl Fn(EdgeId) -> C + Copy,
+        cost: impl Fn(EdgeId) -> C + Sync,
     ) -> TerminalGraph {
+        use rayon::prelude::*;
         let started = Instant::now();
         let (nodes, end) = terminals(mission);
-        let adjacency = graph.adjacency();
-        let mut pieces = Vec::new();
-        for a in 0..nodes.len().saturating_sub(1) {
-            let tree = dijkstra_with_adjacency(&adjacency, nodes[a], cost);
+        // Costs beside the edges: on a complete graph (TSPLIB) the searches scan n^3 edges.
+        let adjacency = costed_adjacency(graph, &cost);
+        let from = |a: usize| -> Vec<Piece> {
+            let tree = dijkstra_costed(&adjacency, nodes[a]);
+            let mut pieces = Vec::new();
             for (b, &to) in nodes.iter().enumerate().skip(a + 1) {
                 let Some(path) = tree.path_to(to) else {
                     continue;
@@ -119,7 +122,13 @@ impl TerminalGraph {
                     path,
                 });
             }
-        }
+            pieces
+        };
+        let by_source: Vec<Vec<Piece>> = (0..nodes.len().saturating_sub(1))
+            .into_par_iter()
+            .map(from)
+            .collect();
+        let pieces = by_source.into_iter().flatten().collect();
         TerminalGraph {
             nodes,
             end,

@@ -222,6 +222,9 @@ fn search(
         // Rounds of fractional separation are limited; an integral point is separated until it
         // is a tour that meets every row (each round adds a cut it violates, so this ends).
         let mut rounds = 0;
+        // The best bound this node's LPs proved so far (Lagrangian, every column priced): what
+        // it keeps if a limit stops it before its cuts are done.
+        let mut proven = node.bound;
         let solved = loop {
             let (core_objective, x, core_reduced, duals) = match lp.solve()? {
                 LpResult::Optimal {
@@ -259,16 +262,17 @@ fn search(
             };
             if add_cuts(&mut lp, cuts, &mut in_lp, found) > 0 {
                 rounds += 1;
-                if crate::interrupt::should_stop(deadline) {
-                    break None;
-                }
-                if over_memory(&lp, heap.bytes(), cuts) {
-                    memory_limited = true;
+                let out_of_time = crate::interrupt::should_stop(deadline);
+                memory_limited = !out_of_time && over_memory(&lp, heap.bytes(), cuts);
+                if out_of_time || memory_limited {
+                    // The new rows have no dual yet; the core is that of this solve.
+                    proven = proven.max(lp.corrected_bound(core_objective, &duals));
                     break None;
                 }
                 continue;
             }
             let priced = lp.price(core_objective, &core_reduced, &duals)?;
+            proven = proven.max(priced.bound);
             if priced.entered > 0 {
                 continue;
             }
@@ -338,8 +342,11 @@ fn search(
         };
         let Some((objective, x, integral, reduced)) = solved else {
             if memory_limited || crate::interrupt::should_stop(deadline) {
-                // Not finished: keep the node open with its parent's bound.
-                heap.push(node);
+                // Not finished: keep the node open with the best bound its LPs proved.
+                heap.push(Node {
+                    bound: proven,
+                    ..node
+                });
                 timed_out = true;
                 break;
             }
@@ -515,6 +522,42 @@ mod tests {
                 distance_optimum.get_or_insert(v);
                 incumbent = Some(x); // within the cap of the next stage
             }
+        }
+    }
+
+    #[test]
+    fn a_root_stopped_before_its_cuts_are_done_keeps_the_bound_its_lp_proved() {
+        for seed in 0..6 {
+            let tg = random_tour(seed, 40, true);
+            let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+            let free = search(
+                &tg,
+                &tour,
+                &mut Vec::new(),
+                None,
+                &SearchLimits::default(),
+                None,
+            );
+            let optimum = free.unwrap().objective.unwrap();
+            // Room for the first LP of a small core and the root node, not for its first cuts:
+            // the root stops after one solve, with columns outside the core unpriced.
+            let coefs = tour.model.dense_objective();
+            let core = core_columns(&tg, &tour, &coefs, None, Some(2));
+            let lp = Lp::new(&tg, &tour, &[], None, None, core).unwrap();
+            let room = lp.bytes() + 4 * std::mem::size_of::<Node>() as u64;
+            let limits = SearchLimits {
+                memory_limit: Some(room),
+                ..SearchLimits::default()
+            };
+            let run = search(&tg, &tour, &mut Vec::new(), None, &limits, Some(2)).unwrap();
+            assert_eq!(run.status, MilpStatus::MemoryLimit, "seed {seed}");
+            assert_eq!(run.nodes, 1, "seed {seed}");
+            let bound = run.dual_bound.expect("the first LP's Lagrangian bound");
+            assert!(bound > 0.0, "seed {seed}: {bound}");
+            assert!(
+                bound <= optimum + 1e-6,
+                "seed {seed}: {bound} above {optimum}"
+            );
         }
     }
 

@@ -76,17 +76,7 @@ impl CutSets {
         want: impl Fn(usize) -> bool,
     ) -> Vec<(usize, f64)> {
         let mut found: Vec<(usize, f64)> = Vec::new();
-        for (s, side) in self.sides.iter().enumerate() {
-            for &v in side {
-                for &j in &incident[v] {
-                    let (a, b) = ends[j];
-                    let other = if a == v { b } else { a };
-                    if !self.in_side(s, other) && want(j) {
-                        found.push((j, 1.0));
-                    }
-                }
-            }
-        }
+        self.for_each_crossing(incident, ends, want, |j| found.push((j, 1.0)));
         found.sort_unstable_by_key(|t| t.0);
         // A column crossing several sets (a comb's handle and a tooth) adds up.
         found.dedup_by(|later, kept| {
@@ -97,6 +87,29 @@ impl CutSets {
             same
         });
         found
+    }
+
+    /// Calls `crossing(j)` once for each set that column `j` crosses, over the columns `want`
+    /// accepts (as [`CutSets::terms`], unsorted and without a list: for reduced costs of
+    /// every column, where sorting millions of terms a row would dominate).
+    pub(super) fn for_each_crossing(
+        &self,
+        incident: &[Vec<usize>],
+        ends: &[(usize, usize)],
+        want: impl Fn(usize) -> bool,
+        mut crossing: impl FnMut(usize),
+    ) {
+        for (s, side) in self.sides.iter().enumerate() {
+            for &v in side {
+                for &j in &incident[v] {
+                    let (a, b) = ends[j];
+                    let other = if a == v { b } else { a };
+                    if !self.in_side(s, other) && want(j) {
+                        crossing(j);
+                    }
+                }
+            }
+        }
     }
 
     /// The coefficient of a piece between terminals `a` and `b` in the cut's row: how many of

@@ -38,9 +38,7 @@ impl Lp {
             // A cut row's terms are on the core: the columns outside from its sets.
             if let Some(CutRow { sets, .. }) = cut {
                 let outside = |j: usize| !self.in_core[j] && !self.fixed_at_zero(j);
-                for (j, c) in sets.terms(&self.incident, &self.ends, outside) {
-                    rc[j] -= c * y;
-                }
+                sets.for_each_crossing(&self.incident, &self.ends, outside, |j| rc[j] -= y);
             }
         }
         rc
@@ -153,6 +151,7 @@ impl Lp {
             self.local[j] = Some(col);
             self.active.push(j);
             self.in_core[j] = true;
+            self.add_core_incidence(j);
         }
         Ok(())
     }

@@ -67,6 +67,10 @@ pub(super) struct Lp {
     pub(super) ends: Vec<(usize, usize)>,
     /// The columns at each terminal.
     pub(super) incident: Vec<Vec<usize>>,
+    /// The core's columns at each terminal (a cut's row has terms on those only: scanning
+    /// every column at a terminal made adding a cut on a large complete graph cost more than
+    /// solving the LP).
+    pub(super) core_incident: Vec<Vec<usize>>,
     /// Terminals of the terminal graph.
     terminals: usize,
 }
@@ -165,12 +169,18 @@ impl Lp {
             strict: false,
             ends,
             incident,
+            core_incident: vec![Vec::new(); tg.nodes.len()],
             terminals: tg.nodes.len(),
         };
         // A column outside the core is at zero: one that cannot be is in it.
         for j in 0..lp.costs.len() {
             if lp.lower[j] > 0.0 {
                 lp.in_core[j] = true;
+            }
+        }
+        for j in 0..lp.costs.len() {
+            if lp.in_core[j] {
+                lp.add_core_incidence(j);
             }
         }
         // The cuts' rows go before the caps (where the model compiled with them had them).
@@ -207,12 +217,19 @@ impl Lp {
     /// Appends cut `index`'s row to `rows` (not to HiGHS), with terms on the core's columns.
     fn push_cut_row(&mut self, tg: &TerminalGraph, cut: &Cut, index: usize) {
         let sets = CutSets::new(cut, self.terminals);
-        let terms = sets.terms(&self.incident, &self.ends, |j| {
-            self.in_core[j] && !self.fixed_at_zero(j)
-        });
+        let terms = sets.terms(&self.core_incident, &self.ends, |j| !self.fixed_at_zero(j));
         self.rows.push((terms, cut_rhs(tg, cut), f64::INFINITY));
         self.cut_of.push(Some(CutRow { cut: index, sets }));
         self.age.push(0);
+    }
+
+    /// Lists core column `j` at its terminals.
+    pub(super) fn add_core_incidence(&mut self, j: usize) {
+        let (a, b) = self.ends[j];
+        self.core_incident[a].push(j);
+        if b != a {
+            self.core_incident[b].push(j);
+        }
     }
 
     /// Whether column `j` is fixed at zero for the whole search.
