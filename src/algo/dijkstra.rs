@@ -92,6 +92,16 @@ pub fn dijkstra_with_adjacency<C: PathCost>(
 /// As [`dijkstra`], on an adjacency that holds each edge's cost beside it
 /// ([`costed_adjacency`]): for many searches on a dense graph, where reading each edge's cost
 /// from the graph costs a cache miss per edge scanned.
+///
+/// ```
+/// use agvplan::algo::dijkstra::{costed_adjacency, dijkstra, dijkstra_costed};
+/// let g = agvplan::io::edgelist::parse("a b 1\nb c 1\na c 3\n", None).unwrap();
+/// let a = g.find("a").unwrap();
+/// let adjacency = costed_adjacency(&g, |e| g.distance(e));
+/// let sp = dijkstra_costed(&adjacency, a);
+/// assert_eq!(sp.cost, dijkstra(&g, a, |e| g.distance(e)).cost);
+/// assert_eq!(sp.cost[g.find("c").unwrap().index()], Some(2.0));
+/// ```
 pub fn dijkstra_costed<C: PathCost>(
     adjacency: &[Vec<(NodeId, EdgeId, C)>],
     source: NodeId,
