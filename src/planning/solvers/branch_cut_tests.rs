@@ -5,6 +5,19 @@ use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::tour::compile;
 use crate::planning::solvers::test_tours::{index_order_tour, random_tour};
 
+/// The search over every column from the start, without a limit or a first tour.
+fn without_limits(tg: &TerminalGraph, tour: &TourModel) -> BranchCutOutcome {
+    search(
+        tg,
+        tour,
+        &mut Vec::new(),
+        None,
+        &SearchLimits::default(),
+        None,
+    )
+    .unwrap()
+}
+
 #[test]
 fn pricing_reduced_costs_are_highs_reduced_costs() {
     let tg = random_tour(3, 25, true);
@@ -54,7 +67,7 @@ fn a_small_core_with_pricing_gives_the_optimum_of_every_column() {
                 .into_iter()
                 .collect();
             let model = || compile(&tg, objective, &caps, &[]);
-            let all = search(&tg, &model(), &mut Vec::new(), None, &limits, None).unwrap();
+            let all = without_limits(&tg, &model());
             let mut cuts = Vec::new();
             let start = incumbent.take();
             let core = search(&tg, &model(), &mut cuts, start, &limits, Some(2)).unwrap();
@@ -88,15 +101,7 @@ fn a_root_stopped_before_its_cuts_are_done_keeps_the_bound_its_lp_proved() {
     for seed in 0..6 {
         let tg = random_tour(seed, 40, true);
         let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-        let free = search(
-            &tg,
-            &tour,
-            &mut Vec::new(),
-            None,
-            &SearchLimits::default(),
-            None,
-        );
-        let optimum = free.unwrap().objective.unwrap();
+        let optimum = without_limits(&tg, &tour).objective.unwrap();
         // Room for the first LP of a small core and the root node, not for its first cuts:
         // the root stops after one solve, with columns outside the core unpriced.
         let coefs = tour.model.dense_objective();
@@ -124,15 +129,7 @@ fn a_memory_limit_stops_the_search_with_its_tour_and_bound() {
     let tg = random_tour(5, 40, true);
     let tour = compile(&tg, StageObjective::Distance, &[], &[]);
     let given = index_order_tour(&tg);
-    let free = search(
-        &tg,
-        &tour,
-        &mut Vec::new(),
-        None,
-        &SearchLimits::default(),
-        None,
-    );
-    let free = free.unwrap();
+    let free = without_limits(&tg, &tour);
     assert_eq!(free.status, MilpStatus::Optimal);
     // Too small for the first LP: the given tour, no bound.
     let tiny = SearchLimits {
