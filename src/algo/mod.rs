@@ -9,6 +9,7 @@ pub mod leg_bounds;
 pub mod local_search;
 pub mod max_flow;
 pub mod neighbour_ils;
+pub mod one_tree;
 pub mod pareto_dijkstra;
 pub mod target_bounds;
 

@@ -76,6 +76,19 @@ pub enum LpBoundStatus {
     Failed,
 }
 
+/// Held and Karp's 1-tree bound of a stage without caps ([`crate::algo::one_tree`]): computed
+/// before the branch and cut of the reduced engine, it bounds the stage when the search stops
+/// before its root LP is done.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OneTreeReport {
+    /// Every tour of the stage costs at least this much.
+    pub bound: f64,
+    /// 1-trees the subgradient ascent solved.
+    pub iterations: usize,
+    /// Wall-clock seconds of the ascent (included in the stage's).
+    pub seconds: f64,
+}
+
 /// One solved stage.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageReport {
@@ -89,7 +102,8 @@ pub struct StageReport {
     pub status: StageStatus,
     /// Objective value of the stage's best solution.
     pub objective: Option<f64>,
-    /// Best proven lower bound from the solver (HiGHS's dual bound; the exact value for dp).
+    /// Best proven lower bound from the solver (HiGHS's dual bound, the branch and cut's or the
+    /// 1-tree bound, whichever is higher; the exact value for dp).
     pub dual_bound: Option<f64>,
     /// Relative gap between the objective and the dual bound.
     pub mip_gap: Option<f64>,
@@ -113,6 +127,9 @@ pub struct StageReport {
     /// Pieces left out by the previous stage's root LP bound (reduced engine).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub excluded_pieces: Option<usize>,
+    /// The 1-tree bound of a stage without caps (reduced engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub one_tree: Option<OneTreeReport>,
     /// Wall-clock seconds of the stage.
     pub seconds: f64,
 }
@@ -156,6 +173,7 @@ impl StageReport {
             columns: None,
             rows: None,
             excluded_pieces: None,
+            one_tree: None,
             seconds: 0.0,
         }
     }

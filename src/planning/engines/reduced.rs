@@ -9,7 +9,7 @@
 
 use super::lp_bound::{nonzeros, StageLp};
 use super::stages::{StageResult, StageSolution, StageSolver};
-use super::uncapped_tour::{available, least_distance_steps, tour_values, PairCosts};
+use super::uncapped_tour::{available, least_distance_steps, stage_bound, tour_values, PairCosts};
 use crate::algo::Lex;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
@@ -448,15 +448,16 @@ impl StageSolver for ReducedRun<'_> {
                 }
             })
         };
-        // A local search gets at most a third of the time left; the search the rest.
-        let until = || {
+        // A local search gets at most a third of the time left, the 1-tree bound a twentieth;
+        // the search the rest.
+        let until = |part: u32| {
             self.deadline.map(|d| {
                 let now = Instant::now();
-                now + d.saturating_duration_since(now) / 3
+                now + d.saturating_duration_since(now) / part
             })
         };
         let uncapped = model_caps.is_empty().then(|| PairCosts::new(&tg, &tour));
-        let first_order = uncapped.as_ref().map(|p| p.first_order(until()));
+        let first_order = uncapped.as_ref().map(|p| p.first_order(until(3)));
         let start = match (&uncapped, &first_order) {
             (Some(pairs), Some(order)) => pairs
                 .values(&tg, &tour, order)
@@ -465,10 +466,16 @@ impl StageSolver for ReducedRun<'_> {
                 .filter(|x| satisfies_strictly(&tour.model, x)),
             _ => self.start_tour(&tg, &tour, &model_caps),
         };
+        // The stage's bound if a time limit stops the root LP (without one the search ends
+        // proven, or at the memory limit).
+        report.one_tree = match (&uncapped, &start, self.deadline) {
+            (Some(pairs), Some(x), Some(_)) => pairs.one_tree_report(&tour, x, until(20)),
+            _ => None,
+        };
         // After the root LP, the search again with candidates by reduced cost.
         let polish = |root: &RootLp| -> Option<Vec<f64>> {
             let (pairs, order) = (uncapped.as_ref()?, first_order.as_ref()?);
-            let better = pairs.polished_order(&tg, &tour, root, order, until());
+            let better = pairs.polished_order(&tg, &tour, root, order, until(3));
             pairs
                 .values(&tg, &tour, &better)
                 .filter(|x| satisfies_strictly(&tour.model, x))
@@ -504,10 +511,12 @@ impl StageSolver for ReducedRun<'_> {
                 )));
             }
         }
-        report.status = outcome.status.into();
+        let one_tree = report.one_tree.map(|b| b.bound);
+        let (status, dual_bound) = stage_bound(&tour, &outcome, one_tree);
+        report.status = status.into();
         report.objective = outcome.objective;
-        report.dual_bound = outcome.dual_bound;
-        report.mip_gap = match (outcome.objective, outcome.dual_bound) {
+        report.dual_bound = dual_bound;
+        report.mip_gap = match (outcome.objective, dual_bound) {
             (Some(o), Some(b)) => Some(((o - b) / o.abs().max(1e-12)).max(0.0)),
             _ => None,
         };
@@ -516,7 +525,7 @@ impl StageSolver for ReducedRun<'_> {
         report.nodes = Some(outcome.nodes);
         lp.finish(
             &mut report,
-            outcome.status == MilpStatus::Optimal,
+            status == MilpStatus::Optimal,
             started.elapsed().as_secs_f64(),
             self.remaining(),
             || compile(&tg, objective, &model_caps, &self.cuts).model,

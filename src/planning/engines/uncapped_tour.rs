@@ -10,9 +10,12 @@
 //! Heuristics: they give the search its incumbents and claim nothing.
 
 use crate::algo::local_search::{good_order, improve_order, Ends};
+use crate::algo::one_tree::{one_tree_bound, OneTreeBound};
 use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use crate::planning::solvers::branch_cut::RootLp;
+use crate::planning::report::OneTreeReport;
+use crate::planning::solvers::branch_cut::{BranchCutOutcome, RootLp};
+use crate::planning::solvers::highs::MilpStatus;
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -21,6 +24,9 @@ const CANDIDATES: usize = 10;
 
 /// Kicks a search makes, per terminal.
 const KICKS_PER_TERMINAL: usize = 40;
+
+/// 1-trees the bound's ascent solves at most.
+const ONE_TREE_ITERATIONS: usize = 3000;
 
 /// The least cost of each terminal pair over its usable pieces, by the model's objective.
 pub(crate) struct PairCosts {
@@ -97,6 +103,33 @@ impl PairCosts {
         improve_order(order, self.ends, &cost, &lists, kicks, 1, until)
     }
 
+    /// Held and Karp's 1-tree bound on the stage ([`one_tree_bound`]), scaled by `upper`, the
+    /// value of a tour; stopping early at `until`.
+    pub(crate) fn one_tree_bound(
+        &self,
+        upper: f64,
+        until: Option<Instant>,
+    ) -> Option<OneTreeBound> {
+        let cost = |a: usize, b: usize| self.cost(a, b);
+        one_tree_bound(self.n, self.ends, cost, upper, ONE_TREE_ITERATIONS, until)
+    }
+
+    /// [`Self::one_tree_bound`] scaled by the tour `x` of `tour`, with its time.
+    pub(crate) fn one_tree_report(
+        &self,
+        tour: &TourModel,
+        x: &[f64],
+        until: Option<Instant>,
+    ) -> Option<OneTreeReport> {
+        let started = Instant::now();
+        let b = self.one_tree_bound(tour.model.objective.eval(x), until)?;
+        Some(OneTreeReport {
+            bound: b.bound,
+            iterations: b.iterations,
+            seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+
     /// The column values of the tour visiting the terminals in `order` (start first, the
     /// closing step implied for a cycle), each step by its least-distance piece; `None` if a
     /// step has no usable piece.
@@ -112,6 +145,49 @@ impl PairCosts {
         }
         let steps = least_distance_steps(tg, tour, &order)?;
         Some(tour_values(tour, &steps))
+    }
+}
+
+/// The status and dual bound of a stage solved by `outcome`, with the 1-tree bound `one_tree`
+/// ([`with_one_tree`]).
+pub(crate) fn stage_bound(
+    tour: &TourModel,
+    outcome: &BranchCutOutcome,
+    one_tree: Option<f64>,
+) -> (MilpStatus, Option<f64>) {
+    let integral = tour
+        .model
+        .dense_objective()
+        .iter()
+        .all(|c| c.fract() == 0.0);
+    let (status, objective, bound) = (outcome.status, outcome.objective, outcome.dual_bound);
+    with_one_tree(status, objective, bound, one_tree, integral)
+}
+
+/// A search's status and dual bound with the 1-tree bound `one_tree` beside it: the higher
+/// bound, and optimal when it reaches the best tour's value `objective` (with `integral`
+/// costs, when it is above `objective - 1`). Only a search stopped by a limit changes.
+pub(crate) fn with_one_tree(
+    status: MilpStatus,
+    objective: Option<f64>,
+    dual_bound: Option<f64>,
+    one_tree: Option<f64>,
+    integral: bool,
+) -> (MilpStatus, Option<f64>) {
+    let stopped = matches!(status, MilpStatus::TimeLimit | MilpStatus::MemoryLimit);
+    let (Some(o), Some(b), true) = (objective, one_tree, stopped) else {
+        return (status, dual_bound);
+    };
+    let bound = dual_bound.map_or(b, |d| d.max(b)).min(o);
+    let proves = if integral {
+        bound > o - 1.0 + 1e-6
+    } else {
+        bound >= o - 1e-9 * o.abs().max(1.0)
+    };
+    if proves {
+        (MilpStatus::Optimal, Some(o))
+    } else {
+        (status, Some(bound))
     }
 }
 
@@ -185,6 +261,65 @@ mod tests {
     use crate::planning::model::tour::compile;
     use crate::planning::solvers::branch_cut::{branch_and_cut, SearchLimits};
     use crate::planning::solvers::test_tours::random_tour;
+
+    #[test]
+    fn the_one_tree_bound_raises_a_stopped_search_bound_and_can_prove_it() {
+        let stopped = MilpStatus::TimeLimit;
+        // Higher than the search's: it is the bound.
+        let (s, b) = with_one_tree(stopped, Some(100.0), Some(90.0), Some(95.0), true);
+        assert_eq!((s, b), (stopped, Some(95.0)));
+        // Lower: the search's stays.
+        let (s, b) = with_one_tree(stopped, Some(100.0), Some(90.0), Some(80.0), true);
+        assert_eq!((s, b), (stopped, Some(90.0)));
+        // No bound from the search (its root stopped before an LP): the 1-tree's.
+        let (s, b) = with_one_tree(MilpStatus::MemoryLimit, Some(100.0), None, Some(80.0), true);
+        assert_eq!((s, b), (MilpStatus::MemoryLimit, Some(80.0)));
+        // Within 1 of an integral tour: proven.
+        let (s, b) = with_one_tree(stopped, Some(100.0), Some(90.0), Some(99.5), true);
+        assert_eq!((s, b), (MilpStatus::Optimal, Some(100.0)));
+        // Not with float costs.
+        let (s, b) = with_one_tree(stopped, Some(100.0), Some(90.0), Some(99.5), false);
+        assert_eq!((s, b), (stopped, Some(99.5)));
+        // A finished search is left as it is.
+        let (s, b) = with_one_tree(
+            MilpStatus::Optimal,
+            Some(100.0),
+            Some(100.0),
+            Some(99.0),
+            true,
+        );
+        assert_eq!((s, b), (MilpStatus::Optimal, Some(100.0)));
+    }
+
+    #[test]
+    fn the_one_tree_bound_lies_below_the_proven_optimum() {
+        for seed in 0..6 {
+            let closed = seed % 2 == 0;
+            let tg = random_tour(seed, 40, closed);
+            let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+            let pairs = PairCosts::new(&tg, &tour);
+            let solved =
+                branch_and_cut(&tg, &tour, &mut Vec::new(), None, &SearchLimits::default())
+                    .unwrap();
+            assert_eq!(solved.status, MilpStatus::Optimal);
+            let optimum = solved.objective.unwrap();
+            let first = pairs.first_order(None);
+            let x = pairs.values(&tg, &tour, &first).unwrap();
+            let b = pairs
+                .one_tree_bound(tour.model.objective.eval(&x), None)
+                .expect("a complete graph holds 1-trees");
+            assert!(
+                b.bound <= optimum + 1e-9,
+                "seed {seed}: {} > {optimum}",
+                b.bound
+            );
+            assert!(
+                b.bound >= 0.9 * optimum,
+                "seed {seed}: {} far below {optimum}",
+                b.bound
+            );
+        }
+    }
 
     #[test]
     fn the_polished_tour_is_a_tour_no_worse_than_the_first() {

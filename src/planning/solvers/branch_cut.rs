@@ -420,7 +420,10 @@ fn search(
         let b = best
             .as_ref()
             .map_or(open_bound, |(ub, _)| open_bound.min(*ub));
-        (stopped, Some(b))
+        // A Lagrangian bound can fall below zero (the correction for the columns outside the
+        // core outweighing it); with costs of one sign, 0 bounds every tour.
+        let nonnegative = objective_coefs.iter().all(|c| *c >= 0.0);
+        (stopped, Some(if nonnegative { b.max(0.0) } else { b }))
     } else if timed_out && open_bound == f64::NEG_INFINITY {
         (stopped, None)
     } else {
