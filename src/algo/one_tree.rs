@@ -6,7 +6,7 @@
 //! same under `c(a, b) + π_a + π_b` less `2 Σ π`, so the least 1-tree under those costs, less
 //! `2 Σ π`, bounds every tour from below for any `π`. The ascent moves `π` along the
 //! subgradient `degree − 2` to raise that bound; at its best it equals the LP bound with every
-//! subtour constraint (Held and Karp 1970), whatever the ascent has done it is a valid bound.
+//! subtour constraint (Held and Karp 1970), and wherever the ascent stops it is a valid bound.
 //! A path from 0 to `end` is a tour with the closing step `end → 0` at cost 0: that edge is in
 //! every 1-tree. Each 1-tree is Prim's algorithm on the dense costs, `O(n^2)` time, `O(n)`
 //! memory beside the costs.
@@ -36,9 +36,10 @@ pub struct OneTreeBound {
 }
 
 /// The best 1-tree bound found in at most `max_iterations` 1-trees, stopping early at `until`
-/// (or a stop request, [`crate::interrupt`]) or once the bound reaches `upper` (the cost of a known tour, which scales the steps).
-/// `cost(a, b)` is symmetric, infinite where there is no edge. `None` when `n < 3`, when
-/// `upper` is not finite, or when the edges do not hold a 1-tree.
+/// (or a stop request, [`crate::interrupt`]) or once the bound reaches `upper` (the cost of a
+/// known tour, which scales the steps). `cost(a, b)` is symmetric, infinite where there is no
+/// edge. `None` when `n < 3`, when `upper` is not finite, or when the edges do not hold a
+/// 1-tree.
 ///
 /// ```
 /// use agvplan::algo::local_search::Ends;

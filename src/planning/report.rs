@@ -77,8 +77,8 @@ pub enum LpBoundStatus {
 }
 
 /// Held and Karp's 1-tree bound of a stage without caps ([`crate::algo::one_tree`]): computed
-/// before the branch and cut of the reduced engine, it bounds the stage when the search stops
-/// before its root LP is done.
+/// before the branch and cut of the reduced engine in a solve with a time limit, it bounds the
+/// stage when the search stops before its root LP is done.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OneTreeReport {
     /// Every tour of the stage costs at least this much.
