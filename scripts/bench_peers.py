@@ -51,6 +51,9 @@ if sys.prefix != VENV:
 
 from ortools.sat.python import cp_model  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from provenance import markdown_stamp  # noqa: E402
+
 os.chdir(ROOT)
 AGV = "target/release/agvplan"
 TIME_LIMIT = 120.0
@@ -355,7 +358,8 @@ def write(rows):
     faster = [r for r in rows if r[4][2] < r[3][2] and r[4][3] == "OPTIMAL"]
     lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} cases" + (": " + ", ".join(f"{r[0]} {r[1]} |M|={r[2]}" for r in faster) if faster else "") + "."]
     lines += against_engine([r[3][2] for r in rows if len(r[3]) > 4], [r[3][4] for r in rows if len(r[3]) > 4])
-    open("results/bench-peers.md", "w").write("\n".join(lines) + "\n")
+    stamp = markdown_stamp("python3 scripts/bench_peers.py")
+    open("results/bench-peers.md", "w").write(stamp + "\n".join(lines) + "\n")
     print("wrote results/bench-peers.md")
 
 

@@ -162,7 +162,10 @@ def main():
         "",
     ]
     out = REPO / "results" / "bench-python.md"
-    out.write_text("\n".join(lines))
+    sys.path.insert(0, str(REPO / "scripts"))
+    from provenance import markdown_stamp
+
+    out.write_text(markdown_stamp("python3 scripts/bench_python.py") + "\n".join(lines))
     print("\n".join(lines))
     print(f"wrote {out}")
 

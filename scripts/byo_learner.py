@@ -19,6 +19,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import onnx_venv  # noqa: E402
+from provenance import json_stamped, markdown_stamp  # noqa: E402
 
 onnx_venv.ensure()
 
@@ -63,7 +64,7 @@ for name, model in LEARNERS.items():
                              "target/default-dataset.csv"], check=True, capture_output=True,
                             text=True).stdout
     with open(f"{OUT}/{name}-evaluate.json", "w") as f:
-        f.write(scores)
+        f.write(json_stamped("agvplan evaluate", scores))
     ours = json.loads(scores)["accuracy"]
     print(f"{name}: scikit-learn accuracy {theirs:.4f}, agvplan evaluate {ours:.4f} "
           f"on {len(unseen)} rows of the default map")
@@ -77,6 +78,7 @@ subprocess.check_call([AGVPLAN, "experiment", "--quiet", "--force", "--out-dir",
                        "--learner", f"SK-MLP-ext={MODELS}/sk-mlp-extended.onnx",
                        "--learner", f"SK-forest-ext={MODELS}/sk-forest-extended.onnx"])
 with open(f"{OUT}/README.md", "w") as f:
+    f.write(markdown_stamp("python3 scripts/byo_learner.py"))
     f.write("# Bring your own learner: scikit-learn, plain\n\n"
             "Made by `scripts/byo_learner.py`. Two scikit-learn learners, exactly as a user writes "
             "them: `make_pipeline(StandardScaler(), MLPClassifier((64, 64), early_stopping=True))` "

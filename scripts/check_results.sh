@@ -3,7 +3,7 @@
 # committed one in results/, byte for byte; fails on the first file that differs, showing its
 # first differing lines. The one place that lists the files exempt (they record times):
 TIMING_FILES="experiment-times.csv solve-times.md"
-# The commit in a Markdown file's provenance line is not compared: results are committed
+# The commit in a file's provenance line (its first, src/provenance.rs) is not compared: results are committed
 # after the code that wrote them. Usage: scripts/check_results.sh [AGVPLAN_BINARY]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,8 +23,8 @@ while IFS= read -r fresh; do
   fi
   compared=$((compared + 1))
   case "$rel" in
-    *.md) same() { cmp -s <(normalise "$rel") <(normalise "$fresh"); } ;;
-    *) same() { cmp -s "$rel" "$fresh"; } ;;
+    *.png | *.svg) same() { cmp -s "$rel" "$fresh"; } ;;
+    *) same() { cmp -s <(normalise "$rel") <(normalise "$fresh"); } ;;
   esac
   if ! same; then
     echo "check_results: $rel differs from what the code writes (committed <, fresh >):"

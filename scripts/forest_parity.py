@@ -13,6 +13,7 @@ import subprocess
 import time
 
 import onnx_venv  # noqa: E402  (its ensure() serves any script's environment)
+from provenance import markdown_stamp  # noqa: E402
 
 VENV = "target/forest-venv"
 PACKAGES = ["scikit-learn==1.5.2", "numpy<2.1"]
@@ -83,7 +84,7 @@ def main():
         )
         print(lines[-1])
     with open(args.out, "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write(markdown_stamp("python3 scripts/forest_parity.py") + "\n".join(lines) + "\n")
     print(f"wrote {args.out}")
 
 

@@ -51,6 +51,13 @@ pub struct ScaleArgs {
 /// Runs one benchmark.
 pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
     let progress = &mut |line: String| eprintln!("{line}");
+    let name = match &command {
+        BenchCommand::Engines(_) => "engines",
+        BenchCommand::Pareto(_) => "pareto",
+        BenchCommand::Tsplib(_) => "tsplib",
+        BenchCommand::Predict(_) => "predict",
+        BenchCommand::Scale(_) => "scale",
+    };
     let (table, out) = match command {
         BenchCommand::Engines(a) => {
             let d = BenchConfig::default();
@@ -155,6 +162,9 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
             )
         }
     };
+    // One stamp a file, the library's own (bench tsplib) replaced by the command line's.
+    let table = agvplan::provenance::markdown_stamp(&format!("agvplan bench {name}"))
+        + agvplan::provenance::strip_stamp(&table);
     write_bytes(&out, table.as_bytes())?;
     if !is_stdio(&out) {
         eprintln!("wrote {}", out.display());

@@ -284,6 +284,9 @@ pub struct TrainArgs {
     force: bool,
 }
 
+/// The command that stamps the model and metrics files.
+const TRAIN: &str = "agvplan train";
+
 /// Trains a learner, writes the model (and metrics) and prints its scores.
 pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     check_writable(&args.out, args.force)?;
@@ -338,7 +341,10 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     };
     let (file, metrics) = fit(&rows, kind, set, args.seed, &params, &mut progress)?;
     bar.finish();
-    write_bytes(&args.out, file.to_json().as_bytes())?;
+    write_bytes(
+        &args.out,
+        agvplan::provenance::json_stamped(TRAIN, &file.to_json()).as_bytes(),
+    )?;
     if let Some(p) = &args.split_out {
         let parts =
             agvplan::sim::dataset::split_by_mission(&rows, agvplan::learn::train::SPLIT, args.seed);
@@ -356,7 +362,9 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     if let Some(m) = &args.metrics {
         write_bytes(
             m,
-            (serde_json::to_string_pretty(&metrics)? + "\n").as_bytes(),
+            (agvplan::provenance::json_stamped(TRAIN, &serde_json::to_string_pretty(&metrics)?)
+                + "\n")
+                .as_bytes(),
         )?;
     }
     eprintln!(

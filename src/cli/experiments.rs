@@ -206,10 +206,15 @@ pub fn calibrate(args: CalibrateArgs) -> anyhow::Result<ExitCode> {
         None => FailureModel::default(),
     };
     let c = calibrate(&doc.graph, loose_ground, &teacher, !args.no_learners)?;
-    let text = c.to_markdown();
+    let command = "agvplan calibrate";
+    let text = agvplan::provenance::markdown_stamp(command) + &c.to_markdown();
     write_bytes(&args.out, text.as_bytes())?;
     if let Some(j) = &args.json {
-        write_bytes(j, (serde_json::to_string_pretty(&c)? + "\n").as_bytes())?;
+        let json = serde_json::to_string_pretty(&c)? + "\n";
+        write_bytes(
+            j,
+            agvplan::provenance::json_stamped(command, &json).as_bytes(),
+        )?;
     }
     if !agvplan::io::files::is_stdio(&args.out) {
         print!("{text}");

@@ -262,7 +262,7 @@ pub fn tradeoff_file_of(runs_file: &Path) -> PathBuf {
 }
 
 /// The command whose files [`write_tables`] stamps.
-pub const EXPERIMENT: &str = "agvplan experiment";
+pub const EXPERIMENT: &str = crate::provenance::EXPERIMENT;
 
 /// Writes Table 1, Table 2, the PCMCO probe table and the trade-off table (Markdown and CSV) of
 /// `rows` and `curves` into `dir`, and the trade-off pictures; returns the paths.
@@ -289,7 +289,7 @@ pub fn write_tables(
         let text = if name.ends_with(".md") {
             crate::provenance::markdown_stamp(EXPERIMENT) + &text
         } else {
-            text
+            crate::provenance::csv_stamp(EXPERIMENT) + &text
         };
         write_new(&p, text.as_bytes(), force)?;
         out.push(p);

@@ -154,10 +154,10 @@ pub fn write_joined_tables(dir: &Path, force: bool) -> Result<Vec<PathBuf>> {
         written.push(path);
     }
     for name in ["table1.csv", "table2.csv", "tradeoff.csv"] {
-        let mut out = String::new();
+        let mut out = crate::provenance::csv_stamp(super::pipeline::EXPERIMENT);
         for (k, p) in present.iter().enumerate() {
             let text = crate::io::files::read_text(&dir.join(p.name()).join(name))?;
-            for (i, line) in text.lines().enumerate() {
+            for (i, line) in crate::provenance::strip_stamp(&text).lines().enumerate() {
                 if i == 0 {
                     if k == 0 {
                         out.push_str(&format!("protocol,{line}\n"));

@@ -395,9 +395,11 @@ pub fn run(
     Ok((rows, times))
 }
 
-/// Writes rows as CSV.
+/// Writes rows as CSV, under the experiment's provenance line.
 pub fn write_rows<T: Serialize>(path: &Path, rows: &[T]) -> Result<()> {
-    crate::io::write_csv_records(path, rows)
+    let mut text = crate::provenance::csv_stamp(crate::provenance::EXPERIMENT).into_bytes();
+    text.extend(crate::io::files::csv_text(rows)?);
+    crate::io::files::write_bytes(path, &text)
 }
 
 /// Reads run rows back (for `merge` and the tables).

@@ -107,17 +107,23 @@ pub fn read_graph_document(
     }
 }
 
-/// Reads CSV records (a header, then one record per line) from `path` (`-`: standard input);
-/// a bad record is an error naming the file and line, with `what` the records' name.
+/// Reads CSV records (a header, then one record per line) from `path` (`-`: standard input),
+/// after agvplan's provenance line if the file has one; a bad record is an error naming the
+/// file and line, with `what` the records' name.
 pub fn read_csv_records<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<Vec<T>> {
     let text = files::read_text(path)?;
-    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let body = crate::provenance::strip_stamp(&text);
+    let header_line = if body.len() < text.len() { 2 } else { 1 };
+    let mut r = csv::Reader::from_reader(body.as_bytes());
     r.deserialize()
         .enumerate()
         .map(|(i, row)| {
             row.map_err(|e| {
                 Error::parse(
-                    crate::error::Location::new(Some(path.to_path_buf()), Some(i + 2)),
+                    crate::error::Location::new(
+                        Some(path.to_path_buf()),
+                        Some(i + 1 + header_line),
+                    ),
                     format!("bad {what}: {e}"),
                 )
             })

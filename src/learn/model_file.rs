@@ -52,6 +52,10 @@ impl Predict for Model {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
+    /// Who wrote the file (`agvplan train` stamps its command, version and commit; see
+    /// [`crate::provenance`]); not part of the model, and not written back by [`Self::to_json`].
+    #[serde(default, skip_serializing)]
+    pub written_by: Option<String>,
     /// Always [`FORMAT_NAME`].
     pub format: String,
     /// Always [`FORMAT_VERSION`].
@@ -74,6 +78,7 @@ impl ModelFile {
     /// A file for `model` reading the features of `set`.
     pub fn with_features(model: Model, set: FeatureSet, training: serde_json::Value) -> Self {
         Self {
+            written_by: None,
             format: FORMAT_NAME.into(),
             version: FORMAT_VERSION,
             features: set.names().iter().map(|s| s.to_string()).collect(),
