@@ -9,7 +9,8 @@ cargo build --release --quiet
 A=target/release/agvplan
 start=$(date +%s)
 log=results/reproduce-log.txt
-: > "$log"
+# The log's first line names the script and the agvplan that ran it (src/provenance.rs).
+echo "# Written by \`bash scripts/reproduce.sh\` with $($A --version)." > "$log"
 run() { echo "+ $*" | tee -a "$log"; "$@" 2>&1 | tee -a "$log"; }
 run $A terrain --out instances/jacksboro.json --map results/jacksboro-map.png --force
 # Exits 1 (and stops this script) if the world misses one of its design targets.
