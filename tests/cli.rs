@@ -212,7 +212,8 @@ fn bad_input_is_reported() {
         (write("word.tsv", "a b x\n"), ["a", "b", ""], 2, vec!["word.tsv:1", "'x' is not a number"]),
         (write("negpref.tsv", "a b 1 -1\n"), ["a", "b", ""], 2, vec!["negpref.tsv:1", "preference"]),
         (write("loop.tsv", "a a 1\n"), ["a", "a", ""], 2, vec!["loop.tsv:1", "self-loop"]),
-        (write("par.tsv", "a b 1\nb a 2\n"), ["a", "b", ""], 2, vec!["par.tsv:2", "parallel"]),
+        // Parallel edges plan (tests/parallel.rs); one whose subdividing label is taken does not.
+        (write("par.tsv", "a~b~2 c 1\na b 1\na b 2\n"), ["a", "b", ""], 2, vec!["par.tsv:3", "'a~b~2' would repeat a node label"]),
         (write("empty.tsv", "# nothing\n"), ["a", "b", ""], 2, vec!["empty.tsv", "empty graph"]),
         (write("ok.tsv", "a b 1\nb c 1\n"), ["zz", "c", ""], 2, vec!["start 'zz'"]),
         (write("ok2.tsv", "a b 1\nb c 1\n"), ["a", "yy", ""], 2, vec!["end 'yy'"]),

@@ -106,7 +106,7 @@ pub fn pareto_front(
         walks: front
             .points
             .iter()
-            .map(|p| p.walk.iter().map(|&v| g.label(v).to_string()).collect())
+            .map(|p| g.walk_labels(&p.walk))
             .collect(),
         pieces: front.pieces,
         seconds: (front.reduction_seconds, front.dp_seconds),

@@ -1,7 +1,7 @@
 //! Building a [`Graph`] while enforcing its rules; readers wrap the messages with file and line.
 
 use super::{Edge, Graph, Node, NodeId};
-use std::collections::HashSet;
+use std::collections::HashMap;
 
 /// Adds nodes and edges one by one, rejecting whatever breaks the model's rules.
 ///
@@ -11,15 +11,18 @@ use std::collections::HashSet;
 /// let a = b.add_node("a", None).unwrap();
 /// let c = b.add_node("c", None).unwrap();
 /// b.add_edge(a, c, Edge { distance: 2.0, ..Edge::default() }).unwrap();
-/// assert!(b.add_edge(c, a, Edge { distance: 3.0, ..Edge::default() }).is_err()); // parallel
-/// assert_eq!(b.build().edge_count(), 1);
+/// b.add_edge(c, a, Edge { distance: 3.0, ..Edge::default() }).unwrap(); // parallel: kept
+/// assert!(b.add_edge(a, a, Edge::default()).is_err()); // a self-loop is not
+/// let g = b.build();
+/// assert_eq!((g.node_count(), g.edge_count(), g.input_edges().len()), (3, 3, 2));
+/// assert!(g.is_subdivision(g.find("c~a~2").unwrap()));
 /// ```
 #[derive(Debug, Default)]
 pub struct GraphBuilder {
     graph: Graph,
-    /// The joined pairs `(min, max)` by node index: the graph's own lookup walks a node's
-    /// edge list, which on a complete graph makes building it cubic.
-    pairs: HashSet<(usize, usize)>,
+    /// The joined pairs `(min, max)` by node index and how many edges join them: the graph's
+    /// own lookup walks a node's edge list, which on a complete graph makes building it cubic.
+    pairs: HashMap<(usize, usize), usize>,
 }
 
 impl GraphBuilder {
@@ -44,6 +47,7 @@ impl GraphBuilder {
         let id = self.graph.inner.add_node(Node {
             label: label.to_string(),
             coords,
+            subdivides: false,
         });
         self.graph.by_label.insert(label.to_string(), id);
         Ok(id)
@@ -62,7 +66,8 @@ impl GraphBuilder {
         self.graph.find(label)
     }
 
-    /// Adds an edge; self-loops, parallel edges and bad costs are errors.
+    /// Adds an edge; self-loops and bad costs are errors. An edge parallel to one already
+    /// added is subdivided (see [`Graph`]).
     pub fn add_edge(&mut self, u: NodeId, v: NodeId, edge: Edge) -> Result<(), String> {
         // The labels only for a message: a complete graph adds n^2 / 2 edges.
         let labels = || (self.graph.label(u), self.graph.label(v));
@@ -98,13 +103,57 @@ impl GraphBuilder {
             ));
         }
         let pair = (u.index().min(v.index()), u.index().max(v.index()));
-        if !self.pairs.insert(pair) {
-            let (lu, lv) = labels();
-            return Err(format!(
-                "parallel edge {lu}-{lv}: the pair is already joined (parallel edges are not allowed)"
-            ));
+        let joined = self.pairs.entry(pair).or_insert(0);
+        *joined += 1;
+        if *joined > 1 {
+            let k = *joined;
+            return self.add_parallel(u, v, edge, k);
         }
         self.graph.inner.add_edge(u, v, edge);
+        Ok(())
+    }
+
+    /// The `k`-th edge joining `u` and `v` (k >= 2), subdivided at a node `u~v~k` in the
+    /// middle of its shape: `u - s` carries the edge, `s - v` is a zero-cost connector.
+    fn add_parallel(&mut self, u: NodeId, v: NodeId, edge: Edge, k: usize) -> Result<(), String> {
+        let label = format!("{}~{}~{k}", self.graph.label(u), self.graph.label(v));
+        if self.graph.by_label.contains_key(&label) {
+            return Err(format!(
+                "parallel edge {}-{}: its subdividing node '{label}' would repeat a node label",
+                self.graph.label(u),
+                self.graph.label(v)
+            ));
+        }
+        let (cu, cv) = (self.graph.node(u).coords, self.graph.node(v).coords);
+        let (near, far) = split_shape(&edge.geometry);
+        let coords = match (near.last(), cu, cv) {
+            (_, Some(a), Some(b)) if edge.geometry.is_empty() => Some([
+                0.5 * (a[0] + b[0]),
+                0.5 * (a[1] + b[1]),
+                0.5 * (a[2] + b[2]),
+            ]),
+            (Some(p), Some(a), Some(b)) => Some([p[0], p[1], 0.5 * (a[2] + b[2])]),
+            _ => None,
+        };
+        let near = near[..near.len().saturating_sub(1)].to_vec();
+        let s = self.add_node(&label, coords)?;
+        self.graph.inner[s].subdivides = true;
+        let connector = Edge {
+            distance: 0.0,
+            max_slope: edge.max_slope.map(|_| 0.0),
+            preference: edge.preference.map(|_| 0.0),
+            attributes: edge.attributes.clone(),
+            geometry: far,
+        };
+        self.graph.inner.add_edge(
+            u,
+            s,
+            Edge {
+                geometry: near,
+                ..edge
+            },
+        );
+        self.graph.inner.add_edge(s, v, connector);
         Ok(())
     }
 
@@ -117,4 +166,13 @@ impl GraphBuilder {
     pub fn build(self) -> Graph {
         self.graph
     }
+}
+
+/// A shape split at its middle point: the points up to and including it, and the rest.
+fn split_shape(shape: &[[f64; 2]]) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    if shape.is_empty() {
+        return (Vec::new(), Vec::new());
+    }
+    let mid = shape.len() / 2;
+    (shape[..=mid].to_vec(), shape[mid + 1..].to_vec())
 }

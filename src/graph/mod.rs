@@ -26,6 +26,10 @@ pub struct Node {
     pub label: String,
     /// Optional coordinates `(x, y, z)` in metres (or the input's own unit).
     pub coords: Option<[f64; 3]>,
+    /// True for the node that [`GraphBuilder`] puts inside a parallel edge (see
+    /// [`Graph::is_subdivision`]); such a node is left out where a walk is printed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub subdivides: bool,
 }
 
 /// An undirected edge between two distinct waypoints.
@@ -65,6 +69,13 @@ impl Arc {
 }
 
 /// An undirected graph with unique node labels, no self-loops and no parallel edges.
+///
+/// Parallel edges in the input are kept by subdividing: the second and later edges joining
+/// `u` and `v` become `u - s` (the edge itself: its distance, preference and attributes) and
+/// `s - v` (a *connector*: distance and preference 0), with `s` a node labelled `u~v~k` (the
+/// `k`-th edge joining them, from 2) and marked [`Node::subdivides`]. Every engine then sees a
+/// simple graph and stays exact: a walk of the multigraph and its walk here cost the same,
+/// and no walk here costs less than the multigraph walk it prints as.
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     inner: UnGraph<Node, Edge, u32>,
@@ -192,6 +203,87 @@ impl Graph {
     /// The distance of edge `id`.
     pub fn distance(&self, id: EdgeId) -> f64 {
         self.inner[id].distance
+    }
+    /// True when node `v` subdivides a parallel edge of the input (see [`Graph`]).
+    pub fn is_subdivision(&self, v: NodeId) -> bool {
+        self.inner[v].subdivides
+    }
+    /// True when edge `e` is the zero-cost half of a subdivided parallel edge (from the
+    /// subdividing node on): its costs stay 0 whatever fills the others'.
+    pub fn is_connector(&self, e: EdgeId) -> bool {
+        self.is_subdivision(self.endpoints(e).0)
+    }
+    /// True when some input edge was parallel to another.
+    pub fn has_subdivisions(&self) -> bool {
+        self.inner.node_weights().any(|n| n.subdivides)
+    }
+    /// The input's edges, in input order: each as `(edge, u, v)` with `u`, `v` its endpoints in
+    /// the input; a subdivided parallel edge is its first half (the one carrying its costs)
+    /// and its far end; connectors are left out.
+    pub fn input_edges(&self) -> Vec<(EdgeId, NodeId, NodeId)> {
+        self.edge_ids()
+            .filter(|&e| !self.is_connector(e))
+            .map(|e| {
+                let (u, v) = self.endpoints(e);
+                let far = if self.is_subdivision(v) {
+                    self.neighbours(v)
+                        .into_iter()
+                        .find(|&(_, c)| c != e)
+                        .map_or(v, |(w, _)| w)
+                } else {
+                    v
+                };
+                (e, u, far)
+            })
+            .collect()
+    }
+    /// Sets every connector's preference (and distance) back to 0, after a fill of all edges.
+    pub fn zero_connectors(&mut self) {
+        let connectors: Vec<EdgeId> = self.edge_ids().filter(|&e| self.is_connector(e)).collect();
+        for e in connectors {
+            let edge = &mut self.inner[e];
+            edge.distance = 0.0;
+            if edge.preference.is_some() {
+                edge.preference = Some(0.0);
+            }
+        }
+    }
+    /// A walk's labels as the input names its nodes: without the nodes that subdivide
+    /// parallel edges (and without the repeat a stop at one leaves).
+    pub fn walk_labels(&self, walk: &[NodeId]) -> Vec<String> {
+        let mut out: Vec<String> = Vec::with_capacity(walk.len());
+        let mut last: Option<NodeId> = None;
+        for &v in walk {
+            if self.is_subdivision(v) || last == Some(v) {
+                continue;
+            }
+            out.push(self.label(v).to_string());
+            last = Some(v);
+        }
+        out
+    }
+    /// The labels of the subdividing nodes a walk passes, in order: which of the parallel
+    /// edges it took (a step between two nodes with no label here took the first edge
+    /// joining them).
+    pub fn walk_via(&self, walk: &[NodeId]) -> Vec<String> {
+        walk.iter()
+            .filter(|&&v| self.is_subdivision(v))
+            .map(|&v| self.label(v).to_string())
+            .collect()
+    }
+    /// `walk` without its detours into a parallel edge and straight back (`x, s, x` with `s`
+    /// subdividing): they cost something and print as nothing.
+    pub fn without_subdivision_detours(&self, walk: &[NodeId]) -> Vec<NodeId> {
+        let mut out: Vec<NodeId> = Vec::with_capacity(walk.len());
+        for &v in walk {
+            let n = out.len();
+            if n >= 2 && out[n - 1] != v && self.is_subdivision(out[n - 1]) && out[n - 2] == v {
+                out.pop();
+                continue;
+            }
+            out.push(v);
+        }
+        out
     }
     /// The underlying petgraph graph, for algorithms petgraph already provides.
     pub fn as_petgraph(&self) -> &UnGraph<Node, Edge, u32> {

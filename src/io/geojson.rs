@@ -106,10 +106,7 @@ impl<'a> GeoGraph<'a> {
             .collect();
         let mut props = properties;
         props["steps"] = Value::Array(steps);
-        props["labels"] = json!(walk
-            .iter()
-            .map(|&v| self.graph.label(v))
-            .collect::<Vec<_>>());
+        props["labels"] = json!(self.graph.walk_labels(walk));
         Ok(json!({
             "type": "Feature",
             "geometry": { "type": "LineString", "coordinates": self.walk_line(walk)? },

@@ -88,6 +88,7 @@ pub fn apply_model(
     for (e, p) in ids.into_iter().zip(p) {
         graph.edge_mut(e).preference = Some(kind.cost(p));
     }
+    graph.zero_connectors();
     Ok(())
 }
 
@@ -101,6 +102,10 @@ pub fn apply_oracle(
 ) -> Result<()> {
     let ids: Vec<_> = graph.edge_ids().collect();
     for e in ids {
+        if graph.is_connector(e) {
+            graph.edge_mut(e).preference = Some(0.0);
+            continue;
+        }
         let c = EdgeConditions::of(graph.edge(e))?;
         let p = 1.0 - teacher.failure_probability(&c, weather);
         graph.edge_mut(e).preference = Some(kind.cost(p));

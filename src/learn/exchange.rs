@@ -51,6 +51,7 @@ pub fn apply_preferences_file(graph: &mut Graph, path: &Path, kind: CostKind) ->
     for (e, c) in costs.into_iter().enumerate() {
         graph.edge_mut(EdgeId::new(e)).preference = Some(c);
     }
+    graph.zero_connectors();
     Ok(())
 }
 

@@ -203,7 +203,7 @@ impl MarkedFront {
             serde_json::json!({
                 "distance": p.distance,
                 "preference": p.preference,
-                "walk": p.walk.iter().map(|&v| graph.label(v)).collect::<Vec<_>>(),
+                "walk": graph.walk_labels(&p.walk),
             })
         };
         serde_json::json!({

@@ -21,12 +21,9 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The walk's node labels.
+    /// The walk's node labels, as the input names them ([`Graph::walk_labels`]).
     pub fn labels(&self, graph: &Graph) -> Vec<String> {
-        self.walk
-            .iter()
-            .map(|&v| graph.label(v).to_string())
-            .collect()
+        graph.walk_labels(&self.walk)
     }
 }
 
@@ -302,9 +299,10 @@ impl SolveReport {
         })
     }
 
-    /// The JSON view (labels instead of node ids).
+    /// The JSON view (labels instead of node ids). On a graph with parallel edges, `via`
+    /// names the subdividing nodes the walk passes ([`Graph::walk_via`]).
     pub fn to_json(&self, graph: &Graph) -> serde_json::Value {
-        serde_json::json!({
+        let mut json = serde_json::json!({
             "status": self.status,
             "objective_kind": self.objective_kind,
             "engine": self.engine,
@@ -323,7 +321,11 @@ impl SolveReport {
             "stages": self.stages,
             "infeasible_reason": self.infeasible_reason,
             "notes": self.notes,
-        })
+        });
+        if graph.has_subdivisions() {
+            json["via"] = serde_json::json!(self.plan.as_ref().map(|p| graph.walk_via(&p.walk)));
+        }
+        json
     }
 }
 

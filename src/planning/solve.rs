@@ -128,8 +128,46 @@ fn solve_uninterrupted(
         Engine::Reduced => reduced_or_full(graph, mission, settings, deadline, cache, &mut report)?,
         Engine::Full | Engine::Auto => run_full(graph, mission, settings, deadline, &mut report)?,
     }
+    drop_subdivision_detours(graph, mission, &mut report)?;
     report.solve_seconds = started.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// A plan's detours into a parallel edge and straight back (possible only where they cost
+/// nothing the objective counts) removed, its costs summed again and the walk validated again:
+/// the walk then prints as it runs.
+fn drop_subdivision_detours(
+    graph: &Graph,
+    mission: &Mission,
+    report: &mut SolveReport,
+) -> Result<()> {
+    let Some(plan) = report.plan.as_mut() else {
+        return Ok(());
+    };
+    if !graph.has_subdivisions() {
+        return Ok(());
+    }
+    let walk = graph.without_subdivision_detours(&plan.walk);
+    if walk.len() == plan.walk.len() {
+        return Ok(());
+    }
+    let (distance, preference) = graph
+        .walk_costs(&walk)
+        .ok_or_else(|| Error::Internal("a walk without its detours left the graph".into()))?;
+    validate(
+        graph,
+        mission,
+        &walk,
+        Some((distance, preference)),
+        &Requirements::default(),
+    )
+    .map_err(Error::Validation)?;
+    *plan = super::report::Plan {
+        walk,
+        distance,
+        preference,
+    };
+    Ok(())
 }
 
 /// The reduced MILP; under `auto`, the full MILP instead when the Pareto searches between

@@ -61,7 +61,7 @@ pub fn report_html(
                 "distance": p.distance,
                 "preference": p.preference,
                 "marks": marks,
-                "labels": p.walk.iter().map(|&v| graph.label(v)).collect::<Vec<_>>(),
+                "labels": graph.walk_labels(&p.walk),
                 "path": walk_pixels(graph, &p.walk, &frame),
             })
         })

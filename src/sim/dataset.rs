@@ -161,6 +161,9 @@ pub fn simulate(graph: &Graph, teacher: &dyn Teacher, params: &DatasetParams) ->
             let e = graph
                 .find_edge(step[0], step[1])
                 .expect("walks follow edges");
+            if graph.is_connector(e) {
+                continue; // half of a parallel edge, already counted
+            }
             let c = &conditions[e.index()];
             let outcome = teacher.traverse(c, weather, &mut rng);
             rows.push(Row {
@@ -198,6 +201,9 @@ pub fn interventions(
         let e = graph
             .find_edge(step[0], step[1])
             .ok_or_else(|| Error::InvalidMission("the walk leaves the graph".into()))?;
+        if graph.is_connector(e) {
+            continue; // half of a parallel edge, already counted
+        }
         let c = EdgeConditions::of(graph.edge(e))?;
         expected += teacher.failure_probability(&c, weather);
         sampled += u32::from(!teacher.traverse(&c, weather, rng).is_feasible());
