@@ -358,7 +358,7 @@ def write(rows):
     faster = [r for r in rows if r[4][2] < r[3][2] and r[4][3] == "OPTIMAL"]
     lines += ["", f"CP-SAT is faster on {len(faster)} of {len(rows)} cases" + (": " + ", ".join(f"{r[0]} {r[1]} |M|={r[2]}" for r in faster) if faster else "") + "."]
     lines += against_engine([r[3][2] for r in rows if len(r[3]) > 4], [r[3][4] for r in rows if len(r[3]) > 4])
-    stamp = markdown_stamp("python3 scripts/bench_peers.py")
+    stamp = markdown_stamp(" ".join(["python3 scripts/bench_peers.py", *sys.argv[1:]]))
     open("results/bench-peers.md", "w").write(stamp + "\n".join(lines) + "\n")
     print("wrote results/bench-peers.md")
 

@@ -47,6 +47,8 @@ pub mod mission;
 pub mod planning;
 pub mod plot;
 pub mod provenance;
+#[cfg(feature = "serve")]
+pub mod serve;
 pub mod sim;
 pub mod terrain;
 

@@ -284,3 +284,40 @@ fn the_readme_is_the_short_front_door() {
     let lines = read("README.md").lines().count();
     assert!(lines <= 250, "README.md has {lines} lines (at most 250)");
 }
+
+/// The result files' first lines name the command and the commit that wrote them (the
+/// hand-written index `results/README.md` and the pictures aside).
+#[test]
+fn every_result_file_names_its_command_and_commit() {
+    let mut unstamped = Vec::new();
+    let mut checked = 0;
+    let mut stack = vec![repo("results")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let text_file = ["md", "csv", "json", "txt"]
+                .iter()
+                .any(|e| path.extension().is_some_and(|x| x == *e));
+            if !text_file || path == repo("results/README.md") {
+                continue;
+            }
+            checked += 1;
+            let text = std::fs::read_to_string(&path).unwrap();
+            // The first two lines (a one-line forest model is megabytes: its first 400 bytes).
+            let head: String = text.lines().take(2).collect::<Vec<_>>().join("\n");
+            let head: String = head.chars().take(400).collect();
+            let stamped = (head.contains("Written by `") || head.contains("\"written_by\""))
+                && head.contains(" with agvplan ")
+                && head.contains("(commit ");
+            if !stamped {
+                unstamped.push(path.display().to_string());
+            }
+        }
+    }
+    assert!(checked > 50, "only {checked} result files found");
+    assert!(unstamped.is_empty(), "no provenance line: {unstamped:?}");
+}

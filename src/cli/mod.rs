@@ -10,6 +10,7 @@ mod experiments;
 mod maps;
 mod planning;
 mod progress;
+mod serve;
 
 pub use errors::{exit_code, message};
 
@@ -77,6 +78,8 @@ enum Command {
     /// Benchmarks: engines, pareto, tsplib, predict (each writes Markdown to results/).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
+    /// The mission planner in a browser, and its JSON API (`GET /`, `/api/...`).
+    Serve(serve::ServeArgs),
 }
 
 /// Runs the parsed command.
@@ -101,6 +104,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Merge(a) => experiments::merge(a),
         Command::Calibrate(a) => experiments::calibrate(a),
         Command::Bench(c) => bench::bench(c),
+        Command::Serve(a) => serve::serve(a),
     }
 }
 

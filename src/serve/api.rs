@@ -1,0 +1,332 @@
+//! The JSON API: routes, admission (a bounded pool and queue), authorisation, and errors as
+//! `{"error": message}` with a 4xx for bad requests and a 500 for the server's own failures.
+
+use super::catalog::Catalog;
+use super::request::PlanRequest;
+use super::{ServeConfig, MAX_BODY, MAX_DEPTH};
+use crate::error::Error;
+use crate::planning::front::MarkedFront;
+use crate::planning::settings::DEFAULT_EPS;
+use crate::planning::{pareto_front_within, solve, FrontMethod};
+use axum::body::Bytes;
+use axum::extract::{DefaultBodyLimit, Path, State as Extract};
+use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde_json::{json, Value};
+use std::sync::Arc;
+use tokio::sync::Semaphore;
+
+/// What every request shares.
+#[derive(Debug)]
+pub struct State {
+    catalog: Catalog,
+    token: Option<String>,
+    /// Solves running or waiting: `max_concurrent + queue` permits.
+    admitted: Arc<Semaphore>,
+    /// Solves running: `max_concurrent` permits.
+    running: Arc<Semaphore>,
+    time_limit: f64,
+    memory_per_solve: u64,
+}
+
+impl State {
+    /// The state of a server with `config` (already checked).
+    pub fn new(config: &ServeConfig) -> crate::error::Result<Self> {
+        Ok(Self {
+            catalog: Catalog::new(&config.graphs, &config.models)?,
+            token: config.token.clone(),
+            admitted: Arc::new(Semaphore::new(config.max_concurrent + config.queue)),
+            running: Arc::new(Semaphore::new(config.max_concurrent)),
+            time_limit: config.time_limit,
+            memory_per_solve: config.memory_limit / config.max_concurrent as u64,
+        })
+    }
+}
+
+type Shared = Arc<State>;
+
+/// The routes of `agvplan serve`.
+pub fn router(state: State) -> Router {
+    Router::new()
+        .route("/", get(super::page::page))
+        .route("/api/health", get(health))
+        .route("/api/graphs", get(graphs))
+        .route("/api/graphs/{name}", get(graph))
+        .route("/api/plan", post(plan))
+        .route("/api/front", post(front))
+        .route("/api/openapi.json", get(openapi))
+        .layer(DefaultBodyLimit::max(MAX_BODY))
+        .with_state(Arc::new(state))
+}
+
+/// An error answer: a status and agvplan's message.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    message: String,
+    retry_after: Option<u32>,
+}
+
+impl ApiError {
+    fn new(status: StatusCode, message: impl Into<String>) -> Self {
+        Self {
+            status,
+            message: message.into(),
+            retry_after: None,
+        }
+    }
+}
+
+impl From<Error> for ApiError {
+    fn from(e: Error) -> Self {
+        let status = match e {
+            Error::Internal(_)
+            | Error::Solver(_)
+            | Error::Validation(_)
+            | Error::Io { .. }
+            | Error::Write { .. } => StatusCode::INTERNAL_SERVER_ERROR,
+            Error::Interrupted => StatusCode::SERVICE_UNAVAILABLE,
+            _ => StatusCode::BAD_REQUEST,
+        };
+        ApiError::new(status, e.to_string())
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let mut r = (self.status, Json(json!({ "error": self.message }))).into_response();
+        if let Some(s) = self.retry_after {
+            r.headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(s));
+        }
+        r
+    }
+}
+
+type Answer = Result<Json<Value>, ApiError>;
+
+/// `GET /api/health`.
+async fn health(Extract(s): Extract<Shared>, headers: HeaderMap) -> Answer {
+    authorize(&s, &headers)?;
+    let busy = s.running.available_permits();
+    Ok(Json(json!({
+        "status": "ok",
+        "version": crate::VERSION,
+        "solves_free": busy,
+        "queue_free": s.admitted.available_permits(),
+    })))
+}
+
+/// `GET /api/graphs`: the graph and model names.
+async fn graphs(Extract(s): Extract<Shared>, headers: HeaderMap) -> Answer {
+    authorize(&s, &headers)?;
+    Ok(Json(json!({
+        "graphs": s.catalog.graph_names(),
+        "models": s.catalog.model_names(),
+    })))
+}
+
+/// `GET /api/graphs/{name}`: nodes (label and coordinates) and edges (node indices).
+async fn graph(
+    Extract(s): Extract<Shared>,
+    headers: HeaderMap,
+    Path(name): Path<String>,
+) -> Answer {
+    authorize(&s, &headers)?;
+    let shared = s.clone();
+    run(&s, move || {
+        let doc = shared.catalog.graph(&name)?;
+        Ok(graph_json(&name, &doc.graph))
+    })
+    .await
+}
+
+/// `POST /api/plan`: the object `agvplan solve --json` prints on the same input.
+async fn plan(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> Answer {
+    authorize(&s, &headers)?;
+    let request: PlanRequest = parse_body(&body)?;
+    let shared = s.clone();
+    run(&s, move || {
+        let job = request.check(&shared.catalog, shared.time_limit, shared.memory_per_solve)?;
+        let report = solve(&job.graph, &job.mission, &job.settings)?;
+        Ok(report.to_json(&job.graph))
+    })
+    .await
+}
+
+/// `POST /api/front`: the document `agvplan pareto` writes on the same input.
+async fn front(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> Answer {
+    authorize(&s, &headers)?;
+    let request: PlanRequest = parse_body(&body)?;
+    let shared = s.clone();
+    run(&s, move || {
+        let job = request.check(&shared.catalog, shared.time_limit, shared.memory_per_solve)?;
+        let limit = job.settings.memory_limit;
+        let front = pareto_front_within(
+            &job.graph,
+            &job.mission,
+            FrontMethod::Auto,
+            limit,
+            job.settings.time_limit,
+        )?;
+        let eps = request.eps.unwrap_or(DEFAULT_EPS);
+        let marked = MarkedFront::new(&job.graph, &job.mission, front, eps, job.settings.probe)?;
+        Ok(marked.to_json(&job.graph))
+    })
+    .await
+}
+
+/// `GET /api/openapi.json`.
+async fn openapi(Extract(s): Extract<Shared>, headers: HeaderMap) -> Answer {
+    authorize(&s, &headers)?;
+    Ok(Json(super::page::openapi()))
+}
+
+/// Runs `work` on the blocking pool within the admission limits: `503` with `Retry-After`
+/// when the queue is full; a panic answers `500` and the server goes on.
+async fn run(
+    s: &Shared,
+    work: impl FnOnce() -> crate::error::Result<Value> + Send + 'static,
+) -> Answer {
+    let Ok(_admitted) = s.admitted.clone().try_acquire_owned() else {
+        let mut e = ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "the server is busy: every solve slot and queue place is taken",
+        );
+        e.retry_after = Some(1);
+        return Err(e);
+    };
+    let _running =
+        s.running.clone().acquire_owned().await.map_err(|_| {
+            ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "the server is stopping")
+        })?;
+    let joined = tokio::task::spawn_blocking(move || {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(work))
+    })
+    .await;
+    match joined {
+        Ok(Ok(Ok(value))) => Ok(Json(value)),
+        Ok(Ok(Err(e))) => Err(e.into()),
+        Ok(Err(_)) | Err(_) => Err(ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "the request failed inside agvplan (a bug); the server goes on",
+        )),
+    }
+}
+
+/// The bearer token, compared in constant time, when the server has one.
+fn authorize(s: &State, headers: &HeaderMap) -> Result<(), ApiError> {
+    let Some(token) = &s.token else {
+        return Ok(());
+    };
+    let given = headers
+        .get(header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.strip_prefix("Bearer "))
+        .unwrap_or("");
+    if constant_time_eq(given.as_bytes(), token.as_bytes()) {
+        Ok(())
+    } else {
+        Err(ApiError::new(
+            StatusCode::UNAUTHORIZED,
+            "missing or wrong bearer token",
+        ))
+    }
+}
+
+/// Equal bytes, in a time that depends on the lengths only.
+pub fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
+    let mut diff = a.len() ^ b.len();
+    for i in 0..a.len().max(b.len()) {
+        let x = a.get(i).copied().unwrap_or(0);
+        let y = b.get(i).copied().unwrap_or(0);
+        diff |= usize::from(x ^ y);
+    }
+    diff == 0
+}
+
+/// A request body as JSON, refused if nested deeper than [`MAX_DEPTH`].
+fn parse_body<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
+    if json_depth(body) > MAX_DEPTH {
+        return Err(ApiError::new(
+            StatusCode::BAD_REQUEST,
+            format!("the JSON is nested deeper than {MAX_DEPTH}"),
+        ));
+    }
+    serde_json::from_slice(body)
+        .map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, format!("not a valid request: {e}")))
+}
+
+/// The deepest nesting of arrays and objects in JSON text (strings skipped).
+pub fn json_depth(text: &[u8]) -> usize {
+    let (mut depth, mut deepest, mut in_string, mut escaped) = (0usize, 0usize, false, false);
+    for &c in text {
+        if in_string {
+            match (escaped, c) {
+                (true, _) => escaped = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match c {
+            b'"' => in_string = true,
+            b'[' | b'{' => {
+                depth += 1;
+                deepest = deepest.max(depth);
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    deepest
+}
+
+/// A graph for the page: nodes with coordinates, the input's edges by node index.
+fn graph_json(name: &str, g: &crate::graph::Graph) -> Value {
+    let mut position = vec![usize::MAX; g.node_count()];
+    let nodes: Vec<Value> = g
+        .node_ids()
+        .filter(|&v| !g.is_subdivision(v))
+        .enumerate()
+        .map(|(i, v)| {
+            position[v.index()] = i;
+            let c = g.node(v).coords;
+            json!({ "label": g.label(v), "x": c.map(|c| c[0]), "y": c.map(|c| c[1]) })
+        })
+        .collect();
+    let edges: Vec<Value> = g
+        .input_edges()
+        .into_iter()
+        .map(|(e, u, v)| json!([position[u.index()], position[v.index()], g.distance(e)]))
+        .collect();
+    json!({
+        "name": name,
+        "nodes": nodes,
+        "edges": edges,
+        "preferences": g.has_preferences(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_counts_nesting_outside_strings() {
+        assert_eq!(json_depth(br#"{"a": [1, {"b": "[[[["}]}"#), 3);
+        assert_eq!(json_depth(br#""\"[""#), 0);
+        assert_eq!(json_depth(&vec![b'['; 100]), 100);
+    }
+
+    #[test]
+    fn tokens_compare_whole() {
+        assert!(constant_time_eq(b"abcdef", b"abcdef"));
+        assert!(!constant_time_eq(b"abcdef", b"abcdeg"));
+        assert!(!constant_time_eq(b"abc", b"abcdef"));
+        assert!(!constant_time_eq(b"", b"x"));
+    }
+}
