@@ -319,7 +319,7 @@ mod tests {
     fn depth_counts_nesting_outside_strings() {
         assert_eq!(json_depth(br#"{"a": [1, {"b": "[[[["}]}"#), 3);
         assert_eq!(json_depth(br#""\"[""#), 0);
-        assert_eq!(json_depth(&vec![b'['; 100]), 100);
+        assert_eq!(json_depth(&[b'['; 100]), 100);
     }
 
     #[test]
