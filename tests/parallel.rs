@@ -229,3 +229,73 @@ fn a_subdividing_label_taken_by_a_node_is_an_error() {
         "{e}"
     );
 }
+
+#[test]
+fn a_nav2_file_with_two_tracks_between_the_same_nodes_plans_and_routes_by_its_own_ids() {
+    let node = |id: i64, x: f64| {
+        format!(
+            r#"{{"type": "Feature", "properties": {{"id": {id}, "frame": "map"}}, "geometry": {{"type": "Point", "coordinates": [{x}, 0.0]}}}}"#
+        )
+    };
+    let edge = |id: i64, from: i64, to: i64, cost: f64| {
+        format!(
+            r#"{{"type": "Feature", "properties": {{"id": {id}, "startid": {from}, "endid": {to}, "cost": {cost}}}, "geometry": {{"type": "MultiLineString", "coordinates": []}}}}"#
+        )
+    };
+    let features = [
+        node(1, 0.0),
+        node(2, 10.0),
+        node(3, 20.0),
+        edge(10, 1, 2, 10.0),
+        edge(11, 2, 1, 10.0),
+        edge(12, 1, 2, 25.0), // a second, longer track between 1 and 2
+        edge(13, 2, 1, 25.0),
+        edge(14, 2, 3, 10.0),
+        edge(15, 3, 2, 10.0),
+    ];
+    let text = format!(
+        r#"{{"type": "FeatureCollection", "features": [{}]}}"#,
+        features.join(", ")
+    );
+    let doc = agvplan::io::nav2::parse(&text, None).unwrap();
+    let g = &doc.graph;
+    assert_eq!(g.input_edges().len(), 3);
+    let (a, c) = (g.find("1").unwrap(), g.find("3").unwrap());
+    let plan = solve(
+        g,
+        &Mission::new(a, c, vec![]),
+        &SolveSettings::default().objective(Objective::Distance),
+    )
+    .unwrap()
+    .plan
+    .unwrap();
+    assert_eq!(plan.labels(g), ["1", "2", "3"]);
+    let route = agvplan::io::nav2::route(g, &plan.walk).unwrap();
+    assert_eq!(route["nodes"], serde_json::json!([1, 2, 3]));
+    assert_eq!(route["edges"], serde_json::json!([10, 14]));
+    // The long track taken on purpose (its subdividing node mandatory) routes by ids 12 / 13.
+    let s = g.find("1~2~2").unwrap();
+    let plan = solve(
+        g,
+        &Mission::new(c, a, vec![s]),
+        &SolveSettings::default().objective(Objective::Distance),
+    )
+    .unwrap()
+    .plan
+    .unwrap();
+    let route = agvplan::io::nav2::route(g, &plan.walk).unwrap();
+    assert_eq!(route["edges"], serde_json::json!([15, 13]), "{route}");
+    // Written back, the file has its own three nodes and six arcs, and reads as it did.
+    let written = agvplan::io::nav2::write(&doc, g);
+    assert_eq!(written.matches("\"startid\"").count(), 6, "{written}");
+    assert!(!written.contains('~'), "{written}");
+    let again = agvplan::io::nav2::parse(&written, None).unwrap();
+    assert_eq!(again.graph.input_edges().len(), 3);
+    assert_eq!(again.graph.edge_count(), g.edge_count());
+    // One arc of a pair left without its reverse is still a one-way edge, named.
+    let one_way = text.replace(&format!(", {}", edge(13, 2, 1, 25.0)), "");
+    let e = agvplan::io::nav2::parse(&one_way, None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("edge 12 (1 -> 2) is one-way"), "{e}");
+}

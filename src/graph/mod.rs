@@ -237,6 +237,25 @@ impl Graph {
             })
             .collect()
     }
+    /// The shape of input edge `e` ([`Graph::input_edges`]): a subdivided parallel edge's two
+    /// halves joined again through its subdividing node, where they have a shape.
+    pub fn input_shape(&self, e: EdgeId) -> Vec<[f64; 2]> {
+        let mut shape = self.edge(e).geometry.clone();
+        let s = self.endpoints(e).1;
+        if !self.is_subdivision(s) {
+            return shape;
+        }
+        if let Some((_, c)) = self.neighbours(s).into_iter().find(|&(_, c)| c != e) {
+            let rest = &self.edge(c).geometry;
+            if !(shape.is_empty() && rest.is_empty()) {
+                if let Some(p) = self.node(s).coords {
+                    shape.push([p[0], p[1]]);
+                }
+                shape.extend_from_slice(rest);
+            }
+        }
+        shape
+    }
     /// Sets every connector's preference (and distance) back to 0, after a fill of all edges.
     pub fn zero_connectors(&mut self) {
         let connectors: Vec<EdgeId> = self.edge_ids().filter(|&e| self.is_connector(e)).collect();

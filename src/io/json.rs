@@ -155,27 +155,6 @@ pub fn parse_document(text: &str, file: Option<PathBuf>) -> Result<GraphDocument
     })
 }
 
-/// The shape of input edge `e` ([`Graph::input_edges`]): a subdivided parallel edge's two
-/// halves joined again through its subdividing node, where they have a shape.
-fn input_shape(g: &crate::graph::Graph, e: crate::graph::EdgeId) -> Vec<[f64; 2]> {
-    let mut shape = g.edge(e).geometry.clone();
-    let s = g.endpoints(e).1;
-    if !g.is_subdivision(s) {
-        return shape;
-    }
-    let connector = g.neighbours(s).into_iter().find(|&(_, c)| c != e);
-    if let Some((_, c)) = connector {
-        let rest = &g.edge(c).geometry;
-        if !(shape.is_empty() && rest.is_empty()) {
-            if let Some(p) = g.node(s).coords {
-                shape.push([p[0], p[1]]);
-            }
-            shape.extend_from_slice(rest);
-        }
-    }
-    shape
-}
-
 /// Writes a graph in the JSON format (one node or edge a line).
 pub fn write(doc: &GraphDocument) -> String {
     let g = &doc.graph;
@@ -212,7 +191,7 @@ pub fn write(doc: &GraphDocument) -> String {
             max_slope: edge.max_slope,
             preference: edge.preference,
             attributes: edge.attributes.clone(),
-            geometry: input_shape(g, e),
+            geometry: g.input_shape(e),
         };
         out.push_str(if i == 0 { "\n    " } else { ",\n    " });
         out.push_str(&to_json(&rec));

@@ -5,8 +5,9 @@
 //! `map`), or longitude and latitude when the file's `crs` is EPSG:4326.
 //!
 //! Nav2 edges are directed; agvplan's graphs are undirected. The reader merges the two
-//! directions of a two-way edge into one edge (keeping both ids and costs as attributes) and
-//! refuses a one-way edge with an error naming it. The writer writes each edge as two directed
+//! directions of a two-way edge into one edge (keeping both ids and costs as attributes; two
+//! two-way edges between the same nodes are two edges, each arc paired with the reverse arc of
+//! the nearest cost) and refuses a one-way edge with an error naming it. The writer writes each edge as two directed
 //! edges, and a walk as the sequence of Nav2 node and edge ids it follows.
 
 use super::json::GraphDocument;
@@ -108,44 +109,43 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<GraphDocument> {
     let mut order: Vec<(usize, Vec<usize>)> = pairs.into_values().map(|ks| (ks[0], ks)).collect();
     order.sort_unstable();
     for (_, ks) in order {
-        let first = &edges[ks[0]];
-        let back: Vec<&DirectedEdge> = ks[1..]
-            .iter()
-            .map(|&k| &edges[k])
-            .filter(|e| e.from == first.to)
-            .collect();
-        let same: Vec<&DirectedEdge> = ks[1..]
-            .iter()
-            .map(|&k| &edges[k])
-            .filter(|e| e.from == first.from)
-            .collect();
-        if let Some(d) = same.first() {
-            return Err(err(format!(
-                "edges {} and {} both go {} -> {}: agvplan keeps one edge per pair of nodes",
-                first.id, d.id, first.from, first.to
-            )));
+        // Each arc one way paired with one the other way: two tracks between the same nodes
+        // are two edges (kept: the builder subdivides the second), each arc with the reverse
+        // arc of the nearest cost.
+        let a = edges[ks[0]].from;
+        let (forward, mut back): (Vec<usize>, Vec<usize>) =
+            ks.iter().partition(|&&k| edges[k].from == a);
+        for &f in &forward {
+            let first = &edges[f];
+            let nearest = back.iter().enumerate().min_by(|(_, &x), (_, &y)| {
+                let gap =
+                    |k: usize| (edges[k].cost.unwrap_or(0.0) - first.cost.unwrap_or(0.0)).abs();
+                gap(x).total_cmp(&gap(y))
+            });
+            let Some((at, _)) = nearest else {
+                return Err(err(format!(
+                    "edge {} ({} -> {}) is one-way: agvplan plans on two-way edges; add the reverse edge {} -> {} to the file, or remove this one",
+                    first.id, first.from, first.to, first.to, first.from
+                )));
+            };
+            let rev = &edges[back.remove(at)];
+            let (u, pu) = by_id[&first.from];
+            let (v, pv) = by_id[&first.to];
+            let edge = merged_edge(first, rev, pu, pv, &local);
+            b.add_edge(u, v, edge).map_err(|m| {
+                err(format!(
+                    "edge {} ({} -> {}): {m}",
+                    first.id, first.from, first.to
+                ))
+            })?;
         }
-        let Some(rev) = back.first() else {
+        if let Some(&k) = back.first() {
+            let e = &edges[k];
             return Err(err(format!(
                 "edge {} ({} -> {}) is one-way: agvplan plans on two-way edges; add the reverse edge {} -> {} to the file, or remove this one",
-                first.id, first.from, first.to, first.to, first.from
-            )));
-        };
-        if back.len() > 1 {
-            return Err(err(format!(
-                "edges {} and {} both go {} -> {}",
-                rev.id, back[1].id, rev.from, rev.to
+                e.id, e.from, e.to, e.to, e.from
             )));
         }
-        let (u, pu) = by_id[&first.from];
-        let (v, pv) = by_id[&first.to];
-        let edge = merged_edge(first, rev, pu, pv, &local);
-        b.add_edge(u, v, edge).map_err(|m| {
-            err(format!(
-                "edge {} ({} -> {}): {m}",
-                first.id, first.from, first.to
-            ))
-        })?;
     }
     let mut doc = GraphDocument {
         name: root.get("name").and_then(Value::as_str).map(str::to_string),
@@ -333,8 +333,10 @@ pub struct Nav2Ids<'a> {
 impl<'a> Nav2Ids<'a> {
     /// The ids of `graph`.
     pub fn new(graph: &'a Graph) -> Self {
+        // A parallel edge's subdividing node is no node of the file: it does not count.
         let numeric_labels = graph
             .node_ids()
+            .filter(|&v| !graph.is_subdivision(v))
             .all(|v| graph.label(v).parse::<i64>().is_ok())
             && graph.edge_ids().all(|e| {
                 let a = &graph.edge(e).attributes;
@@ -348,7 +350,7 @@ impl<'a> Nav2Ids<'a> {
 
     /// The id of node `v`.
     pub fn node(&self, v: NodeId) -> i64 {
-        if self.numeric_labels {
+        if self.numeric_labels && !self.graph.is_subdivision(v) {
             self.graph.label(v).parse().expect("checked numeric")
         } else {
             v.index() as i64
@@ -401,19 +403,19 @@ pub fn write(doc: &GraphDocument, graph: &Graph) -> String {
         pos([c[0], c[1]])
     };
     let mut features = Vec::new();
-    for v in graph.node_ids() {
+    // The input's nodes and edges: a subdivided parallel edge is written back as one edge.
+    for v in graph.node_ids().filter(|&v| !graph.is_subdivision(v)) {
         features.push(json!({
             "type": "Feature",
             "geometry": {"type": "Point", "coordinates": node_pos(v)},
             "properties": {"id": ids.node(v), "frame": frame, "metadata": {"label": graph.label(v)}},
         }));
     }
-    for e in graph.edge_ids() {
-        let (a, b) = graph.endpoints(e);
+    for (e, a, b) in graph.input_edges() {
         let edge = graph.edge(e);
         for (from, to, key) in [(a, b, "forward"), (b, a, "backward")] {
             let mut line = vec![node_pos(from)];
-            let mut shape: Vec<[f64; 2]> = edge.geometry.iter().map(|&p| pos(p)).collect();
+            let mut shape: Vec<[f64; 2]> = graph.input_shape(e).iter().map(|&p| pos(p)).collect();
             if from != a {
                 shape.reverse();
             }
@@ -453,17 +455,24 @@ pub fn write(doc: &GraphDocument, graph: &Graph) -> String {
 /// A walk as the Nav2 ids it follows: `{"nodes": [...], "edges": [...]}`.
 pub fn route(graph: &Graph, walk: &[NodeId]) -> Result<Value> {
     let ids = Nav2Ids::new(graph);
-    let edges = walk
-        .windows(2)
-        .map(|p| {
-            graph
-                .find_edge(p[0], p[1])
-                .map(|e| ids.arc(e, p[0]))
-                .ok_or_else(|| Error::Internal("walk step is not an edge".into()))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    // A parallel edge's two halves are one Nav2 edge: its connector and its subdividing
+    // node are left out (the carrying half's arc names the direction).
+    let mut edges = Vec::new();
+    for p in walk.windows(2) {
+        let e = graph
+            .find_edge(p[0], p[1])
+            .ok_or_else(|| Error::Internal("walk step is not an edge".into()))?;
+        if !graph.is_connector(e) {
+            edges.push(ids.arc(e, p[0]));
+        }
+    }
+    let nodes: Vec<_> = walk
+        .iter()
+        .filter(|&&v| !graph.is_subdivision(v))
+        .map(|&v| ids.node(v))
+        .collect();
     Ok(json!({
-        "nodes": walk.iter().map(|&v| ids.node(v)).collect::<Vec<_>>(),
+        "nodes": nodes,
         "edges": edges,
     }))
 }
