@@ -50,37 +50,41 @@ impl Catalog {
 
     /// The graph called `name`, read on first use; an unknown or unsafe name is an error.
     pub fn graph(&self, name: &str) -> Result<Arc<GraphDocument>> {
-        check_name(name, "graph")?;
-        if let Some(doc) = lock(&self.loaded_graphs).get(name) {
-            return Ok(doc.clone());
-        }
-        let path = self.graphs.get(name).ok_or_else(|| {
-            Error::setting(
-                "graph",
-                format!("no graph called '{name}' (GET /api/graphs lists them)"),
-            )
-        })?;
-        let doc = Arc::new(crate::io::read_graph_document(path, None)?);
-        lock(&self.loaded_graphs).insert(name.to_string(), doc.clone());
-        Ok(doc)
+        cached(&self.loaded_graphs, &self.graphs, name, "graph", |p| {
+            crate::io::read_graph_document(p, None)
+        })
     }
 
     /// The model called `name`, read on first use; an unknown or unsafe name is an error.
     pub fn model(&self, name: &str) -> Result<Arc<AnyModel>> {
-        check_name(name, "model")?;
-        if let Some(m) = lock(&self.loaded_models).get(name) {
-            return Ok(m.clone());
-        }
-        let path = self.models.get(name).ok_or_else(|| {
-            Error::setting(
-                "model",
-                format!("no model called '{name}' (GET /api/graphs lists them)"),
-            )
-        })?;
-        let model = Arc::new(AnyModel::load(path, Default::default())?);
-        lock(&self.loaded_models).insert(name.to_string(), model.clone());
-        Ok(model)
+        cached(&self.loaded_models, &self.models, name, "model", |p| {
+            AnyModel::load(p, Default::default())
+        })
     }
+}
+
+/// The `what` called `name` from `loaded`, or read from its file in `files` by `read` and
+/// kept there.
+fn cached<T>(
+    loaded: &Mutex<BTreeMap<String, Arc<T>>>,
+    files: &BTreeMap<String, PathBuf>,
+    name: &str,
+    what: &str,
+    read: impl FnOnce(&Path) -> Result<T>,
+) -> Result<Arc<T>> {
+    check_name(name, what)?;
+    if let Some(item) = lock(loaded).get(name) {
+        return Ok(item.clone());
+    }
+    let path = files.get(name).ok_or_else(|| {
+        Error::setting(
+            what,
+            format!("no {what} called '{name}' (GET /api/graphs lists them)"),
+        )
+    })?;
+    let item = Arc::new(read(path)?);
+    lock(loaded).insert(name.to_string(), item.clone());
+    Ok(item)
 }
 
 /// An ONNX file, or a JSON file whose first bytes declare agvplan's model format.
