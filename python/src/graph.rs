@@ -19,8 +19,8 @@ pub struct Graph {
     /// The input's edges by edge id: the core edge carrying each, and its endpoints.
     input: Vec<(EdgeId, NodeId, NodeId)>,
     /// Each core node's index among the input's nodes ([`Graph::labels`]); subdividing
-    /// nodes have none (`u32::MAX`).
-    position: Vec<u32>,
+    /// nodes have none.
+    position: Vec<Option<usize>>,
     /// The coordinate reference system of the nodes' `x`, `y`, if the source named one
     /// (OSMnx's `crs`); kept for [`to_networkx`](../agvplan/index.html).
     #[pyo3(get)]
@@ -189,7 +189,8 @@ impl Graph {
             .input
             .iter()
             .map(|&(_, a, b)| {
-                let at = |v: NodeId| self.position[v.index()] as usize;
+                // Input edges join input nodes only.
+                let at = |v: NodeId| self.position[v.index()].unwrap_or(usize::MAX);
                 (at(a), at(b))
             })
             .collect();
@@ -226,20 +227,9 @@ impl Graph {
 impl Graph {
     /// The Python graph of a library graph.
     pub(crate) fn of(inner: agvplan::graph::Graph) -> Self {
-        let mut next = 0u32;
-        let position = inner
-            .node_ids()
-            .map(|v| {
-                if inner.is_subdivision(v) {
-                    return u32::MAX;
-                }
-                next += 1;
-                next - 1
-            })
-            .collect();
         Graph {
+            position: inner.input_node_positions(),
             input: inner.input_edges(),
-            position,
             inner,
             crs: None,
             plain: OnceLock::new(),

@@ -225,15 +225,30 @@ impl Graph {
             .filter(|&e| !self.is_connector(e))
             .map(|e| {
                 let (u, v) = self.endpoints(e);
-                let far = if self.is_subdivision(v) {
-                    self.neighbours(v)
-                        .into_iter()
-                        .find(|&(_, c)| c != e)
-                        .map_or(v, |(w, _)| w)
-                } else {
-                    v
-                };
-                (e, u, far)
+                (e, u, self.connector_after(e).map_or(v, |(w, _)| w))
+            })
+            .collect()
+    }
+    /// For the carrying half `e` of a subdivided parallel edge, the connector beyond its
+    /// subdividing node: `(far end, connector)`; `None` for any other edge.
+    fn connector_after(&self, e: EdgeId) -> Option<(NodeId, EdgeId)> {
+        let s = self.endpoints(e).1;
+        if !self.is_subdivision(s) {
+            return None;
+        }
+        self.neighbours(s).into_iter().find(|&(_, c)| c != e)
+    }
+    /// Each node's index among the input's nodes (those that do not subdivide a parallel
+    /// edge, in order), `None` for a subdividing node: the node numbering a caller that shows
+    /// the input's graph uses.
+    pub fn input_node_positions(&self) -> Vec<Option<usize>> {
+        let mut next = 0;
+        self.node_ids()
+            .map(|v| {
+                (!self.is_subdivision(v)).then(|| {
+                    next += 1;
+                    next - 1
+                })
             })
             .collect()
     }
@@ -241,11 +256,8 @@ impl Graph {
     /// halves joined again through its subdividing node, where they have a shape.
     pub fn input_shape(&self, e: EdgeId) -> Vec<[f64; 2]> {
         let mut shape = self.edge(e).geometry.clone();
-        let s = self.endpoints(e).1;
-        if !self.is_subdivision(s) {
-            return shape;
-        }
-        if let Some((_, c)) = self.neighbours(s).into_iter().find(|&(_, c)| c != e) {
+        if let Some((_, c)) = self.connector_after(e) {
+            let s = self.endpoints(e).1;
             let rest = &self.edge(c).geometry;
             if !(shape.is_empty() && rest.is_empty()) {
                 if let Some(p) = self.node(s).coords {

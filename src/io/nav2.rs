@@ -123,10 +123,7 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<GraphDocument> {
                 gap(x).total_cmp(&gap(y))
             });
             let Some((at, _)) = nearest else {
-                return Err(err(format!(
-                    "edge {} ({} -> {}) is one-way: agvplan plans on two-way edges; add the reverse edge {} -> {} to the file, or remove this one",
-                    first.id, first.from, first.to, first.to, first.from
-                )));
+                return Err(err(one_way(first)));
             };
             let rev = &edges[back.remove(at)];
             let (u, pu) = by_id[&first.from];
@@ -140,11 +137,7 @@ pub fn parse(text: &str, file: Option<PathBuf>) -> Result<GraphDocument> {
             })?;
         }
         if let Some(&k) = back.first() {
-            let e = &edges[k];
-            return Err(err(format!(
-                "edge {} ({} -> {}) is one-way: agvplan plans on two-way edges; add the reverse edge {} -> {} to the file, or remove this one",
-                e.id, e.from, e.to, e.to, e.from
-            )));
+            return Err(err(one_way(&edges[k])));
         }
     }
     let mut doc = GraphDocument {
@@ -251,6 +244,14 @@ fn local_frame(nodes: &[(i64, [f64; 2])]) -> Georeference {
         origin: [lon0, lat0],
         units_per_metre: [1.0 / per_lon, 1.0 / per_lat],
     }
+}
+
+/// The message for an arc without its reverse.
+fn one_way(e: &DirectedEdge) -> String {
+    format!(
+        "edge {} ({} -> {}) is one-way: agvplan plans on two-way edges; add the reverse edge {} -> {} to the file, or remove this one",
+        e.id, e.from, e.to, e.to, e.from
+    )
 }
 
 /// The undirected edge of the two directions `first` and `rev` between nodes at `pu` and

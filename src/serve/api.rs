@@ -45,6 +45,13 @@ impl State {
     }
 }
 
+impl State {
+    /// `request` checked against this server's catalog and limits.
+    fn job(&self, request: &PlanRequest) -> crate::error::Result<super::request::PlanJob> {
+        request.check(&self.catalog, self.time_limit, self.memory_per_solve)
+    }
+}
+
 type Shared = Arc<State>;
 
 /// The routes of `agvplan serve`.
@@ -149,7 +156,7 @@ async fn plan(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> A
     let request: PlanRequest = parse_body(&body)?;
     let shared = s.clone();
     run(&s, move || {
-        let job = request.check(&shared.catalog, shared.time_limit, shared.memory_per_solve)?;
+        let job = shared.job(&request)?;
         let report = solve(&job.graph, &job.mission, &job.settings)?;
         Ok(report.to_json(&job.graph))
     })
@@ -162,7 +169,7 @@ async fn front(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> 
     let request: PlanRequest = parse_body(&body)?;
     let shared = s.clone();
     run(&s, move || {
-        let job = request.check(&shared.catalog, shared.time_limit, shared.memory_per_solve)?;
+        let job = shared.job(&request)?;
         let limit = job.settings.memory_limit;
         let front = pareto_front_within(
             &job.graph,
@@ -287,13 +294,11 @@ pub fn json_depth(text: &[u8]) -> usize {
 
 /// A graph for the page: nodes with coordinates, the input's edges by node index.
 fn graph_json(name: &str, g: &crate::graph::Graph) -> Value {
-    let mut position = vec![usize::MAX; g.node_count()];
+    let position = g.input_node_positions();
     let nodes: Vec<Value> = g
         .node_ids()
         .filter(|&v| !g.is_subdivision(v))
-        .enumerate()
-        .map(|(i, v)| {
-            position[v.index()] = i;
+        .map(|v| {
             let c = g.node(v).coords;
             json!({ "label": g.label(v), "x": c.map(|c| c[0]), "y": c.map(|c| c[1]) })
         })
