@@ -8,7 +8,10 @@ Run from the repository root after `cargo build --release`:
     python3 scripts/bench_peers.py --only tsplib  # the TSPLIB section only (the rest is kept)
     python3 scripts/bench_peers.py --only lex     # the lex section only (TSPLIB's is kept)
     python3 scripts/bench_peers.py --only tsplib --from-log LOG  # rewrite it from a run's log
-It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210, tsplib95 0.7.1).
+    python3 scripts/bench_peers.py --only lkh [--max-nodes N] [--from-log LOG]
+                                                 # LKH-3 beside agvplan's first tour (scripts/peer_lkh.py)
+It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210, tsplib95 0.7.1; for
+`--only lkh` target/lkh-venv, elkai 2.0.1, tsplib95 0.7.1, numpy 2.4.6).
 
 TSPLIB (CP-SAT side, ours): the instance's distances by tsplib95 (the TSPLIB spec's rounding),
 closed under shortest paths (Floyd-Warshall: a closed walk may revisit cities, and with
@@ -35,8 +38,10 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-VENV = os.path.join(ROOT, "target", "peers-venv")
-REQUIREMENTS = ["ortools==9.11.4210", "tsplib95==0.7.1"]
+LKH_ONLY = sys.argv[1:3] == ["--only", "lkh"]
+VENV = os.path.join(ROOT, "target", "lkh-venv" if LKH_ONLY else "peers-venv")
+REQUIREMENTS = (["elkai==2.0.1", "tsplib95==0.7.1", "numpy==2.4.6"] if LKH_ONLY
+                else ["ortools==9.11.4210", "tsplib95==0.7.1"])
 if sys.prefix != VENV:
     py = os.path.join(VENV, "bin", "python")
     if not os.path.exists(py):
@@ -49,10 +54,11 @@ if sys.prefix != VENV:
         open(marker, "w").write(wanted)
     os.execv(py, [py] + sys.argv)
 
-from ortools.sat.python import cp_model  # noqa: E402
+if not LKH_ONLY:
+    from ortools.sat.python import cp_model  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from provenance import markdown_stamp  # noqa: E402
+from provenance import markdown_stamp, written_by  # noqa: E402
 
 os.chdir(ROOT)
 AGV = "target/release/agvplan"
@@ -265,10 +271,36 @@ def against_engine(default, engine):
             f"({sum(default) / sum(engine):.2f}x), {min(ratios):.2f}-{max(ratios):.2f}x a case."]
 
 
+def with_section(text, section):
+    """`text` with the section of `section`'s heading (to the next `## ` heading) replaced by
+    `section`, or `section` appended."""
+    heading = "\n" + section.split("\n", 1)[0] + "\n"
+    if heading not in text:
+        return text.rstrip("\n") + "\n\n" + section
+    head, rest = text.split(heading, 1)
+    tail = rest.split("\n## ", 1)[1] if "\n## " in rest else None
+    return head.rstrip("\n") + "\n\n" + section + ("" if tail is None else "\n## " + tail)
+
+
 def with_tsplib(text, section):
     """`text` with its TSPLIB section replaced by (or appended as) `section`."""
-    head = text.split("\n## TSPLIB closed walks")[0].rstrip("\n")
-    return head + "\n\n" + section
+    return with_section(text, section)
+
+
+def lkh_main(args):
+    """`--only lkh [--max-nodes N] [--from-log LOG]`: the LKH-3 section alone."""
+    import peer_lkh
+    max_nodes = int(args[args.index("--max-nodes") + 1]) if "--max-nodes" in args else 2392
+    if "--from-log" in args:
+        rows = [json.loads(l) for l in open(args[args.index("--from-log") + 1]) if l.startswith("{")]
+    else:
+        os.makedirs("target/peers", exist_ok=True)
+        with open("target/peers/lkh-log.jsonl", "w") as log:
+            rows = peer_lkh.run(AGV, TSPLIB_DIR, max_nodes, log)
+    out = "results/bench-peers.md"
+    old = open(out).read()
+    open(out, "w").write(with_section(old, peer_lkh.section(rows, written_by("python3 scripts/bench_peers.py --only lkh"))))
+    print("wrote " + out)
 
 
 def from_log(path):
@@ -279,6 +311,8 @@ def from_log(path):
 
 
 def main():
+    if LKH_ONLY:
+        return lkh_main(sys.argv[3:])
     if len(sys.argv) == 3 and sys.argv[1] == "--from-log":
         return from_log(sys.argv[2])
     if len(sys.argv) >= 3 and sys.argv[1:3] == ["--only", "tsplib"]:

@@ -87,6 +87,16 @@ pub struct OneTreeReport {
     pub seconds: f64,
 }
 
+/// The first tour of a stage without caps (the reduced engine's local search on the terminal
+/// pairs' least costs), before any LP: where the branch and cut's incumbent starts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FirstTourReport {
+    /// The tour's objective value.
+    pub objective: f64,
+    /// Wall-clock seconds from the stage's start to the tour (included in the stage's).
+    pub seconds: f64,
+}
+
 /// One solved stage.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageReport {
@@ -128,6 +138,9 @@ pub struct StageReport {
     /// The 1-tree bound of a stage without caps (reduced engine).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub one_tree: Option<OneTreeReport>,
+    /// The local search's first tour of a stage without caps (reduced engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_tour: Option<FirstTourReport>,
     /// The branch and cut's root LP bound, every root cut in it (reduced engine).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub root_bound: Option<f64>,
@@ -178,6 +191,7 @@ impl StageReport {
             rows: None,
             excluded_pieces: None,
             one_tree: None,
+            first_tour: None,
             root_bound: None,
             certification: None,
             seconds: 0.0,

@@ -20,7 +20,7 @@ use crate::planning::model::linear::{LinearModel, Sense};
 use crate::planning::model::tour::{compile, cut_shortfall, used_pieces, Cut, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use crate::planning::report::StageReport;
+use crate::planning::report::{FirstTourReport, StageReport};
 use crate::planning::settings::{LpBound, SolveSettings};
 use crate::planning::solvers::branch_cut::{BranchCutOutcome, RootLp, SearchLimits};
 use crate::planning::solvers::certificate::Certification;
@@ -349,6 +349,13 @@ impl StageSolver for ReducedRun<'_> {
                 .filter(|x| satisfies_strictly(&tour.model, x)),
             _ => self.start_tour(&tg, &tour, &model_caps),
         };
+        report.first_tour = start
+            .as_ref()
+            .filter(|_| uncapped.is_some())
+            .map(|x| FirstTourReport {
+                objective: tour.model.objective.eval(x),
+                seconds: started.elapsed().as_secs_f64(),
+            });
         // The stage's bound if a time limit stops the root LP (without one the search ends
         // proven, or at the memory limit).
         report.one_tree = match (&uncapped, &start, self.deadline) {
