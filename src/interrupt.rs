@@ -1,11 +1,13 @@
-//! A request to stop the solves running in this process, as Ctrl-C asks a host (the Python
-//! package) to.
+//! A request to stop the solves running in this process, as Ctrl-C asks the command line or
+//! a host (the Python package) to; [`crate::cancel`] stops one caller's solves only.
 //!
 //! The searches already stop at a deadline; they read this request at the same points (the
-//! Pareto label setting, the DP, the branch and cut, the local search), so a request is
-//! noticed within milliseconds. The exception is one HiGHS MIP of the full engine, which runs
-//! to its own end first. An interrupted solve returns [`Error::Interrupted`], never a partial
-//! answer.
+//! Pareto label setting, the DP, the branch and cut, the local search; through
+//! [`crate::cancel::Until::passed`]), so a request is noticed within milliseconds. The
+//! exception is one HiGHS MIP of the full engine, which runs to its own end first. An
+//! interrupted solve returns its best plan with the status `interrupted` (a plan it had
+//! proven stays `optimal`), or [`Error::Interrupted`] if it has none; a front returns
+//! [`Error::Interrupted`].
 //!
 //! The request lasts while anything runs: every solve holds a [`Running`] guard, and a host
 //! holds one over a longer call (an experiment). It is cleared when the last guard is dropped,
@@ -25,7 +27,6 @@
 use crate::error::{Error, Result};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
-use std::time::Instant;
 
 /// Guards at work now; the mutex makes "set only while something runs" and "clear with the
 /// last guard" one step each.
@@ -68,11 +69,6 @@ pub fn requested() -> bool {
     REQUESTED.load(Ordering::Relaxed)
 }
 
-/// Whether a search should stop now: a stop was requested or `deadline` passed.
-pub fn should_stop(deadline: Option<Instant>) -> bool {
-    requested() || deadline.is_some_and(|d| Instant::now() >= d)
-}
-
 /// `Err(Error::Interrupted)` when a stop was requested.
 pub fn check() -> Result<()> {
     if requested() {
@@ -82,13 +78,21 @@ pub fn check() -> Result<()> {
     }
 }
 
-/// Runs `work` as a running call (a [`Running`] guard held): not at all if a stop was already
-/// requested, and `Err(Error::Interrupted)` over whatever it returned if one was requested
-/// meanwhile (a search stopped by the request looks like one stopped by its deadline).
-pub fn guarded<T>(work: impl FnOnce() -> Result<T>) -> Result<T> {
+/// Runs `work` as a running call (a [`Running`] guard held): not at all if `until` was
+/// already cancelled (by its token or a request), and `Err(Error::Interrupted)` over whatever
+/// it returned if it was cancelled meanwhile (a search stopped that way looks like one stopped
+/// by its deadline).
+pub fn guarded<T>(until: crate::cancel::Until, work: impl FnOnce() -> Result<T>) -> Result<T> {
     let _running = enter();
-    check()?;
+    let stopped = || {
+        if until.cancelled() {
+            Err(Error::Interrupted)
+        } else {
+            Ok(())
+        }
+    };
+    stopped()?;
     let result = work();
-    check()?;
+    stopped()?;
     result
 }

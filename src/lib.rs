@@ -27,13 +27,14 @@
 //!   reports, validation, replanning) over the model layer, solvers, reduction and engines;
 //! - [`experiments`], [`mod@bench`], [`plot`], [`display`]: the paper's experiment, the
 //!   benchmarks, pictures, and numbers for people;
-//! - [`memory`], [`interrupt`]: the run's memory budget, which readers and solvers keep to,
-//!   and the request to stop (Ctrl-C in a host).
+//! - [`memory`], [`interrupt`], [`cancel`]: the run's memory budget, which readers and solvers
+//!   keep to, the process-wide request to stop (Ctrl-C) and one caller's own.
 
 #![warn(missing_docs)]
 
 pub mod algo;
 pub mod bench;
+pub mod cancel;
 pub mod display;
 pub mod error;
 pub mod experiments;

@@ -1,10 +1,9 @@
-//! A request to stop (`agvplan::interrupt`, Ctrl-C in the Python package) ends a long solve
-//! with `Error::Interrupted` within a second, and the next solve is not affected. Its own test
+//! A request to stop (`agvplan::interrupt`, Ctrl-C) ends a long solve within a second with
+//! its best walk, said to be interrupted, and the next solve is not affected. Its own test
 //! binary: the request reaches every solve of the process.
 
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::{solve, Objective, SolveSettings, SolveStatus};
-use agvplan::Error;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -34,7 +33,12 @@ fn a_request_stops_a_long_solve_and_the_next_runs_clean() {
         let outcome = solving.join().unwrap();
         (asked.elapsed(), outcome)
     });
-    assert!(matches!(outcome, Err(Error::Interrupted)), "{outcome:?}");
+    let report = outcome.unwrap();
+    assert_eq!(report.status, SolveStatus::Interrupted);
+    assert!(
+        report.plan.unwrap().distance >= 50778.0,
+        "at least pcb442's optimum"
+    );
     assert!(
         stopped < Duration::from_secs(1),
         "stopped {stopped:?} after the request"

@@ -400,7 +400,7 @@ fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
     assert_eq!(full.status, FrontStatus::Complete);
     // The DP stops before its searches: the supported points, each on the whole front.
     let started = std::time::Instant::now();
-    let part = pareto_front_within(&g, &m, FrontMethod::Dp, 1 << 32, Some(0.01)).unwrap();
+    let part = pareto_front_within(&g, &m, FrontMethod::Dp, 1 << 32, Some(0.01), None).unwrap();
     assert!(started.elapsed().as_secs_f64() < 5.0);
     assert_eq!(part.status, FrontStatus::TimeLimit);
     assert!(!part.points.is_empty() && part.points.len() < full.points.len());
@@ -413,8 +413,15 @@ fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
         );
     }
     // The epsilon-constraint loop stops between points: those found are on the front too.
-    let part =
-        pareto_front_within(&g, &m, FrontMethod::EpsilonConstraint, 1 << 32, Some(1.0)).unwrap();
+    let part = pareto_front_within(
+        &g,
+        &m,
+        FrontMethod::EpsilonConstraint,
+        1 << 32,
+        Some(1.0),
+        None,
+    )
+    .unwrap();
     assert_eq!(part.status, FrontStatus::TimeLimit);
     for p in &part.points {
         assert!(full.points.iter().any(|q| same_point(q, p)));

@@ -377,3 +377,223 @@ fn the_page_and_the_openapi_document_are_served() {
         assert!(doc["paths"].get(path).is_some(), "{path}");
     }
 }
+
+#[test]
+fn a_replan_is_what_agvplan_replan_prints() {
+    let addr = start(config());
+    let (status, first) = post(addr, "/api/plan", &mission());
+    assert_eq!(status, 200, "{first}");
+    let walk: Vec<String> = first["walk"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    // The vehicle is two steps along; the edge after the next one is blocked.
+    let (current, block) = (&walk[2], format!("{}:{}", walk[3], walk[4]));
+    let mut body = mission();
+    body["current"] = json!(current);
+    body["block"] = json!([block]);
+    let (status, got) = post(addr, "/api/replan", &body);
+    assert_eq!(status, 200, "{got}");
+    let want = cli(&[
+        "replan",
+        "--json",
+        "--graph",
+        "instances/jacksboro.json",
+        "--start",
+        "w0",
+        "--current",
+        current,
+        "--end",
+        "w10",
+        "--mandatory",
+        "w50,w120,w200",
+        "--block",
+        &block,
+        "--objective",
+        "lex",
+        "--eps",
+        "0.1",
+        "--weather",
+        "6,2,3",
+        "--model",
+        "results/model-mlp.json",
+    ]);
+    for field in [
+        "status",
+        "distance",
+        "preference",
+        "walk",
+        "objective",
+        "gap",
+    ] {
+        assert_eq!(got[field], want[field], "{field}");
+    }
+    let steps: Vec<&str> = got["walk"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(steps[0], current.as_str());
+    assert!(!steps
+        .windows(2)
+        .any(|w| (w[0], w[1]) == (&walk[3], &walk[4]) || (w[1], w[0]) == (&walk[3], &walk[4])));
+    // The replanning fields belong to /api/replan; a replan needs `current`.
+    let (status, answer) = post(addr, "/api/plan", &body);
+    assert_eq!(status, 400, "{answer}");
+    assert!(answer["error"].as_str().unwrap().contains("/api/replan"));
+    let mut no_current = mission();
+    no_current["block"] = json!([block]);
+    let (status, answer) = post(addr, "/api/replan", &no_current);
+    assert_eq!(status, 400, "{answer}");
+    assert!(answer["error"].as_str().unwrap().contains("current"));
+    body["block"] = json!(["w0:nowhere"]);
+    let (status, answer) = post(addr, "/api/replan", &body);
+    assert_eq!(status, 400, "{answer}");
+    assert!(answer["error"].as_str().unwrap().contains("nowhere"));
+}
+
+#[test]
+fn a_client_that_goes_away_cancels_its_solve_and_frees_its_slot() {
+    // pcb442 with every city mandatory takes the reduced engine many seconds to prove.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        repo("instances/tsplib/pcb442.tsp"),
+        dir.path().join("pcb442.tsp"),
+    )
+    .unwrap();
+    let addr = start(ServeConfig {
+        graphs: dir.path().to_path_buf(),
+        max_concurrent: 1,
+        queue: 0,
+        time_limit: 300.0,
+        ..config()
+    });
+    let slow = json!({"graph": "pcb442", "start": "1", "end": "1", "mandatory": "all", "objective": "distance"});
+    let body = slow.to_string();
+    let mut s = TcpStream::connect(addr).unwrap();
+    let head = format!(
+        "POST /api/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n",
+        body.len()
+    );
+    s.write_all(head.as_bytes()).unwrap();
+    s.write_all(body.as_bytes()).unwrap();
+    let free = |addr| {
+        let (_, _, text) = http(addr, "GET", "/api/health", b"", "");
+        serde_json::from_str::<Value>(&text).unwrap()["solves_free"].as_u64()
+    };
+    let solving = Instant::now();
+    while free(addr) != Some(0) {
+        assert!(
+            solving.elapsed() < Duration::from_secs(30),
+            "the solve never started"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    drop(s);
+    let gone = Instant::now();
+    while free(addr) != Some(1) {
+        // Proving pcb442 takes many times this: the slot is free because the solve stopped.
+        assert!(
+            gone.elapsed() < Duration::from_secs(10),
+            "the slot is still taken"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // The server goes on: the next request is solved.
+    assert_eq!(http(addr, "GET", "/api/graphs/pcb442", b"", "").0, 200);
+}
+
+#[test]
+fn downloads_are_the_files_the_command_line_writes() {
+    let addr = start(config());
+    let body = mission().to_string();
+    let dir = tempfile::tempdir().unwrap();
+    let (geojson, route) = (
+        dir.path().join("plan.geojson"),
+        dir.path().join("route.json"),
+    );
+    Command::cargo_bin("agvplan")
+        .unwrap()
+        .current_dir(repo(""))
+        .args([
+            "solve",
+            "--graph",
+            "instances/jacksboro.json",
+            "--start",
+            "w0",
+            "--end",
+            "w10",
+        ])
+        .args([
+            "--mandatory",
+            "w50,w120,w200",
+            "--objective",
+            "lex",
+            "--eps",
+            "0.1",
+        ])
+        .args([
+            "--weather",
+            "6,2,3",
+            "--model",
+            "results/model-mlp.json",
+            "--geojson",
+        ])
+        .arg(&geojson)
+        .arg("--nav2-route")
+        .arg(&route)
+        .assert()
+        .success();
+    for (format, file, media) in [
+        ("geojson", Some(&geojson), "application/geo+json"),
+        ("nav2-route", Some(&route), "application/json"),
+        ("report", None, "text/html"),
+        ("plan", None, "application/json"),
+        ("nav2-graph", None, "application/geo+json"),
+    ] {
+        let (status, head, text) = http(
+            addr,
+            "POST",
+            &format!("/api/export/{format}"),
+            body.as_bytes(),
+            "",
+        );
+        assert_eq!(status, 200, "{format}: {text}");
+        assert!(
+            head.contains(&format!("content-type: {media}")),
+            "{format}: {head}"
+        );
+        assert!(head.contains("content-disposition: attachment"), "{head}");
+        match file {
+            Some(f) => {
+                let want: Value =
+                    serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+                let got: Value = serde_json::from_str(&text).unwrap();
+                assert_eq!(got, want, "{format} equals the command line's file");
+            }
+            None if format == "report" => assert!(text.contains("report-data"), "a report"),
+            None => {
+                serde_json::from_str::<Value>(&text).unwrap();
+            }
+        }
+    }
+    let (status, plan) = post(addr, "/api/plan", &mission());
+    assert_eq!(status, 200);
+    let (_, _, text) = http(addr, "POST", "/api/export/plan", body.as_bytes(), "");
+    let exported: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(exported["walk"], plan["walk"]);
+    let (status, _, text) = http(addr, "POST", "/api/export/shapefile", body.as_bytes(), "");
+    assert_eq!(status, 400, "{text}");
+    assert!(text.contains("unknown export"), "{text}");
+    // The map is the report's drawing, an SVG.
+    let (status, head, svg) = http(addr, "GET", "/api/graphs/jacksboro/map.svg", b"", "");
+    assert_eq!(status, 200);
+    assert!(
+        head.contains("image/svg+xml") && svg.starts_with("<svg"),
+        "{head}"
+    );
+}

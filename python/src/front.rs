@@ -91,6 +91,7 @@ pub fn pareto_front(
             FrontMethod::Auto,
             agvplan::memory::limit(),
             time_limit,
+            None,
         )
     })?
     .map_err(to_py)?;

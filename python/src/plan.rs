@@ -63,6 +63,7 @@ impl Plan {
         let status = match report.status {
             SolveStatus::Optimal => "optimal",
             SolveStatus::TimeLimit => "time-limit",
+            SolveStatus::Interrupted => "interrupted",
             SolveStatus::MemoryLimit => "memory-limit",
             SolveStatus::Infeasible => "infeasible",
         };

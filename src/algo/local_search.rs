@@ -45,7 +45,7 @@ pub fn good_order(
     cost: impl Fn(usize, usize) -> f64 + Sync,
     kicks: usize,
     seed: u64,
-    until: Option<std::time::Instant>,
+    until: crate::cancel::Until,
 ) -> Vec<usize> {
     if n <= 3 {
         return trivial(n, ends);
@@ -67,7 +67,7 @@ pub fn improve_order(
     lists: &[Vec<usize>],
     kicks: usize,
     seed: u64,
-    until: Option<std::time::Instant>,
+    until: crate::cancel::Until,
 ) -> Vec<usize> {
     use rayon::prelude::*;
     let fixed = match ends {
@@ -226,14 +226,21 @@ mod tests {
         let perm = [0usize, 7, 3, 10, 1, 5, 11, 8, 2, 9, 4, 6];
         let base = circle(12);
         let cost = |a: usize, b: usize| base(perm[a], perm[b]);
-        let order = good_order(12, Ends::Cycle, cost, 20, 1, None);
+        let order = good_order(12, Ends::Cycle, cost, 20, 1, crate::cancel::Until::never());
         let optimum = 12.0 * base(0, 1);
         assert!((order_cost(&order, Ends::Cycle, &cost) - optimum).abs() < 1e-9);
         assert_eq!(order[0], 0);
         let mut sorted = order.clone();
         sorted.sort_unstable();
         assert_eq!(sorted, (0..12).collect::<Vec<_>>());
-        let path = good_order(12, Ends::Path { end: 5 }, cost, 20, 1, None);
+        let path = good_order(
+            12,
+            Ends::Path { end: 5 },
+            cost,
+            20,
+            1,
+            crate::cancel::Until::never(),
+        );
         assert_eq!((path[0], path[11]), (0, 5));
         let mut sorted = path.clone();
         sorted.sort_unstable();

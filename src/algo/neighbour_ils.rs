@@ -345,7 +345,7 @@ pub fn improve_cycle(
     lists: &[Vec<usize>],
     kicks: usize,
     seed: u64,
-    until: Option<std::time::Instant>,
+    until: crate::cancel::Until,
 ) -> Vec<usize> {
     let n = order.len();
     if n < 8 {
@@ -374,7 +374,7 @@ pub fn improve_cycle(
     let span = KICK_SPAN.min((n - 2) / 3).max(1);
     let mut saved_tour = cycle.tour.clone();
     for kick in 0..kicks {
-        if kick % 64 == 0 && crate::interrupt::should_stop(until) {
+        if kick % 64 == 0 && until.passed() {
             break;
         }
         // Swap two adjacent segments: a [b .. c] [d .. e] f -> a [d .. e] [b .. c] f.
@@ -445,8 +445,24 @@ mod tests {
             .collect();
         let total = |o: &[usize]| (0..n).map(|k| cost(o[k], o[(k + 1) % n])).sum::<f64>();
         let lists = nearest_lists(&start, &cost);
-        let local = improve_cycle(&start, None, &cost, &lists, 0, 1, None);
-        let kicked = improve_cycle(&start, None, &cost, &lists, 5000, 1, None);
+        let local = improve_cycle(
+            &start,
+            None,
+            &cost,
+            &lists,
+            0,
+            1,
+            crate::cancel::Until::never(),
+        );
+        let kicked = improve_cycle(
+            &start,
+            None,
+            &cost,
+            &lists,
+            5000,
+            1,
+            crate::cancel::Until::never(),
+        );
         assert!(total(&local) < 0.5 * total(&start));
         assert!(
             total(&kicked) < total(&local),
@@ -461,10 +477,26 @@ mod tests {
         assert_eq!(kicked[0], 0);
         assert_eq!(
             kicked,
-            improve_cycle(&start, None, &cost, &lists, 5000, 1, None)
+            improve_cycle(
+                &start,
+                None,
+                &cost,
+                &lists,
+                5000,
+                1,
+                crate::cancel::Until::never()
+            )
         );
         // With the edge (0, 7) fixed, it stays in the cycle.
-        let fixed = improve_cycle(&start, Some((7, 0)), &cost, &lists, 2000, 1, None);
+        let fixed = improve_cycle(
+            &start,
+            Some((7, 0)),
+            &cost,
+            &lists,
+            2000,
+            1,
+            crate::cancel::Until::never(),
+        );
         let has = |o: &[usize]| {
             (0..n).any(|k| {
                 let (a, b) = (o[k], o[(k + 1) % n]);
@@ -488,7 +520,15 @@ mod tests {
                 others
             })
             .collect();
-        let tour = improve_cycle(&start, None, &cost, &lists, 0, 1, None);
+        let tour = improve_cycle(
+            &start,
+            None,
+            &cost,
+            &lists,
+            0,
+            1,
+            crate::cancel::Until::never(),
+        );
         let at = |k: usize| tour[k % n];
         for i in 0..n {
             for j in i + 2..n {

@@ -16,7 +16,7 @@
 //! EJOR 9 (1982) (the step's mix of the last two subgradients).
 
 use super::local_search::Ends;
-use std::time::Instant;
+use crate::cancel::Until;
 
 /// Iterations without a better bound after which the step is halved.
 const PATIENCE: usize = 50;
@@ -47,7 +47,7 @@ pub struct OneTreeBound {
 /// // Four corners of a unit square: the tour around it costs 4, and the bound proves it.
 /// let p = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
 /// let cost = |a: usize, b: usize| f64::hypot(p[a].0 - p[b].0, p[a].1 - p[b].1);
-/// let b = one_tree_bound(4, Ends::Cycle, cost, 4.0, 100, None).unwrap();
+/// let b = one_tree_bound(4, Ends::Cycle, cost, 4.0, 100, agvplan::cancel::Until::never()).unwrap();
 /// assert!(b.bound <= 4.0 && b.bound > 4.0 - 1e-6);
 /// ```
 pub fn one_tree_bound(
@@ -56,7 +56,7 @@ pub fn one_tree_bound(
     cost: impl Fn(usize, usize) -> f64,
     upper: f64,
     max_iterations: usize,
-    until: Option<Instant>,
+    until: Until,
 ) -> Option<OneTreeBound> {
     if n < 3 || !upper.is_finite() {
         return None;
@@ -70,7 +70,7 @@ pub fn one_tree_bound(
     let mut iterations = 0;
     let mut is_tour = false;
     while iterations < max_iterations && step >= LAST_STEP {
-        if iterations > 0 && crate::interrupt::should_stop(until) {
+        if iterations > 0 && until.passed() {
             break;
         }
         let value = trees.solve(&cost, &pi)?;
@@ -253,7 +253,7 @@ mod tests {
                 Ends::Path { end: n - 1 }
             };
             let opt = optimum(n, ends, &cost);
-            let b = one_tree_bound(n, ends, cost, opt * 1.1, 2000, None).unwrap();
+            let b = one_tree_bound(n, ends, cost, opt * 1.1, 2000, Until::never()).unwrap();
             assert!(b.bound <= opt + 1e-9, "seed {seed}: {} > {opt}", b.bound);
             // Held and Karp's bound is typically within a few per cent on random points.
             assert!(
@@ -272,9 +272,10 @@ mod tests {
         // On a line 0 - 1 - 2 - 3 a path from 0 to 3 costs 3 and a tour 6: the path's
         // bound must stay below 3, which a bound that priced the closing step would not.
         let cost = |a: usize, b: usize| (a as f64 - b as f64).abs();
-        let path = one_tree_bound(4, Ends::Path { end: 3 }, cost, 3.0, 500, None).unwrap();
+        let path =
+            one_tree_bound(4, Ends::Path { end: 3 }, cost, 3.0, 500, Until::never()).unwrap();
         assert!(path.bound <= 3.0 && path.bound > 3.0 - 1e-6, "{path:?}");
-        let cycle = one_tree_bound(4, Ends::Cycle, cost, 6.0, 500, None).unwrap();
+        let cycle = one_tree_bound(4, Ends::Cycle, cost, 6.0, 500, Until::never()).unwrap();
         assert!(cycle.bound <= 6.0 && cycle.bound > 6.0 - 1e-6, "{cycle:?}");
     }
 
@@ -288,9 +289,12 @@ mod tests {
                 1.0
             }
         };
-        assert_eq!(one_tree_bound(4, Ends::Cycle, cost, 10.0, 50, None), None);
         assert_eq!(
-            one_tree_bound(2, Ends::Cycle, |_, _| 1.0, 2.0, 50, None),
+            one_tree_bound(4, Ends::Cycle, cost, 10.0, 50, Until::never()),
+            None
+        );
+        assert_eq!(
+            one_tree_bound(2, Ends::Cycle, |_, _| 1.0, 2.0, 50, Until::never()),
             None
         );
     }

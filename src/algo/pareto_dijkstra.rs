@@ -68,15 +68,16 @@ pub enum Stopped {
 const LABEL_BYTES: u64 = (std::mem::size_of::<Label>() + 4 + 16) as u64;
 
 /// Pareto sets from `source`; labels with distance above `max_distance` are not created.
-/// Stops once the searches sharing `budget` hold more than it.
+/// Stops if `until` passes first, or once the searches sharing `budget` hold more than it.
 pub fn pareto_paths(
     adjacency: &[Vec<(NodeId, EdgeId)>],
     source: NodeId,
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
+    until: crate::cancel::Until,
     budget: &LabelBudget,
 ) -> Result<ParetoPaths, Stopped> {
-    search(adjacency, source, cost, max_distance, None, None, budget)
+    search(adjacency, source, cost, max_distance, None, until, budget)
 }
 
 /// As [`pareto_paths`], exact at the `bounds`' targets only, for the pieces in the bounds'
@@ -94,7 +95,7 @@ pub fn pareto_paths_to(
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
     bounds: &TargetBounds,
-    until: Option<std::time::Instant>,
+    until: crate::cancel::Until,
     budget: &LabelBudget,
 ) -> Result<ParetoPaths, Stopped> {
     search(
@@ -117,7 +118,7 @@ fn search(
     cost: impl Fn(EdgeId) -> (f64, f64),
     max_distance: f64,
     bounds: Option<&TargetBounds>,
-    until: Option<std::time::Instant>,
+    until: crate::cancel::Until,
     budget: &LabelBudget,
 ) -> Result<ParetoPaths, Stopped> {
     let n = adjacency.len();
@@ -172,7 +173,7 @@ fn search(
     while let Some((v, (distance, preference))) = heap.pop() {
         pops = pops.wrapping_add(1);
         if pops.is_multiple_of(4096) {
-            if crate::interrupt::should_stop(until) {
+            if until.passed() {
                 return Err(Stopped::Deadline);
             }
             let new = (labels.len() - reported) as u64;
@@ -396,8 +397,16 @@ mod tests {
             }
             for b in [None, Some(&bounds)] {
                 let unlimited = LabelBudget::unlimited();
-                let fast =
-                    search(&adjacency, source, cost, max_distance, b, None, &unlimited).unwrap();
+                let fast = search(
+                    &adjacency,
+                    source,
+                    cost,
+                    max_distance,
+                    b,
+                    crate::cancel::Until::never(),
+                    &unlimited,
+                )
+                .unwrap();
                 let slow = reference(&adjacency, source, cost, max_distance, b);
                 assert_eq!(fast.labels, slow.labels, "case {case}");
                 assert_eq!(fast.at, slow.at, "case {case}");
@@ -425,19 +434,42 @@ mod tests {
             source,
             cost,
             f64::INFINITY,
+            crate::cancel::Until::never(),
             &LabelBudget::unlimited(),
         );
         let bytes = whole.unwrap().labels.len() as u64 * LABEL_BYTES;
         // Exactly its labels fit; a byte less does not, nor does a second search's share.
         let fits = LabelBudget::new(bytes);
-        assert!(pareto_paths(&adjacency, source, cost, f64::INFINITY, &fits).is_ok());
-        let again = pareto_paths(&adjacency, source, cost, f64::INFINITY, &fits);
+        assert!(pareto_paths(
+            &adjacency,
+            source,
+            cost,
+            f64::INFINITY,
+            crate::cancel::Until::never(),
+            &fits
+        )
+        .is_ok());
+        let again = pareto_paths(
+            &adjacency,
+            source,
+            cost,
+            f64::INFINITY,
+            crate::cancel::Until::never(),
+            &fits,
+        );
         assert_eq!(
             again.unwrap_err(),
             Stopped::Memory(OverBudget { limit: bytes })
         );
         let short = LabelBudget::new(bytes - 1);
-        let stopped = pareto_paths(&adjacency, source, cost, f64::INFINITY, &short);
+        let stopped = pareto_paths(
+            &adjacency,
+            source,
+            cost,
+            f64::INFINITY,
+            crate::cancel::Until::never(),
+            &short,
+        );
         assert_eq!(
             stopped.unwrap_err(),
             Stopped::Memory(OverBudget { limit: bytes - 1 })

@@ -2,7 +2,8 @@
 //! subject: the engines side by side on random geometric graphs ([`engines`]), the Pareto
 //! engine's targets on terrain graphs ([`pareto`]), TSPLIB closed walks ([`tsplib`]) and
 //! prediction time ([`predict`]), exact fronts and lex with slack at scale on a street graph
-//! (`scale`, Unix). Speed targets are checked here, not by timed unit tests.
+//! (`scale`, Unix), and `agvplan serve` under load (`serve`). Speed targets are checked here,
+//! not by timed unit tests.
 
 #[cfg(unix)]
 pub mod child;
@@ -11,6 +12,8 @@ pub mod pareto;
 pub mod predict;
 #[cfg(unix)]
 pub mod scale;
+#[cfg(feature = "serve")]
+pub mod serve;
 #[cfg(unix)]
 pub mod tsplib;
 #[cfg(unix)]

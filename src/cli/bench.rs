@@ -29,6 +29,35 @@ pub enum BenchCommand {
     /// Exact fronts for growing mandatory sets and lex with slack at |M| = 30 on the Helsinki
     /// street graph, each case a child process (time and peak memory).
     Scale(ScaleArgs),
+    /// `agvplan serve` under load on loopback: plans and fronts of the benchmark missions at
+    /// 1, 4 and 16 concurrent clients (throughput, p50 and p99 latency).
+    Serve(ServeBenchArgs),
+}
+
+/// `agvplan bench serve`.
+#[derive(Args)]
+pub struct ServeBenchArgs {
+    /// Concurrent clients of each level, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,4,16")]
+    clients: Vec<usize>,
+    /// Plan requests a level.
+    #[arg(long, default_value_t = 2000)]
+    plans: usize,
+    /// Front requests a level.
+    #[arg(long, default_value_t = 200)]
+    fronts: usize,
+    /// The folder of graphs the server plans on (it must hold `jacksboro.json`).
+    #[arg(long, default_value = "instances")]
+    graphs: PathBuf,
+    /// The folder of learners (it must hold `model-mlp.json`).
+    #[arg(long, default_value = "results")]
+    models: PathBuf,
+    /// The benchmark missions.
+    #[arg(long, default_value = "instances/benchmarks/instances.json")]
+    benchmark: PathBuf,
+    /// Markdown to write.
+    #[arg(long, default_value = "results/bench-serve.md")]
+    out: PathBuf,
 }
 
 /// `agvplan bench scale`.
@@ -57,6 +86,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Tsplib(_) => "tsplib",
         BenchCommand::Predict(_) => "predict",
         BenchCommand::Scale(_) => "scale",
+        BenchCommand::Serve(_) => "serve",
     };
     let (table, out) = match command {
         BenchCommand::Engines(a) => {
@@ -92,6 +122,22 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Scale(_) => {
             anyhow::bail!("bench scale measures child processes with wait4: Unix only")
         }
+        #[cfg(feature = "serve")]
+        BenchCommand::Serve(a) => {
+            if a.clients.is_empty() || a.clients.iter().any(|&c| c == 0 || c > 256) {
+                anyhow::bail!("--clients must list counts of 1..256 clients");
+            }
+            let config = agvplan::bench::serve::ServeBenchConfig {
+                clients: a.clients,
+                plans: a.plans,
+                fronts: a.fronts,
+                benchmark: a.benchmark,
+            };
+            let table = agvplan::bench::serve::run_serve(&config, &a.graphs, &a.models, progress)?;
+            (table, a.out)
+        }
+        #[cfg(not(feature = "serve"))]
+        BenchCommand::Serve(_) => anyhow::bail!("this build has no server (feature `serve`)"),
         BenchCommand::Pareto(a) => {
             let graph = read_graph(&a.graph, None)?;
             let config = ParetoBenchConfig {

@@ -87,6 +87,9 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     if let Some(bytes) = cli.memory_limit {
         agvplan::memory::set_limit(bytes);
     }
+    if !matches!(cli.command, Command::Serve(_)) {
+        stop_on_ctrl_c();
+    }
     match cli.command {
         Command::Solve(a) => planning::solve(a),
         Command::Pareto(a) => planning::pareto(a),
@@ -106,6 +109,21 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(c) => bench::bench(c),
         Command::Serve(a) => serve::serve(a),
     }
+}
+
+/// Ctrl-C asks the running solves to stop ([`agvplan::interrupt::request`]): `solve` then
+/// prints its best walk with the status `interrupted` and exits 130. With nothing running, or
+/// at a second Ctrl-C, the program ends at once with 130.
+fn stop_on_ctrl_c() {
+    static PRESSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    // An error means a handler is already set (never here): Ctrl-C then just ends the program.
+    let _ = ctrlc::set_handler(|| {
+        let again = PRESSED.swap(true, std::sync::atomic::Ordering::SeqCst);
+        if again || !agvplan::interrupt::request() {
+            std::process::exit(130);
+        }
+        eprintln!("interrupted: stopping the solve (Ctrl-C again to quit now)");
+    });
 }
 
 /// Restores the default action of SIGPIPE, so that writing into a closed pipe (`agvplan ... |

@@ -172,7 +172,14 @@ pub fn pareto(args: ParetoArgs) -> anyhow::Result<ExitCode> {
             bail!("--time-limit must be a positive number of seconds, got {t}");
         }
     }
-    let front = pareto_front_within(&graph, &mission, FrontMethod::Auto, limit, args.time_limit)?;
+    let front = pareto_front_within(
+        &graph,
+        &mission,
+        FrontMethod::Auto,
+        limit,
+        args.time_limit,
+        None,
+    )?;
     let marked = MarkedFront::new(&graph, &mission, front, args.eps, args.probe.into())?;
     let json = serde_json::to_string_pretty(&marked.to_json(&graph))? + "\n";
     write_bytes(&args.out, json.as_bytes())?;
@@ -281,8 +288,8 @@ pub fn replan(args: ReplanArgs) -> anyhow::Result<ExitCode> {
     report_out(&report, planner.graph(), args.plan.json)
 }
 
-/// Prints a report (JSON or the summary) and turns its status into the exit code: 1 when it
-/// is infeasible or has no plan.
+/// Prints a report (JSON or the summary) and turns its status into the exit code: 130 when it
+/// was interrupted (Ctrl-C), else 1 when it is infeasible or has no plan.
 fn report_out(
     report: &agvplan::planning::SolveReport,
     graph: &agvplan::graph::Graph,
@@ -294,6 +301,7 @@ fn report_out(
         print!("{}", report.summary(graph));
     }
     Ok(match (report.status, &report.plan) {
+        (agvplan::planning::SolveStatus::Interrupted, _) => ExitCode::from(130),
         (agvplan::planning::SolveStatus::Infeasible, _) | (_, None) => ExitCode::from(1),
         _ => ExitCode::SUCCESS,
     })

@@ -281,6 +281,7 @@ fn run_instance(
                 status: match report.status {
                     SolveStatus::Optimal => "optimal",
                     SolveStatus::TimeLimit => "time-limit",
+                    SolveStatus::Interrupted => "interrupted",
                     SolveStatus::MemoryLimit => "memory-limit",
                     SolveStatus::Infeasible => "infeasible",
                 }

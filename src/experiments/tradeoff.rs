@@ -73,7 +73,7 @@ fn curve_rows(graph: &Graph, instance: &Instance, learners: &Learners) -> Result
                 preference: f64::INFINITY,
             },
             limit,
-            None,
+            crate::cancel::Until::never(),
         )?;
         let front = complete(outcome, limit, Bounds::NONE)?;
         for budget in BUDGETS {

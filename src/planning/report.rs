@@ -40,6 +40,9 @@ pub enum SolveStatus {
     MemoryLimit,
     /// No walk satisfies the mission; `infeasible_reason` says why.
     Infeasible,
+    /// The solve was asked to stop (its cancel token, or Ctrl-C) before it proved its plan:
+    /// the plan (if any) is the best incumbent, not proven.
+    Interrupted,
 }
 
 /// Outcome of one stage.
@@ -353,6 +356,7 @@ impl SolveReport {
             SolveStatus::TimeLimit => "time limit reached (best incumbent, not proven optimal)",
             SolveStatus::MemoryLimit => "memory limit reached (best incumbent, not proven optimal)",
             SolveStatus::Infeasible => "infeasible",
+            SolveStatus::Interrupted => "interrupted (best incumbent, not proven optimal)",
         };
         let _ = writeln!(s, "status: {status}");
         let _ = writeln!(

@@ -2,8 +2,10 @@
 //! hyper-parameters before `fit`).
 
 pub use super::model::formulation::ConnectivityChoice;
+use crate::cancel::{CancelToken, Until};
 use crate::error::{Error, Result};
 use serde::Serialize;
+use std::time::{Duration, Instant};
 
 /// The default distance slack of [`Objective::Lex`]: 0, the exact lexicographic optimum.
 pub const DEFAULT_EPS: f64 = 0.0;
@@ -148,6 +150,11 @@ pub struct SolveSettings {
     /// reaching it, `auto` switches from the DP to the reduced MILP; a branch and cut stops with
     /// its best tour and bound (status `memory-limit`); a front stops with the points proven.
     pub memory_limit: u64,
+    /// A cancel token of the caller's [`crate::cancel::CancelSource`]: when it cancels, the
+    /// solve stops as at its time limit and reports `interrupted`. Default: none (only the
+    /// process-wide request of [`crate::interrupt`] stops it early).
+    #[serde(skip)]
+    pub cancel: Option<CancelToken>,
 }
 
 /// The default memory budget: the run's ([`crate::memory::limit`]; unless set, half the
@@ -202,6 +209,7 @@ impl Default for SolveSettings {
             connectivity: ConnectivityChoice::Auto,
             memory_limit: default_memory_limit(),
             probe: Probe::Greedy,
+            cancel: None,
         }
     }
 }
@@ -273,6 +281,20 @@ impl SolveSettings {
     pub fn connectivity(mut self, c: ConnectivityChoice) -> Self {
         self.connectivity = c;
         self
+    }
+
+    /// Sets the cancel token.
+    pub fn cancel(mut self, token: Option<CancelToken>) -> Self {
+        self.cancel = token;
+        self
+    }
+
+    /// When a solve started at `started` must stop: its time limit and its cancel token.
+    pub fn until(&self, started: Instant) -> Until {
+        let at = self
+            .time_limit
+            .map(|t| started + Duration::from_secs_f64(t));
+        Until::new(at, self.cancel)
     }
 
     /// Sets the probe of [`Objective::Probe`].

@@ -11,9 +11,10 @@ use super::engines::stages::run_stages;
 use super::front::{Bounds, Front, FrontStatus};
 use super::reduction::lex_trees::LexTrees;
 use super::reduction::pieces::PieceCache;
-use super::report::SolveReport;
+use super::report::{SolveReport, SolveStatus};
 use super::settings::{default_memory_limit, CheckedSettings, Engine, SolveSettings};
 use super::validation::{validate, Requirements};
+use crate::cancel::{CancelToken, Until};
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::mission::Mission;
@@ -52,7 +53,26 @@ pub fn solve_cached(
     checked: &CheckedSettings,
     cache: Option<&mut PieceCache>,
 ) -> Result<SolveReport> {
-    crate::interrupt::guarded(|| solve_uninterrupted(graph, mission, checked, cache))
+    let started = Instant::now();
+    let until = checked.get().until(started);
+    let _running = crate::interrupt::enter();
+    if until.cancelled() {
+        return Err(Error::Interrupted);
+    }
+    let outcome = solve_uninterrupted(graph, mission, checked, cache, started, until);
+    if !until.cancelled() {
+        return outcome;
+    }
+    // Asked to stop: the best plan found, said to be interrupted (a proven one stays proven);
+    // a search that stopped without one has nothing to return.
+    let mut report = outcome.map_err(|_| Error::Interrupted)?;
+    if report.status == SolveStatus::TimeLimit {
+        report.status = SolveStatus::Interrupted;
+        report
+            .notes
+            .push("asked to stop before the time limit: the best walk found by then".into());
+    }
+    Ok(report)
 }
 
 fn solve_uninterrupted(
@@ -60,9 +80,10 @@ fn solve_uninterrupted(
     mission: &Mission,
     checked: &CheckedSettings,
     cache: Option<&mut PieceCache>,
+    started: Instant,
+    deadline: Until,
 ) -> Result<SolveReport> {
     let settings = checked.get();
-    let started = Instant::now();
     check_mission(graph, mission)?;
     if settings.objective.needs_preferences() {
         require_preferences(graph, &format!("objective {}", settings.objective.name()))?;
@@ -96,9 +117,6 @@ fn solve_uninterrupted(
             ),
         });
     }
-    let deadline = settings
-        .time_limit
-        .map(|t| started + Duration::from_secs_f64(t));
     match report.engine {
         Engine::ScalarDp => solve_scalar_dp(graph, mission, settings, &mut report)?,
         Engine::Dp => {
@@ -176,7 +194,7 @@ fn reduced_or_full(
     graph: &Graph,
     mission: &Mission,
     settings: &SolveSettings,
-    deadline: Option<Instant>,
+    deadline: Until,
     cache: Option<&mut PieceCache>,
     report: &mut SolveReport,
 ) -> Result<()> {
@@ -205,7 +223,7 @@ fn run_full(
     graph: &Graph,
     mission: &Mission,
     settings: &SolveSettings,
-    deadline: Option<Instant>,
+    deadline: Until,
     report: &mut SolveReport,
 ) -> Result<()> {
     let mut run = MilpRun::new(graph, mission, settings, deadline);
@@ -292,7 +310,7 @@ pub fn pareto_front_with(
     method: FrontMethod,
     memory_limit: u64,
 ) -> Result<Front> {
-    pareto_front_within(graph, mission, method, memory_limit, None)
+    pareto_front_within(graph, mission, method, memory_limit, None, None)
 }
 
 /// As [`pareto_front_with`], stopping after `time_limit` seconds (reading aside): then the
@@ -305,9 +323,13 @@ pub fn pareto_front_within(
     method: FrontMethod,
     memory_limit: u64,
     time_limit: Option<f64>,
+    cancel: Option<CancelToken>,
 ) -> Result<Front> {
-    crate::interrupt::guarded(|| {
-        front_uninterrupted(graph, mission, method, memory_limit, time_limit)
+    let started = Instant::now();
+    let at = time_limit.map(|t| started + Duration::from_secs_f64(t.max(0.0)));
+    let until = Until::new(at, cancel);
+    crate::interrupt::guarded(until, || {
+        front_uninterrupted(graph, mission, method, memory_limit, started, until)
     })
 }
 
@@ -316,10 +338,9 @@ fn front_uninterrupted(
     mission: &Mission,
     method: FrontMethod,
     memory_limit: u64,
-    time_limit: Option<f64>,
+    started: Instant,
+    deadline: Until,
 ) -> Result<Front> {
-    let started = std::time::Instant::now();
-    let deadline = time_limit.map(|t| started + std::time::Duration::from_secs_f64(t.max(0.0)));
     check_mission(graph, mission)?;
     require_preferences(graph, "a Pareto front")?;
     if let Some(v) = mission.unreachable_node(graph) {
@@ -354,10 +375,13 @@ fn front_uninterrupted(
             },
         }
     } else {
-        let left = deadline.map(|d| d.saturating_duration_since(std::time::Instant::now()));
+        let left = deadline
+            .at()
+            .map(|d| d.saturating_duration_since(Instant::now()));
         let settings = SolveSettings::default()
             .lp_bound(crate::planning::LpBound::Never)
-            .time_limit(left.map(|l| l.as_secs_f64()));
+            .time_limit(left.map(|l| l.as_secs_f64()))
+            .cancel(deadline.token());
         front_by_epsilon_constraint(graph, mission, &settings)?
     };
     for p in &front.points {

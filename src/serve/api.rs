@@ -2,12 +2,14 @@
 //! `{"error": message}` with a 4xx for bad requests and a 500 for the server's own failures.
 
 use super::catalog::Catalog;
+use super::export::ExportFormat;
 use super::request::PlanRequest;
 use super::{ServeConfig, MAX_BODY, MAX_DEPTH};
+use crate::cancel::{CancelSource, CancelToken};
 use crate::error::Error;
 use crate::planning::front::MarkedFront;
 use crate::planning::settings::DEFAULT_EPS;
-use crate::planning::{pareto_front_within, solve, FrontMethod};
+use crate::planning::{pareto_front_within, solve, FrontMethod, Replanner};
 use axum::body::Bytes;
 use axum::extract::{DefaultBodyLimit, Path, State as Extract};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
@@ -63,6 +65,9 @@ pub fn router(state: State) -> Router {
         .route("/api/graphs/{name}", get(graph))
         .route("/api/plan", post(plan))
         .route("/api/front", post(front))
+        .route("/api/replan", post(replan))
+        .route("/api/graphs/{name}/map.svg", get(graph_map))
+        .route("/api/export/{format}", post(export_file))
         .route("/api/openapi.json", get(openapi))
         .layer(DefaultBodyLimit::max(MAX_BODY))
         .with_state(Arc::new(state))
@@ -143,32 +148,115 @@ async fn graph(
 ) -> Answer {
     authorize(&s, &headers)?;
     let shared = s.clone();
-    run(&s, move || {
+    run(&s, move |_| {
         let doc = shared.catalog.graph(&name)?;
-        Ok(graph_json(&name, &doc.graph))
+        let frame = super::export::graph_frame(&doc)?.map(|(_, f)| f);
+        Ok(graph_json(&name, &doc.graph, frame))
     })
     .await
+    .map(Json)
+}
+
+/// `GET /api/graphs/{name}/map.svg`: the graph's map (hillshade and edges), drawn as the
+/// report draws it; 404 for a graph without a terrain.
+async fn graph_map(
+    Extract(s): Extract<Shared>,
+    headers: HeaderMap,
+    Path(name): Path<String>,
+) -> Result<Response, ApiError> {
+    authorize(&s, &headers)?;
+    let shared = s.clone();
+    let svg = run(&s, move |_| {
+        super::export::map(&*shared.catalog.graph(&name)?)
+    })
+    .await?;
+    Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
+}
+
+/// `POST /api/export/{format}`: the current plan (or replan) as a file the command line
+/// writes: `geojson`, `nav2-route`, `nav2-graph`, `report`, `plan`.
+async fn export_file(
+    Extract(s): Extract<Shared>,
+    headers: HeaderMap,
+    Path(format): Path<String>,
+    body: Bytes,
+) -> Result<Response, ApiError> {
+    authorize(&s, &headers)?;
+    let format = ExportFormat::parse(&format).map_err(ApiError::from)?;
+    let request: PlanRequest = parse_body(&body)?;
+    let shared = s.clone();
+    let bytes = run(&s, move |cancel| {
+        let mut job = shared.job(&request)?;
+        job.settings.cancel = Some(cancel);
+        let doc = shared.catalog.graph(&request.graph)?;
+        super::export::export(format, &request, job, &doc)
+    })
+    .await?;
+    let (media, file) = format.file();
+    let disposition = format!("attachment; filename=\"{file}\"");
+    Ok((
+        [
+            (header::CONTENT_TYPE, media.to_string()),
+            (header::CONTENT_DISPOSITION, disposition),
+        ],
+        bytes,
+    )
+        .into_response())
 }
 
 /// `POST /api/plan`: the object `agvplan solve --json` prints on the same input.
 async fn plan(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> Answer {
     authorize(&s, &headers)?;
-    let request: PlanRequest = parse_body(&body)?;
+    let request = plan_body(&body)?;
     let shared = s.clone();
-    run(&s, move || {
-        let job = shared.job(&request)?;
+    run(&s, move |cancel| {
+        let mut job = shared.job(&request)?;
+        job.settings.cancel = Some(cancel);
         let report = solve(&job.graph, &job.mission, &job.settings)?;
         Ok(report.to_json(&job.graph))
     })
     .await
+    .map(Json)
+}
+
+/// `POST /api/replan`: the object `agvplan replan --start ... --json` prints on the same
+/// input: the mission planned from `start`, then the changes applied and the rest planned
+/// from `current` by the [`crate::planning::Replanner`], reusing the first plan's searches.
+async fn replan(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> Answer {
+    authorize(&s, &headers)?;
+    let request: PlanRequest = parse_body(&body)?;
+    let shared = s.clone();
+    run(&s, move |cancel| {
+        let mut job = shared.job(&request)?;
+        let changes = request.replan_request(&job)?;
+        job.settings.cancel = Some(cancel);
+        let mut planner = Replanner::new(job.graph, &job.settings)?;
+        planner.plan(&job.mission)?;
+        let (_, report) = planner.replan(&changes)?;
+        Ok(report.to_json(planner.graph()))
+    })
+    .await
+    .map(Json)
+}
+
+/// A plan or front request: the replanning fields belong to `/api/replan`.
+fn plan_body(body: &[u8]) -> Result<PlanRequest, ApiError> {
+    let request: PlanRequest = parse_body(body)?;
+    if request.is_replan() {
+        return Err(ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "current, visited, block, recost and add_mandatory belong to /api/replan",
+        ));
+    }
+    Ok(request)
 }
 
 /// `POST /api/front`: the document `agvplan pareto` writes on the same input.
 async fn front(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> Answer {
     authorize(&s, &headers)?;
-    let request: PlanRequest = parse_body(&body)?;
+    let request = plan_body(&body)?;
     let shared = s.clone();
-    run(&s, move || {
+    run(&s, move |cancel| {
         let job = shared.job(&request)?;
         let limit = job.settings.memory_limit;
         let front = pareto_front_within(
@@ -177,12 +265,14 @@ async fn front(Extract(s): Extract<Shared>, headers: HeaderMap, body: Bytes) -> 
             FrontMethod::Auto,
             limit,
             job.settings.time_limit,
+            Some(cancel),
         )?;
         let eps = request.eps.unwrap_or(DEFAULT_EPS);
         let marked = MarkedFront::new(&job.graph, &job.mission, front, eps, job.settings.probe)?;
         Ok(marked.to_json(&job.graph))
     })
     .await
+    .map(Json)
 }
 
 /// `GET /api/openapi.json`.
@@ -192,11 +282,14 @@ async fn openapi(Extract(s): Extract<Shared>, headers: HeaderMap) -> Answer {
 }
 
 /// Runs `work` on the blocking pool within the admission limits: `503` with `Retry-After`
-/// when the queue is full; a panic answers `500` and the server goes on.
-async fn run(
+/// when the queue is full; a panic answers `500` and the server goes on. `work` gets the
+/// request's cancel token: a client that goes away drops this future and with it the
+/// source, which stops the request's solve (and no other); its solve slot is free once the
+/// solve has returned.
+async fn run<T: Send + 'static>(
     s: &Shared,
-    work: impl FnOnce() -> crate::error::Result<Value> + Send + 'static,
-) -> Answer {
+    work: impl FnOnce(CancelToken) -> crate::error::Result<T> + Send + 'static,
+) -> Result<T, ApiError> {
     let Ok(_admitted) = s.admitted.clone().try_acquire_owned() else {
         let mut e = ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
@@ -205,16 +298,20 @@ async fn run(
         e.retry_after = Some(1);
         return Err(e);
     };
-    let _running =
+    let running =
         s.running.clone().acquire_owned().await.map_err(|_| {
             ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "the server is stopping")
         })?;
+    let source = CancelSource::new();
+    let token = source.token();
     let joined = tokio::task::spawn_blocking(move || {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(work))
+        let _running = running;
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(token)))
     })
     .await;
+    drop(source);
     match joined {
-        Ok(Ok(Ok(value))) => Ok(Json(value)),
+        Ok(Ok(Ok(value))) => Ok(value),
         Ok(Ok(Err(e))) => Err(e.into()),
         Ok(Err(_)) | Err(_) => Err(ApiError::new(
             StatusCode::INTERNAL_SERVER_ERROR,
@@ -293,14 +390,21 @@ pub fn json_depth(text: &[u8]) -> usize {
 }
 
 /// A graph for the page: nodes with coordinates, the input's edges by node index.
-fn graph_json(name: &str, g: &crate::graph::Graph) -> Value {
+fn graph_json(
+    name: &str,
+    g: &crate::graph::Graph,
+    frame: Option<crate::plot::frame::MapFrame>,
+) -> Value {
     let position = g.input_node_positions();
     let nodes: Vec<Value> = g
         .node_ids()
         .filter(|&v| !g.is_subdivision(v))
         .map(|v| {
             let c = g.node(v).coords;
-            json!({ "label": g.label(v), "x": c.map(|c| c[0]), "y": c.map(|c| c[1]) })
+            // Where the map draws the node (the report's frame), when the graph has one.
+            let px = frame.zip(c).map(|(f, c)| f.px(c[0], c[1]));
+            json!({ "label": g.label(v), "x": c.map(|c| c[0]), "y": c.map(|c| c[1]),
+                    "px": px.map(|p| [p.0, p.1]) })
         })
         .collect();
     let edges: Vec<Value> = g
@@ -313,6 +417,7 @@ fn graph_json(name: &str, g: &crate::graph::Graph) -> Value {
         "nodes": nodes,
         "edges": edges,
         "preferences": g.has_preferences(),
+        "map": frame.map(|f| { let (w, h) = f.size(); json!({"width": w, "height": h}) }),
     })
 }
 

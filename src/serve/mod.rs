@@ -8,6 +8,7 @@
 
 pub mod api;
 pub mod catalog;
+pub mod export;
 pub mod page;
 pub mod request;
 

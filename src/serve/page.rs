@@ -61,7 +61,12 @@ pub fn openapi() -> Value {
             "oracle": {"type": "boolean"},
             "cost": {"enum": ["expected", "binary", "neglog"]},
             "engine": {"enum": ["auto", "dp", "reduced", "full", "scalar-dp"]},
-            "time_limit": {"type": "number", "exclusiveMinimum": 0}
+            "time_limit": {"type": "number", "exclusiveMinimum": 0},
+            "current": {"type": "string", "description": "replan only: where the vehicle is"},
+            "visited": {"type": "array", "items": {"type": "string"}, "description": "replan only"},
+            "block": {"type": "array", "items": {"type": "string"}, "description": "replan only: edges U:V"},
+            "recost": {"type": "array", "items": {"type": "string"}, "description": "replan only: U:V=COST"},
+            "add_mandatory": {"type": "array", "items": {"type": "string"}, "description": "replan only"}
         }
     });
     let answer = |what: &str| json!({"description": what, "content": {"application/json": {"schema": {"type": "object"}}}});
@@ -75,7 +80,8 @@ pub fn openapi() -> Value {
             "/api/graphs": {"get": {"summary": "graph and model names", "responses": {"200": answer("names")}}},
             "/api/graphs/{name}": {"get": {"summary": "a graph's nodes and edges", "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}], "responses": {"200": answer("the graph"), "4XX": error}}},
             "/api/plan": post("plan a mission", "what `agvplan solve --json` prints"),
-            "/api/front": post("the exact Pareto front", "what `agvplan pareto` writes")
+            "/api/front": post("the exact Pareto front", "what `agvplan pareto` writes"),
+            "/api/replan": post("replan from where the vehicle is, after changes", "what `agvplan replan --start ... --json` prints")
         },
         "components": {
             "schemas": {"PlanRequest": plan_request},

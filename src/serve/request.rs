@@ -7,7 +7,7 @@ use crate::graph::Graph;
 use crate::learn::costs::{apply_model, apply_oracle, CostKind};
 use crate::learn::Predict;
 use crate::mission::{MandatorySpec, Mission};
-use crate::planning::{Engine, Objective, Probe, SolveSettings};
+use crate::planning::{Changes, Engine, Objective, Probe, ReplanRequest, SolveSettings};
 use crate::sim::{FailureModel, Weather};
 use serde::Deserialize;
 
@@ -21,8 +21,9 @@ pub enum MandatoryField {
     Labels(Vec<String>),
 }
 
-/// The body of `POST /api/plan` and `POST /api/front` (every field as the command line's flag
-/// of the same name; unknown fields are refused).
+/// The body of `POST /api/plan`, `POST /api/front` and `POST /api/replan` (every field as the
+/// command line's flag of the same name; unknown fields are refused; the replanning fields
+/// only in a replan).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlanRequest {
@@ -65,6 +66,21 @@ pub struct PlanRequest {
     /// Seconds; at most the server's `--time-limit`, which is also the default.
     #[serde(default)]
     pub time_limit: Option<f64>,
+    /// Replan: where the vehicle is now (the mission is planned from `start` first).
+    #[serde(default)]
+    pub current: Option<String>,
+    /// Replan: the mandatory nodes already visited.
+    #[serde(default)]
+    pub visited: Vec<String>,
+    /// Replan: edges that can no longer be used, each `U:V`.
+    #[serde(default)]
+    pub block: Vec<String>,
+    /// Replan: new preferences, each `U:V=COST`.
+    #[serde(default)]
+    pub recost: Vec<String>,
+    /// Replan: mandatory nodes added.
+    #[serde(default)]
+    pub add_mandatory: Vec<String>,
 }
 
 /// A request checked: what one solve needs.
@@ -129,6 +145,69 @@ impl PlanRequest {
             graph,
             mission,
             settings,
+        })
+    }
+
+    /// Whether any replanning field is set.
+    pub fn is_replan(&self) -> bool {
+        self.current.is_some()
+            || !(self.visited.is_empty()
+                && self.block.is_empty()
+                && self.recost.is_empty()
+                && self.add_mandatory.is_empty())
+    }
+
+    /// The replanning request on `job` (checked from this request), as `agvplan replan` makes
+    /// it from its flags.
+    pub fn replan_request(&self, job: &PlanJob) -> Result<ReplanRequest> {
+        let current = self.current.clone().ok_or_else(|| {
+            Error::setting("current", "a replan needs the node the vehicle is at")
+        })?;
+        let edges = job.graph.edge_count();
+        for (field, n) in [("block", self.block.len()), ("recost", self.recost.len())] {
+            if n > edges {
+                return Err(Error::setting(
+                    field,
+                    format!("{n} edges, more than the graph's {edges}"),
+                ));
+            }
+        }
+        let nodes = job.graph.node_count();
+        for (field, n) in [
+            ("visited", self.visited.len()),
+            ("add_mandatory", self.add_mandatory.len()),
+        ] {
+            if n > nodes {
+                return Err(Error::setting(
+                    field,
+                    format!("{n} labels, more than the graph's {nodes} nodes"),
+                ));
+            }
+        }
+        let changes = Changes {
+            blocked: self
+                .block
+                .iter()
+                .map(|b| Changes::parse_edge(b))
+                .collect::<Result<_>>()?,
+            recost: self
+                .recost
+                .iter()
+                .map(|r| Changes::parse_recost(r))
+                .collect::<Result<_>>()?,
+            new_mandatory: self.add_mandatory.clone(),
+        };
+        Ok(ReplanRequest {
+            current,
+            end: self.end.clone(),
+            mandatory: job
+                .mission
+                .mandatory
+                .iter()
+                .map(|&v| job.graph.label(v).to_string())
+                .collect(),
+            visited: self.visited.clone(),
+            changes,
         })
     }
 

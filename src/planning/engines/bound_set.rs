@@ -47,7 +47,7 @@ pub(crate) fn supported_points(
     trees: &LexTrees,
     max_solves: usize,
     bounds: Bounds,
-    deadline: Option<std::time::Instant>,
+    deadline: crate::cancel::Until,
 ) -> Option<SupportedPoints> {
     let point = |walk: Vec<NodeId>| {
         let (distance, preference) = sums(graph, &walk);
@@ -69,7 +69,7 @@ pub(crate) fn supported_points(
         let mut found = vec![last];
         let mut solves = 0;
         while let Some((a, b)) = stack.pop() {
-            if solves >= max_solves || crate::interrupt::should_stop(deadline) {
+            if solves >= max_solves || deadline.passed() {
                 break;
             }
             if a.distance >= bounds.distance || b.preference >= bounds.preference {

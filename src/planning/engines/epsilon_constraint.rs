@@ -33,9 +33,7 @@ pub(crate) fn front_by_epsilon_constraint(
     settings: &SolveSettings,
 ) -> Result<Front> {
     let started = Instant::now();
-    let deadline = settings
-        .time_limit
-        .map(|t| started + std::time::Duration::from_secs_f64(t));
+    let deadline = settings.until(started);
     let mut run = ReducedRun::new(graph, mission, settings, deadline, None);
     let mut points: Vec<FrontPoint> = Vec::new();
     let mut cap = f64::INFINITY;

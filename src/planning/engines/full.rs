@@ -5,6 +5,7 @@
 
 use super::lp_bound::StageLp;
 use super::stages::{StageResult, StageSolution, StageSolver};
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -26,7 +27,7 @@ pub(crate) struct MilpRun<'a> {
     mission: &'a Mission,
     settings: &'a SolveSettings,
     connectivity: Connectivity,
-    deadline: Option<Instant>,
+    deadline: Until,
     /// Cut sets found so far (cut rounds); valid for every stage.
     cuts: Vec<Vec<NodeId>>,
 }
@@ -36,7 +37,7 @@ impl<'a> MilpRun<'a> {
         graph: &'a Graph,
         mission: &'a Mission,
         settings: &'a SolveSettings,
-        deadline: Option<Instant>,
+        deadline: Until,
     ) -> Self {
         let connectivity = settings.connectivity.resolve(mission.targets().count());
         Self {
@@ -51,6 +52,7 @@ impl<'a> MilpRun<'a> {
 
     fn remaining(&self) -> Option<f64> {
         self.deadline
+            .at()
             .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
     }
 

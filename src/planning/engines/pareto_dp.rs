@@ -19,6 +19,7 @@
 
 use super::bound_set::{may_improve, nadirs, supported_points, SupportedPoints};
 use crate::algo::pareto_dijkstra::{ParetoPaths, Stopped};
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -27,7 +28,6 @@ use crate::planning::reduction::lex_trees::LexTrees;
 use crate::planning::reduction::piece_boxes::FrontBoxes;
 use crate::planning::reduction::pieces::ParetoTrees;
 use rayon::prelude::*;
-use std::time::Instant;
 
 /// Largest number of targets (mandatory nodes besides the start) the DP accepts.
 pub(crate) const MAX_TARGETS: usize = 20;
@@ -200,7 +200,7 @@ pub(crate) fn front_within(
     lex: &LexTrees,
     bounds: Bounds,
     memory_limit: u64,
-    deadline: Option<Instant>,
+    deadline: Until,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
     let supported = supported_points(graph, mission, lex, SUPPORTED_SOLVES, bounds, deadline)
@@ -264,7 +264,7 @@ pub(crate) fn front_from_trees(
     mission: &Mission,
     bounds: Bounds,
     memory_limit: u64,
-    deadline: Option<Instant>,
+    deadline: Until,
 ) -> Result<DpOutcome> {
     check_targets(mission)?;
     let supported = supported_points(graph, mission, lex, SUPPORTED_SOLVES, bounds, deadline)
@@ -279,11 +279,11 @@ fn front_with_supported(
     mission: &Mission,
     bounds: Bounds,
     memory_limit: u64,
-    deadline: Option<Instant>,
+    deadline: Until,
     supported: SupportedPoints,
 ) -> Result<DpOutcome> {
     let started = std::time::Instant::now();
-    let out_of_time = || crate::interrupt::should_stop(deadline);
+    let out_of_time = || deadline.passed();
     let incumbents: Vec<FrontPoint> = supported
         .points
         .iter()

@@ -53,9 +53,7 @@ pub(crate) fn solve_pareto(
     let mut reused = None;
     // With a cache, unbounded searches (reusable later); without, bounded ones (faster).
     let limit = settings.memory_limit;
-    let deadline = settings
-        .time_limit
-        .map(|t| started + std::time::Duration::from_secs_f64(t));
+    let deadline = settings.until(started);
     let mut timed_out = false;
     // The terminals' trees, shared by the scalar optimum, the supported points and the
     // searches' bounds.
@@ -64,7 +62,7 @@ pub(crate) fn solve_pareto(
     let mut front_within = |b: Bounds| -> Result<Front> {
         let outcome = match cache.as_deref_mut() {
             Some(c) => {
-                let trees = ParetoTrees::cached(graph, mission, c, limit)?;
+                let trees = ParetoTrees::cached(graph, mission, c, limit, deadline)?;
                 reused = Some(trees.reused);
                 front_from_trees(graph, lex, &trees, mission, b, limit, deadline)?
             }

@@ -12,6 +12,7 @@ use super::stage_memory::{criterion_of, PairBounds, PieceRoot, PreviousStage};
 use super::stages::{StageResult, StageSolution, StageSolver};
 use super::uncapped_tour::{available, least_distance_steps, stage_bound, tour_values, PairCosts};
 use crate::algo::Lex;
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::mission::Mission;
@@ -35,7 +36,7 @@ pub(crate) struct ReducedRun<'a> {
     graph: &'a Graph,
     mission: &'a Mission,
     settings: &'a SolveSettings,
-    deadline: Option<Instant>,
+    deadline: Until,
     cache: Option<&'a mut PieceCache>,
     cuts: Vec<Cut>,
     /// Least-cost pieces, by the objective they were built for.
@@ -62,7 +63,7 @@ impl<'a> ReducedRun<'a> {
         graph: &'a Graph,
         mission: &'a Mission,
         settings: &'a SolveSettings,
-        deadline: Option<Instant>,
+        deadline: Until,
         cache: Option<&'a mut PieceCache>,
     ) -> Self {
         Self {
@@ -90,6 +91,7 @@ impl<'a> ReducedRun<'a> {
 
     fn remaining(&self) -> Option<f64> {
         self.deadline
+            .at()
             .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
     }
 
@@ -129,8 +131,8 @@ impl<'a> ReducedRun<'a> {
         if !fits {
             let limit = self.settings.memory_limit;
             let trees = match self.cache.as_deref_mut() {
-                Some(cache) => ParetoTrees::cached(g, m, cache, limit)?,
-                None => ParetoTrees::compute(g, m, bound, limit)?,
+                Some(cache) => ParetoTrees::cached(g, m, cache, limit, self.deadline)?,
+                None => ParetoTrees::compute(g, m, bound, limit, self.deadline)?,
             };
             self.reused_searches += trees.reused;
             let searched = if self.cache.is_some() {
@@ -333,12 +335,7 @@ impl StageSolver for ReducedRun<'_> {
         let lp = self.start_lp_bound(&tg, objective, &model_caps, &excluded);
         // A local search gets at most a third of the time left, the 1-tree bound a twentieth;
         // the search the rest.
-        let until = |part: u32| {
-            self.deadline.map(|d| {
-                let now = Instant::now();
-                now + d.saturating_duration_since(now) / part
-            })
-        };
+        let until = |part: u32| self.deadline.share(part);
         let uncapped = model_caps.is_empty().then(|| PairCosts::new(&tg, &tour));
         let first_order = uncapped.as_ref().map(|p| p.first_order(until(3)));
         let start = match (&uncapped, &first_order) {
@@ -349,16 +346,17 @@ impl StageSolver for ReducedRun<'_> {
                 .filter(|x| satisfies_strictly(&tour.model, x)),
             _ => self.start_tour(&tg, &tour, &model_caps),
         };
-        report.first_tour = start
-            .as_ref()
-            .filter(|_| uncapped.is_some())
-            .map(|x| FirstTourReport {
-                objective: tour.model.objective.eval(x),
-                seconds: started.elapsed().as_secs_f64(),
-            });
+        report.first_tour =
+            start
+                .as_ref()
+                .filter(|_| uncapped.is_some())
+                .map(|x| FirstTourReport {
+                    objective: tour.model.objective.eval(x),
+                    seconds: started.elapsed().as_secs_f64(),
+                });
         // The stage's bound if a time limit stops the root LP (without one the search ends
         // proven, or at the memory limit).
-        report.one_tree = match (&uncapped, &start, self.deadline) {
+        report.one_tree = match (&uncapped, &start, self.deadline.at()) {
             (Some(pairs), Some(x), Some(_)) => pairs.one_tree_report(&tour, x, until(20)),
             _ => None,
         };

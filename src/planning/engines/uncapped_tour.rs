@@ -11,6 +11,7 @@
 
 use crate::algo::local_search::{good_order, improve_order, Ends};
 use crate::algo::one_tree::{one_tree_bound, OneTreeBound};
+use crate::cancel::Until;
 use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use crate::planning::report::OneTreeReport;
@@ -55,7 +56,7 @@ impl PairCosts {
 
     /// A local-search order of the terminals (start first, see [`good_order`]), stopping
     /// early at `until`.
-    pub(crate) fn first_order(&self, until: Option<Instant>) -> Vec<usize> {
+    pub(crate) fn first_order(&self, until: Until) -> Vec<usize> {
         let kicks = KICKS_PER_TERMINAL * self.n;
         good_order(self.n, self.ends, |a, b| self.cost(a, b), kicks, 0, until)
     }
@@ -69,7 +70,7 @@ impl PairCosts {
         tour: &TourModel,
         root: &RootLp,
         order: &[usize],
-        until: Option<Instant>,
+        until: Until,
     ) -> Vec<usize> {
         let n = self.n;
         let reduced = pair_minimum(tg, tour, |c| {
@@ -105,11 +106,7 @@ impl PairCosts {
 
     /// Held and Karp's 1-tree bound on the stage ([`one_tree_bound`]), scaled by `upper`, the
     /// value of a tour; stopping early at `until`.
-    pub(crate) fn one_tree_bound(
-        &self,
-        upper: f64,
-        until: Option<Instant>,
-    ) -> Option<OneTreeBound> {
+    pub(crate) fn one_tree_bound(&self, upper: f64, until: Until) -> Option<OneTreeBound> {
         let cost = |a: usize, b: usize| self.cost(a, b);
         one_tree_bound(self.n, self.ends, cost, upper, ONE_TREE_ITERATIONS, until)
     }
@@ -119,7 +116,7 @@ impl PairCosts {
         &self,
         tour: &TourModel,
         x: &[f64],
-        until: Option<Instant>,
+        until: Until,
     ) -> Option<OneTreeReport> {
         let started = Instant::now();
         let b = self.one_tree_bound(tour.model.objective.eval(x), until)?;
@@ -300,10 +297,10 @@ mod tests {
                     .unwrap();
             assert_eq!(solved.status, MilpStatus::Optimal);
             let optimum = solved.objective.unwrap();
-            let first = pairs.first_order(None);
+            let first = pairs.first_order(Until::never());
             let x = pairs.values(&tg, &tour, &first).unwrap();
             let b = pairs
-                .one_tree_bound(tour.model.objective.eval(&x), None)
+                .one_tree_bound(tour.model.objective.eval(&x), Until::never())
                 .expect("a complete graph holds 1-trees");
             assert!(
                 b.bound <= optimum + 1e-9,
@@ -325,14 +322,14 @@ mod tests {
             let tg = random_tour(seed, 60, closed);
             let tour = compile(&tg, StageObjective::Distance, &[], &[]);
             let pairs = PairCosts::new(&tg, &tour);
-            let first = pairs.first_order(None);
+            let first = pairs.first_order(Until::never());
             let limits = SearchLimits {
                 node_limit: Some(1),
                 ..SearchLimits::default()
             };
             let at_root = branch_and_cut(&tg, &tour, &mut Vec::new(), None, &limits).unwrap();
             let root = at_root.root.expect("the root LP is solved");
-            let polished = pairs.polished_order(&tg, &tour, &root, &first, None);
+            let polished = pairs.polished_order(&tg, &tour, &root, &first, Until::never());
             let value = |order: &[usize]| -> f64 {
                 let x = pairs
                     .values(&tg, &tour, order)
@@ -351,7 +348,7 @@ mod tests {
             // The same for the same input.
             assert_eq!(
                 polished,
-                pairs.polished_order(&tg, &tour, &root, &first, None)
+                pairs.polished_order(&tg, &tour, &root, &first, Until::never())
             );
         }
     }

@@ -17,6 +17,7 @@ use crate::algo::label_budget::LabelBudget;
 use crate::algo::pareto_dijkstra::{
     pareto_paths, pareto_paths_to, ParetoPaths, Stopped, TargetBounds,
 };
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::{Graph, NodeId};
 use crate::mission::Mission;
@@ -48,18 +49,20 @@ impl ParetoTrees {
 
     /// Runs a search from the start and from each target; labels beyond `max_distance` are
     /// not created (exact for every walk of distance at most `max_distance`). An error if the
-    /// searches would hold more than `memory_limit` bytes of labels.
+    /// searches would hold more than `memory_limit` bytes of labels, or `cancel` stops them
+    /// (read for its cancel token only: these searches have no deadline).
     pub fn compute(
         graph: &Graph,
         mission: &Mission,
         max_distance: f64,
         memory_limit: u64,
+        cancel: Until,
     ) -> Result<ParetoTrees> {
         let scope = SearchScope {
             lex: None,
             max_distance,
             front: None,
-            until: None,
+            until: cancel.with_at(None),
             memory_limit,
         };
         Self::build(graph, mission, scope, None).map_err(over_budget)
@@ -75,7 +78,7 @@ impl ParetoTrees {
         lex: &LexTrees,
         max_distance: f64,
         front: Option<&FrontBoxes>,
-        until: Option<Instant>,
+        until: Until,
         memory_limit: u64,
     ) -> std::result::Result<ParetoTrees, Stopped> {
         let scope = SearchScope {
@@ -89,18 +92,20 @@ impl ParetoTrees {
     }
 
     /// As [`ParetoTrees::compute`] without a bound, taking still-valid searches from `cache`
-    /// and storing the new ones there (the new ones within `memory_limit` bytes of labels).
+    /// and storing the new ones there (the new ones within `memory_limit` bytes of labels; a
+    /// search that `cancel` stopped is not stored).
     pub fn cached(
         graph: &Graph,
         mission: &Mission,
         cache: &mut PieceCache,
         memory_limit: u64,
+        cancel: Until,
     ) -> Result<ParetoTrees> {
         let scope = SearchScope {
             lex: None,
             max_distance: f64::INFINITY,
             front: None,
-            until: None,
+            until: cancel.with_at(None),
             memory_limit,
         };
         Self::build(graph, mission, scope, Some(cache)).map_err(over_budget)
@@ -184,6 +189,7 @@ impl ParetoTrees {
                     source,
                     cost,
                     max_distance,
+                    until,
                     &budget,
                 )?);
                 if let Some(c) = cache.as_deref_mut() {
@@ -230,7 +236,7 @@ struct SearchScope<'a> {
     lex: Option<&'a LexTrees>,
     max_distance: f64,
     front: Option<&'a FrontBoxes>,
-    until: Option<Instant>,
+    until: Until,
     memory_limit: u64,
 }
 
@@ -312,11 +318,11 @@ impl PieceCache {
     }
 }
 
-/// The error of searches without a deadline that stopped (only their budget can stop them).
+/// The error of searches without a deadline that stopped: their budget, or a cancel request.
 fn over_budget(stopped: Stopped) -> Error {
     match stopped {
         Stopped::Memory(o) => Error::PieceMemoryLimit { limit: o.limit },
-        Stopped::Deadline => Error::Internal("a search without a deadline passed it".into()),
+        Stopped::Deadline => Error::Interrupted,
     }
 }
 
@@ -331,7 +337,7 @@ mod tests {
         let id = |l: &str| g.find(l).unwrap();
         let m = Mission::new(id("a"), id("a"), vec![id("c"), id("d")]);
         let mut cache = PieceCache::new();
-        let first = ParetoTrees::cached(&g, &m, &mut cache, u64::MAX).unwrap();
+        let first = ParetoTrees::cached(&g, &m, &mut cache, u64::MAX, Until::never()).unwrap();
         assert_eq!((first.reused, cache.len()), (0, 3));
         cache.costlier(&[(id("c"), id("b"))]);
         assert!(cache.get(id("a"), &[id("a"), id("d")]).is_some());
@@ -344,6 +350,7 @@ mod tests {
             &Mission::new(id("a"), id("a"), vec![id("d")]),
             &mut cache,
             u64::MAX,
+            Until::never(),
         )
         .unwrap();
         assert_eq!(again.reused, 2);

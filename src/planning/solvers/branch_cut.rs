@@ -25,10 +25,10 @@ use super::node_lp::{CutLp, NodeContext, NodeLp};
 use super::open_nodes::{Node, OpenNodes};
 use super::safe_bound::SafeBound;
 use super::tour_lp::{core_columns, Lp, INTEGRALITY};
+use crate::cancel::Until;
 use crate::error::Result;
 use crate::planning::model::tour::{Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use std::time::Instant;
 
 /// Columns of each terminal in the LP's first core (see [`super::tour_lp`]).
 const CORE_PER_TERMINAL: usize = 10;
@@ -41,7 +41,7 @@ const PURGE_AT_LEAST: usize = 100;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SearchLimits {
     /// No LP solve starts after it.
-    pub deadline: Option<Instant>,
+    pub deadline: Until,
     /// HiGHS threads.
     pub threads: Option<u32>,
     /// Nodes solved at most; a search stopped by it ends `TimeLimit` with `node_limited`.
@@ -253,7 +253,7 @@ impl<'a> Search<'a> {
     fn limit_before(&self) -> Option<Stop> {
         if self.limits.node_limit.is_some_and(|l| self.nodes >= l) {
             Some(Stop::Nodes)
-        } else if crate::interrupt::should_stop(self.limits.deadline) {
+        } else if self.limits.deadline.passed() {
             Some(Stop::Time)
         } else if self.over_memory() {
             Some(Stop::Memory)
@@ -271,7 +271,7 @@ impl<'a> Search<'a> {
     /// then reopened with the bound `proven` its LPs gave, and the search stops).
     fn stopped_inside(&mut self, node: &Node, proven: f64) -> bool {
         let memory = self.stop == Some(Stop::Memory);
-        if !memory && !crate::interrupt::should_stop(self.limits.deadline) {
+        if !memory && !self.limits.deadline.passed() {
             return false;
         }
         self.heap.push(Node {

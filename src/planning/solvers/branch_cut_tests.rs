@@ -23,7 +23,7 @@ fn without_limits(tg: &TerminalGraph, tour: &TourModel) -> BranchCutOutcome {
 fn pricing_reduced_costs_are_highs_reduced_costs() {
     let tg = random_tour(3, 25, true);
     let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-    let mut lp = Lp::new(&tg, &tour, &[], None, None, None).unwrap();
+    let mut lp = Lp::new(&tg, &tour, &[], None, crate::cancel::Until::never(), None).unwrap();
     let LpResult::Optimal {
         objective,
         reduced,
@@ -107,7 +107,7 @@ fn a_root_stopped_before_its_cuts_are_done_keeps_the_bound_its_lp_proved() {
         // the root stops after one solve, with columns outside the core unpriced.
         let coefs = tour.model.dense_objective();
         let core = core_columns(&tg, &tour, &coefs, None, Some(2));
-        let lp = Lp::new(&tg, &tour, &[], None, None, core).unwrap();
+        let lp = Lp::new(&tg, &tour, &[], None, crate::cancel::Until::never(), core).unwrap();
         let room = lp.bytes() + 4 * std::mem::size_of::<Node>() as u64;
         let limits = SearchLimits {
             memory_limit: Some(room),

@@ -9,11 +9,11 @@
 use super::open_nodes::Node;
 use super::safe_bound::SafeBound;
 use super::tour_lp::{Lp, LpResult, INTEGRALITY};
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TerminalSet, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use std::collections::HashMap;
-use std::time::Instant;
 
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
 const MAX_NODE_ROUNDS: usize = 30;
@@ -42,7 +42,7 @@ pub(super) struct CutLp<'a> {
     /// Each cut's index by its sets (they determine its right-hand side).
     index_of: HashMap<Vec<TerminalSet>, usize>,
     /// No LP solve starts after it.
-    deadline: Option<Instant>,
+    deadline: Until,
     /// Bytes the search may hold at most ([`CutLp::bytes`] with its open nodes).
     memory_limit: Option<u64>,
     /// The root's last LP (every column priced), once solved.
@@ -107,7 +107,7 @@ impl<'a> CutLp<'a> {
         tour: &'a TourModel,
         cuts: &'a mut Vec<Cut>,
         lp: Lp,
-        deadline: Option<Instant>,
+        deadline: Until,
         memory_limit: Option<u64>,
     ) -> Self {
         let index_of = cuts
@@ -250,7 +250,7 @@ impl<'a> CutLp<'a> {
         };
         if self.add_cuts(found) > 0 {
             *rounds += 1;
-            let out_of_time = crate::interrupt::should_stop(self.deadline);
+            let out_of_time = self.deadline.passed();
             self.memory_stopped = !out_of_time && self.over_memory(search.open_bytes);
             if out_of_time || self.memory_stopped {
                 // The new rows have no dual yet; the core is that of this solve.

@@ -11,12 +11,12 @@
 //! the core has `O(n)` columns instead of `O(n^2)`, and the cut rows are as much sparser.
 
 use super::cut_sets::CutSets;
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::model::linear::Sense;
 use crate::planning::model::tour::{cut_rhs, Cut, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use highs::HighsModelStatus;
-use std::time::Instant;
 
 /// A value within this of an integer counts as integral (tight, so that rounding an
 /// integral LP point cannot move a cap row by more than rounding noise).
@@ -50,7 +50,7 @@ pub(super) struct Lp {
     pub(super) changed: Vec<usize>,
     pub(super) node_fixes: Vec<(usize, f64, f64)>,
     /// When the whole search must stop: no LP solve starts after it.
-    pub(super) deadline: Option<Instant>,
+    pub(super) deadline: Until,
     /// Whether each column is in the core (the only columns the HiGHS LP holds).
     pub(super) in_core: Vec<bool>,
     /// HiGHS's handle of each row, in the order of `rows`.
@@ -136,7 +136,7 @@ impl Lp {
         tour: &TourModel,
         cuts: &[Cut],
         threads: Option<u32>,
-        deadline: Option<Instant>,
+        deadline: Until,
         core: Option<Vec<bool>>,
     ) -> Result<Lp> {
         let m = &tour.model;
@@ -460,7 +460,7 @@ impl Lp {
     /// numerical trouble) is repeated once from a fresh instance, without the old basis.
     pub(super) fn solve(&mut self) -> Result<LpResult> {
         let deadline = self.deadline;
-        let out_of_time = || crate::interrupt::should_stop(deadline);
+        let out_of_time = || deadline.passed();
         if out_of_time() {
             return Ok(LpResult::TimedOut);
         }
