@@ -7,7 +7,7 @@
 //! One test in this file: its process is otherwise idle, so its CPU time and memory are the
 //! server's.
 
-use agvplan::bench::serve::{exchange, mission_requests};
+use agvplan::bench::serve::{exchange, hostile_requests, mission_requests};
 use agvplan::serve::{serve, ServeConfig};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -34,25 +34,6 @@ fn cpu_seconds() -> f64 {
     let fields: Vec<&str> = after.split_whitespace().collect();
     let ticks: u64 = fields[11].parse::<u64>().unwrap() + fields[12].parse::<u64>().unwrap();
     ticks as f64 / 100.0
-}
-
-/// The hostile requests: malformed, too deep, too big, a path for a name, labels unknown,
-/// weather out of range, a mandatory set larger than the graph.
-fn hostile(k: usize) -> (String, Vec<u8>) {
-    let deep = format!("{}{}", "[".repeat(200), "]".repeat(200));
-    let many: Vec<String> = (0..5000).map(|i| format!("x{i}")).collect();
-    let bodies: Vec<(&str, Vec<u8>)> = vec![
-        ("/api/plan", b"{\"graph\": ".to_vec()),
-        ("/api/plan", deep.into_bytes()),
-        ("/api/plan", vec![b' '; (1 << 20) + 10]),
-        ("/api/plan", json!({"graph": "../etc/passwd", "start": "w0", "end": "w1"}).to_string().into_bytes()),
-        ("/api/plan", json!({"graph": "jacksboro", "start": "<script>alert(1)</script>", "end": "w1"}).to_string().into_bytes()),
-        ("/api/plan", json!({"graph": "jacksboro", "start": "w0", "end": "w1", "model": "model-mlp", "weather": [1e300, 0, 0]}).to_string().into_bytes()),
-        ("/api/front", json!({"graph": "jacksboro", "start": "w0", "end": "w1", "mandatory": many}).to_string().into_bytes()),
-        ("/api/replan", json!({"graph": "jacksboro", "start": "w0", "end": "w1", "block": ["w0"]}).to_string().into_bytes()),
-    ];
-    let (path, body) = &bodies[k % bodies.len()];
-    (path.to_string(), body.clone())
 }
 
 /// A slow request (every node of the terrain graph mandatory), sent and then abandoned.
@@ -106,6 +87,7 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
             costs(&body)
         })
         .collect();
+    let hostile = hostile_requests();
     let (requests, clients) = (2000usize, 16usize);
     let next = AtomicUsize::new(0);
     let (answered, busy, refused) = (
@@ -118,24 +100,24 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
         std::thread::scope(|scope| {
             for client in 0..clients {
                 let (next, answered, busy, refused) = (&next, &answered, &busy, &refused);
-                let (missions, alone) = (&missions, &alone);
+                let (missions, alone, hostile) = (&missions, &alone, &hostile);
                 scope.spawn(move || loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     if i >= requests * (round + 1) / 2 {
                         return;
                     }
                     if i % 20 == 19 {
-                        let (path, body) = hostile(i / 20);
+                        let (path, body) = &hostile[i / 20 % hostile.len()];
                         // Past 1 MiB the server may answer 413 and close before the body is
                         // all sent: the write fails, which is the refusal too.
-                        let (status, text) = match exchange(addr, "POST", &path, &body) {
+                        let (status, text) = match exchange(addr, "POST", path, body) {
                             Err(_) if body.len() > 1 << 20 => (413, Vec::new()),
                             other => other.unwrap(),
                         };
                         assert!(
                             (400..500).contains(&status) || status == 503,
                             "hostile {} got {status}: {}",
-                            i / 20 % 8,
+                            i / 20 % hostile.len(),
                             String::from_utf8_lossy(&text)
                         );
                         refused.fetch_add(1, Ordering::Relaxed);

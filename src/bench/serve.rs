@@ -47,6 +47,7 @@ impl Default for ServeBenchConfig {
 const PLANS_PER_SECOND: f64 = 200.0;
 const PLAN_P99_MS: f64 = 50.0;
 const FRONT_P99_MS: f64 = 300.0;
+const HOSTILE_P99_MS: f64 = 100.0;
 const TARGET_CLIENTS: usize = 4;
 
 /// One level's figures.
@@ -126,12 +127,49 @@ pub fn mission_requests(benchmark: &Path) -> Result<Vec<Value>> {
         .collect())
 }
 
-/// `requests` requests by `clients` clients, each taking the next body in turn.
+/// Hostile requests (path, body): malformed, too deep, too large, a path for a name, markup
+/// for a label, weather out of range, a mandatory set larger than the graph, a replan without
+/// its vehicle. Each must get a 4xx with agvplan's message.
+pub fn hostile_requests() -> Vec<(String, Vec<u8>)> {
+    let deep = format!("{}{}", "[".repeat(200), "]".repeat(200));
+    let many: Vec<String> = (0..5000).map(|i| format!("x{i}")).collect();
+    let plan = |v: Value| v.to_string().into_bytes();
+    vec![
+        ("/api/plan".into(), b"{\"graph\": ".to_vec()),
+        ("/api/plan".into(), deep.into_bytes()),
+        ("/api/plan".into(), vec![b' '; (1 << 20) + 10]),
+        (
+            "/api/plan".into(),
+            plan(json!({"graph": "../etc/passwd", "start": "w0", "end": "w1"})),
+        ),
+        (
+            "/api/plan".into(),
+            plan(json!({"graph": "jacksboro", "start": "<script>alert(1)</script>", "end": "w1"})),
+        ),
+        (
+            "/api/plan".into(),
+            plan(
+                json!({"graph": "jacksboro", "start": "w0", "end": "w1", "model": "model-mlp", "weather": [1e300, 0, 0]}),
+            ),
+        ),
+        (
+            "/api/front".into(),
+            plan(json!({"graph": "jacksboro", "start": "w0", "end": "w1", "mandatory": many})),
+        ),
+        (
+            "/api/replan".into(),
+            plan(json!({"graph": "jacksboro", "start": "w0", "end": "w1", "block": ["w0"]})),
+        ),
+    ]
+}
+
+/// `requests` requests by `clients` clients, each taking the next (path, body) in turn;
+/// `answered` says which statuses count as answers.
 fn level(
     addr: SocketAddr,
     kind: &'static str,
-    path: &str,
-    bodies: &[Vec<u8>],
+    bodies: &[(String, Vec<u8>)],
+    answered: fn(u16) -> bool,
     clients: usize,
     requests: usize,
 ) -> Result<Level> {
@@ -147,8 +185,14 @@ fn level(
                         if i >= requests {
                             return Ok(mine);
                         }
+                        let (path, body) = &bodies[i % bodies.len()];
                         let sent = Instant::now();
-                        let (status, _) = exchange(addr, "POST", path, &bodies[i % bodies.len()])?;
+                        // Past 1 MiB the server may answer 413 and close before the body is
+                        // all sent: the failed write is that refusal.
+                        let status = match exchange(addr, "POST", path, body) {
+                            Err(_) if body.len() > crate::serve::MAX_BODY => 413,
+                            other => other?.0,
+                        };
                         mine.push((status, sent.elapsed().as_secs_f64() * 1e3));
                     }
                 })
@@ -161,14 +205,14 @@ fn level(
     })?;
     let seconds = started.elapsed().as_secs_f64();
     let all: Vec<(u16, f64)> = answers.into_iter().flatten().collect();
-    let mut latencies_ms: Vec<f64> = all.iter().filter(|a| a.0 == 200).map(|a| a.1).collect();
+    let mut latencies_ms: Vec<f64> = all.iter().filter(|a| answered(a.0)).map(|a| a.1).collect();
     latencies_ms.sort_by(f64::total_cmp);
     Ok(Level {
         kind,
         clients,
         ok: latencies_ms.len(),
         busy: all.iter().filter(|a| a.0 == 503).count(),
-        failed: all.iter().filter(|a| a.0 != 200 && a.0 != 503).count(),
+        failed: all.iter().filter(|a| !answered(a.0) && a.0 != 503).count(),
         seconds,
         latencies_ms,
     })
@@ -196,22 +240,29 @@ pub fn run_serve(
     let addr = rx
         .recv_timeout(Duration::from_secs(30))
         .map_err(|_| Error::Internal("the server did not start".into()))?;
-    let plans: Vec<Vec<u8>> = mission_requests(&config.benchmark)?
-        .iter()
-        .map(|v| v.to_string().into_bytes())
-        .collect();
+    let missions = mission_requests(&config.benchmark)?;
+    let on = |path: &str| -> Vec<(String, Vec<u8>)> {
+        missions
+            .iter()
+            .map(|v| (path.to_string(), v.to_string().into_bytes()))
+            .collect()
+    };
+    let (plans, fronts, hostile) = (on("/api/plan"), on("/api/front"), hostile_requests());
     // Warm: the catalog reads the graph and the model on first use.
-    for body in plans.iter().take(4) {
-        exchange(addr, "POST", "/api/plan", body)?;
-        exchange(addr, "POST", "/api/front", body)?;
+    for (plan, front) in plans.iter().zip(&fronts).take(4) {
+        exchange(addr, "POST", &plan.0, &plan.1)?;
+        exchange(addr, "POST", &front.0, &front.1)?;
     }
+    let ok: fn(u16) -> bool = |s| s == 200;
+    let refused: fn(u16) -> bool = |s| (400..500).contains(&s);
     let mut levels = Vec::new();
     for &clients in &config.clients {
-        for (kind, path, n) in [
-            ("plan", "/api/plan", config.plans),
-            ("front", "/api/front", config.fronts),
+        for (kind, bodies, answered, n) in [
+            ("plan", &plans, ok, config.plans),
+            ("front", &fronts, ok, config.fronts),
+            ("hostile", &hostile, refused, config.fronts),
         ] {
-            let l = level(addr, kind, path, &plans, clients, n)?;
+            let l = level(addr, kind, bodies, answered, clients, n)?;
             progress(format!(
                 "{kind} x {clients} clients: {:.0}/s, p50 {:.1} ms, p99 {:.1} ms ({} busy, {} failed)",
                 l.throughput(),
@@ -223,7 +274,7 @@ pub fn run_serve(
             levels.push(l);
         }
     }
-    Ok(report(&levels, config, pool, queue, plans.len()))
+    Ok(report(&levels, config, pool, queue, missions.len()))
 }
 
 fn report(
@@ -237,9 +288,10 @@ fn report(
     let _ = writeln!(s, "# agvplan serve under load\n");
     let _ = writeln!(
         s,
-        "Generated by `agvplan bench serve` (release build): a server in the same process on loopback (pool {pool} solves, queue {queue}: room for every client), and concurrent clients on the same {} cores, each sending the next request as soon as its last is answered, a fresh connection each (`Connection: close`). Requests: the {missions} benchmark missions of `{}` in turn, lex with eps 0.1 on `model-mlp` under each mission's weather (`plan`: `POST /api/plan`; `front`: `POST /api/front`, the exact Pareto front). Latency: from connecting to the last byte of the answer. `busy`: answered 503 (the pool and queue full); `failed`: any other status.\n",
+        "Generated by `agvplan bench serve` (release build): a server in the same process on loopback (pool {pool} solves, queue {queue}: room for every client), and concurrent clients on the same {} cores, each sending the next request as soon as its last is answered, a fresh connection each (`Connection: close`). Requests: the {missions} benchmark missions of `{}` in turn, lex with eps 0.1 on `model-mlp` under each mission's weather (`plan`: `POST /api/plan`; `front`: `POST /api/front`, the exact Pareto front); `hostile`: the {} hostile requests of `bench::serve::hostile_requests` in turn (malformed, too deep, over 1 MiB, a path for a name, markup for a label, weather out of range, a mandatory set larger than the graph, a replan without its vehicle), answered when refused with a 4xx. Latency: from connecting to the last byte of the answer. `busy`: answered 503 (the pool and queue full); `failed`: any other status.\n",
         std::thread::available_parallelism().map_or(1, |n| n.get()),
-        config.benchmark.display()
+        config.benchmark.display(),
+        hostile_requests().len()
     );
     let _ = writeln!(
         s,
@@ -280,9 +332,18 @@ fn report(
         if let Some(f) = at("front") {
             let _ = writeln!(
                 s,
-                "- fronts: p99 {:.2} ms (target under {FRONT_P99_MS:.0} ms: {}).",
+                "- fronts: p99 {:.2} ms (target under {FRONT_P99_MS:.0} ms: {});",
                 f.quantile(0.99),
                 met(f.quantile(0.99) < FRONT_P99_MS)
+            );
+        }
+        if let Some(h) = at("hostile") {
+            let _ = writeln!(
+                s,
+                "- hostile requests: every one refused with a 4xx: {}; p99 {:.2} ms (target under {HOSTILE_P99_MS:.0} ms: {}).",
+                if h.failed == 0 && h.busy == 0 { "yes" } else { "NO" },
+                h.quantile(0.99),
+                met(h.quantile(0.99) < HOSTILE_P99_MS)
             );
         }
     }

@@ -13,7 +13,13 @@ use crate::planning::front::MarkedFront;
 use crate::terrain::Terrain;
 use serde_json::json;
 
-const SCRIPT: &str = include_str!("../../assets/report/report.js");
+/// The report's script: the front chart (shared with the planner page) and the report's own.
+pub const SCRIPT: &str = concat!(
+    include_str!("../../assets/report/front_chart.js"),
+    include_str!("../../assets/report/report.js")
+);
+/// The front chart alone (`frontChart(svg, points, select)`), for the planner page.
+pub const FRONT_CHART_SCRIPT: &str = include_str!("../../assets/report/front_chart.js");
 
 /// The report's HTML.
 pub fn report_html(

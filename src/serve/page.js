@@ -32,7 +32,7 @@ async function init() {
   if (list.graphs.includes("jacksboro")) $("graph").value = "jacksboro";
   if (list.models.includes("model-mlp")) $("model").value = "model-mlp";
   if (hash.get("graph")) $("graph").value = hash.get("graph");
-  for (const id of ["rain", "fog", "wind", "eps", "model", "cost", "objective"]) $(id).oninput = () => { show(); plan(); };
+  for (const id of ["rain", "fog", "wind", "eps", "model", "cost", "objective", "probe", "lambda"]) $(id).oninput = () => { show(); plan(); };
   $("graph").onchange = () => load(false);
   $("reset").onclick = () => { st.start = st.end = st.current = null; st.mandatory = []; st.blocked.clear(); paint(); plan(); };
   $("labels").onchange = () => { setMission($("labels").value.trim().split(/[\s,]+/).filter((x) => x)); plan(); };
@@ -121,6 +121,8 @@ function fillVisited() {
 function request() {
   const r = { graph: $("graph").value, start: st.start, end: st.end, mandatory: st.mandatory,
     objective: $("objective").value, eps: +$("eps").value, cost: $("cost").value };
+  if (r.objective === "probe") r.probe = $("probe").value;
+  if (r.objective === "weighted") r.lambda = Math.max(0, +$("lambda").value || 0);
   const m = $("model").value;
   if (m) { r.weather = [+$("rain").value, +$("fog").value, +$("wind").value]; if (m === "oracle") r.oracle = true; else r.model = m; }
   return r;
@@ -184,23 +186,18 @@ async function download() {
     document.body.appendChild(a); a.click(); a.remove();
   } catch (e) { $("status").textContent = "error: " + e.message; }
 }
+// The front, drawn by the report's chart (frontChart, front_chart.js), with the report's marks.
 function drawFront(f) {
-  const svg = $("front"); svg.textContent = ""; svg.setAttribute("viewBox", "0 0 400 260");
-  const pts = f.points; if (!pts.length) return;
-  const ds = pts.map((p) => p.distance), ps = pts.map((p) => p.preference);
-  const [d0, d1, p0, p1] = [Math.min(...ds), Math.max(...ds), Math.min(...ps), Math.max(...ps)];
-  const x = (d) => 30 + 350 * (d - d0) / Math.max(d1 - d0, 1e-9), y = (p) => 230 - 200 * (p - p0) / Math.max(p1 - p0, 1e-9);
-  el("text", { x: 150, y: 255 }, svg).textContent = "distance \u2192";
-  el("text", { x: 2, y: 14 }, svg).textContent = "preference";
-  pts.forEach((p, i) => {
-    const c = el("circle", { class: "pt", id: "pt-" + i, cx: x(p.distance), cy: y(p.preference), r: 5 }, svg);
-    el("title", {}, c).textContent = p.distance.toFixed(1) + ", " + p.preference.toFixed(4);
-    c.onclick = () => {
-      for (const q of svg.querySelectorAll(".pt")) q.setAttribute("class", "pt");
-      c.setAttribute("class", "pt sel"); drawWalk(p.walk);
-      $("num-distance").textContent = p.distance.toFixed(1);
-      $("num-preference").textContent = p.preference.toFixed(4);
-    };
+  const same = (p, q) => q && p.distance === q.distance && p.preference === q.preference;
+  const pts = f.points.map((p) => Object.assign({}, p, { marks: [["shortest", f.distance_only], ["lex", f.lex?.point], ["probe", f.probe?.point]]
+    .filter(([, q]) => same(p, q)).map(([m]) => m) }));
+  const svg = $("front");
+  frontChart(svg, pts, (i) => {
+    for (const q of svg.querySelectorAll(".pt")) q.classList.remove("selected");
+    $("pt-" + i).classList.add("selected"); drawWalk(pts[i].walk);
+    $("num-distance").textContent = pts[i].distance.toFixed(1);
+    $("num-preference").textContent = pts[i].preference.toFixed(4);
   });
+  pts.forEach((p, i) => { el("title", {}, $("pt-" + i)).textContent = p.distance.toFixed(1) + ", " + p.preference.toFixed(4); });
 }
 init().catch((e) => { $("status").textContent = "error: " + e.message; });

@@ -11,15 +11,17 @@ use std::sync::OnceLock;
 
 /// The page's markup; `__SCRIPT__` and `__CSP__` are filled in.
 const HTML: &str = include_str!("page.html");
-/// The page's script. Everything from the graph (labels) is written with `textContent` or
-/// as an attribute value, never as markup.
+/// The page's own script. Everything from the graph (labels) is written with `textContent`
+/// or as an attribute value, never as markup.
 const SCRIPT: &str = include_str!("page.js");
 
 /// The page and its Content-Security-Policy, made once.
 fn built() -> &'static (String, String) {
     static PAGE: OnceLock<(String, String)> = OnceLock::new();
     PAGE.get_or_init(|| {
-        let script = format!("\n{SCRIPT}\n");
+        // The report's front chart, then the page's script.
+        let chart = crate::plot::report::FRONT_CHART_SCRIPT;
+        let script = format!("\n{chart}\n{SCRIPT}\n");
         let hash = base64::engine::general_purpose::STANDARD.encode(sha2::Sha256::digest(script.as_bytes()));
         let csp = format!(
             "default-src 'none'; script-src 'sha256-{hash}'; style-src 'unsafe-inline'; connect-src 'self'; img-src 'self' data:; base-uri 'none'; form-action 'none'"
