@@ -8,7 +8,7 @@ Run from the repository root after `cargo build --release`:
     python3 scripts/bench_peers.py --only tsplib  # the TSPLIB section only (the rest is kept)
     python3 scripts/bench_peers.py --only lex     # the lex section only (TSPLIB's is kept)
     python3 scripts/bench_peers.py --only tsplib --from-log LOG  # rewrite it from a run's log
-    python3 scripts/bench_peers.py --only lkh [--max-nodes N] [--from-log LOG]
+    python3 scripts/bench_peers.py --only lkh [--min-nodes N] [--max-nodes N] [--from-log LOG[,LOG]]
                                                  # LKH-3 beside agvplan's first tour (scripts/peer_lkh.py)
 It sets up its own virtual environment (target/peers-venv, ortools 9.11.4210, tsplib95 0.7.1; for
 `--only lkh` target/lkh-venv, elkai 2.0.1, tsplib95 0.7.1, numpy 2.4.6).
@@ -288,15 +288,19 @@ def with_tsplib(text, section):
 
 
 def lkh_main(args):
-    """`--only lkh [--max-nodes N] [--from-log LOG]`: the LKH-3 section alone."""
+    """`--only lkh [--min-nodes N] [--max-nodes N] [--from-log LOG[,LOG]]`: the LKH-3 section
+    alone, solved (its rows logged to target/peers/lkh-log-MIN-MAX.jsonl) or rewritten from
+    the logs of runs."""
     import peer_lkh
-    max_nodes = int(args[args.index("--max-nodes") + 1]) if "--max-nodes" in args else 2392
+    value = lambda flag, default: args[args.index(flag) + 1] if flag in args else default
+    min_nodes, max_nodes = int(value("--min-nodes", 0)), int(value("--max-nodes", 2392))
     if "--from-log" in args:
-        rows = [json.loads(l) for l in open(args[args.index("--from-log") + 1]) if l.startswith("{")]
+        rows = [json.loads(l) for f in value("--from-log", "").split(",") for l in open(f) if l.startswith("{")]
+        rows.sort(key=lambda r: (r["nodes"], r["name"]))
     else:
         os.makedirs("target/peers", exist_ok=True)
-        with open("target/peers/lkh-log.jsonl", "w") as log:
-            rows = peer_lkh.run(AGV, TSPLIB_DIR, max_nodes, log)
+        with open(f"target/peers/lkh-log-{min_nodes}-{max_nodes}.jsonl", "w") as log:
+            rows = peer_lkh.run(AGV, TSPLIB_DIR, min_nodes, max_nodes, log)
     out = "results/bench-peers.md"
     old = open(out).read()
     open(out, "w").write(with_section(old, peer_lkh.section(rows, written_by("python3 scripts/bench_peers.py --only lkh"))))

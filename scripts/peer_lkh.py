@@ -85,8 +85,9 @@ def agvplan_first_tour(agv, path):
     return first.get("objective"), first.get("seconds"), v["status"], v["distance"], wall
 
 
-def instances(tsplib_dir, max_nodes):
-    """(name, path, nodes) of every instance up to `max_nodes`, smallest first (linhp318 aside)."""
+def instances(tsplib_dir, min_nodes, max_nodes):
+    """(name, path, nodes) of every instance of `min_nodes` to `max_nodes` cities, smallest
+    first (linhp318 aside)."""
     found = []
     for f in os.listdir(tsplib_dir):
         if not f.endswith(".tsp") or f == "linhp318.tsp":
@@ -95,7 +96,7 @@ def instances(tsplib_dir, max_nodes):
         with open(path) as fh:
             head = fh.read(2000)
         dim = next(int(l.split(":")[1]) for l in head.splitlines() if l.strip().startswith("DIMENSION"))
-        if dim <= max_nodes:
+        if min_nodes <= dim <= max_nodes:
             found.append((f[:-4], path, dim))
     return sorted(found, key=lambda t: (t[2], t[0]))
 
@@ -155,6 +156,11 @@ def section(rows, written_by):
                      f"{fmt(r['agv_first'])} | {excess(r['agv_first'], opt)} | {secs(r['agv_first_secs'])} | "
                      f"{r['agv_status']} | {r['lkh_one']} | {excess(r['lkh_one'], opt)} | {secs(r['lkh_one_secs'])} | "
                      f"{r['lkh_best']} | {r['lkh_runs']} | {'yes' if r['lkh_best'] <= opt else 'no'} | {secs(r['lkh_best_secs'])} |")
+    # The binaries that measured the rows (a row of a run before this field: commit 7fa0571).
+    builds = {}
+    for r in rows:
+        builds.setdefault(r.get("agvplan", "agvplan 0.2.0 (commit 7fa0571895fe)"), []).append(r["name"])
+    lines[2] += " Measured with " + "; ".join(f"{b}: {len(n)} instances ({n[0]} to {n[-1]})" for b, n in builds.items()) + "."
     firsts = [r for r in rows if r["agv_first"] is not None]
     mean = lambda xs: sum(xs) / max(len(xs), 1)
     lines += ["", f"Mean excess over {len(firsts)} instances: agvplan's first tour "
@@ -166,10 +172,11 @@ def section(rows, written_by):
     return "\n".join(lines) + "\n"
 
 
-def run(agv, tsplib_dir, max_nodes, log):
+def run(agv, tsplib_dir, min_nodes, max_nodes, log):
     published = optima(tsplib_dir)
+    version = subprocess.run([agv, "--version"], capture_output=True, text=True).stdout.strip()
     rows = []
-    for name, path, nodes in instances(tsplib_dir, max_nodes):
-        rows.append(row(agv, name, path, nodes, published[name]))
+    for name, path, nodes in instances(tsplib_dir, min_nodes, max_nodes):
+        rows.append({**row(agv, name, path, nodes, published[name]), "agvplan": version})
         print(json.dumps(rows[-1]), file=log, flush=True)
     return rows

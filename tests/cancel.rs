@@ -56,7 +56,9 @@ fn a_cancelled_solve_stops_with_its_best_walk_and_the_other_solve_goes_on() {
                 })
                 .collect::<Vec<_>>()
         });
-        std::thread::sleep(Duration::from_millis(1500));
+        // Past the first tour on a machine several times slower than the one this was written
+        // on (there pcb442 takes 17 s to prove).
+        std::thread::sleep(Duration::from_secs(3));
         cancelled.cancel();
         let (r, elapsed) = big_solve.join().unwrap();
         (r, small_solves.join().unwrap(), elapsed)
@@ -65,7 +67,7 @@ fn a_cancelled_solve_stops_with_its_best_walk_and_the_other_solve_goes_on() {
         !agvplan::interrupt::requested(),
         "nothing process-wide was asked"
     );
-    let report = stopped.expect("the first tour is found within the first second");
+    let report = stopped.expect("the first tour is found within the first seconds");
     assert_eq!(report.status, SolveStatus::Interrupted);
     let plan = report.plan.expect("the best walk found is returned");
     assert!(
@@ -105,7 +107,8 @@ fn ctrl_c_prints_the_best_walk_as_interrupted_and_exits_130() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_secs(3));
+    // Well inside the solve (reading pcb442 and building its graph take under a second here).
+    std::thread::sleep(Duration::from_secs(5));
     let started = Instant::now();
     // SAFETY: kill(2) on the child's pid, which has not been waited for yet.
     let sent = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
