@@ -70,7 +70,7 @@ pub fn solve_cached(
         report.status = SolveStatus::Interrupted;
         report
             .notes
-            .push("asked to stop before the time limit: the best walk found by then".into());
+            .push("asked to stop (a cancel token or Ctrl-C): the best walk found by then; its stages say time-limit".into());
     }
     Ok(report)
 }

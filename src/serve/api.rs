@@ -426,6 +426,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_panicking_request_answers_500_and_the_next_is_served() {
+        let config = ServeConfig {
+            graphs: "instances".into(),
+            models: "results".into(),
+            ..ServeConfig::default()
+        };
+        let s: Shared = Arc::new(State::new(&config).unwrap());
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .unwrap();
+        runtime.block_on(async {
+            let failed = run(&s, |_| -> crate::error::Result<Value> { panic!("a bug") }).await;
+            assert_eq!(
+                failed.unwrap_err().status,
+                StatusCode::INTERNAL_SERVER_ERROR
+            );
+            assert_eq!(run(&s, |_| Ok(json!(1))).await.unwrap(), json!(1));
+        });
+        assert_eq!(s.running.available_permits(), config.max_concurrent);
+    }
+
+    #[test]
     fn depth_counts_nesting_outside_strings() {
         assert_eq!(json_depth(br#"{"a": [1, {"b": "[[[["}]}"#), 3);
         assert_eq!(json_depth(br#""\"[""#), 0);

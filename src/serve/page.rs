@@ -83,7 +83,9 @@ pub fn openapi() -> Value {
             "/api/graphs/{name}": {"get": {"summary": "a graph's nodes and edges", "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}], "responses": {"200": answer("the graph"), "4XX": error}}},
             "/api/plan": post("plan a mission", "what `agvplan solve --json` prints"),
             "/api/front": post("the exact Pareto front", "what `agvplan pareto` writes"),
-            "/api/replan": post("replan from where the vehicle is, after changes", "what `agvplan replan --start ... --json` prints")
+            "/api/replan": post("replan from where the vehicle is, after changes", "what `agvplan replan --start ... --json` prints"),
+            "/api/export/{format}": {"post": {"summary": "the plan (or replan) as a file", "parameters": [{"name": "format", "in": "path", "required": true, "schema": {"enum": ["geojson", "nav2-route", "nav2-graph", "report", "plan"]}}], "requestBody": {"required": true, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/PlanRequest"}}}}, "responses": {"200": {"description": "the file, as an attachment"}, "4XX": error, "5XX": error}}},
+            "/api/graphs/{name}/map.svg": {"get": {"summary": "the graph's map (hillshade and edges, the report's drawing)", "parameters": [{"name": "name", "in": "path", "required": true, "schema": {"type": "string"}}], "responses": {"200": {"description": "SVG", "content": {"image/svg+xml": {}}}, "4XX": error}}}
         },
         "components": {
             "schemas": {"PlanRequest": plan_request},
