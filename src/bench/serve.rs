@@ -135,7 +135,11 @@ pub fn hostile_requests() -> Vec<(String, Vec<u8>)> {
     let many: Vec<String> = (0..5000).map(|i| format!("x{i}")).collect();
     let plan = |v: Value| v.to_string().into_bytes();
     vec![
-        ("/api/plan".into(), b"{\"graph\": ".to_vec()),
+        // A body cut off in the middle.
+        (
+            "/api/plan".into(),
+            plan(json!({"graph": "jacksboro"}))[..10].to_vec(),
+        ),
         ("/api/plan".into(), deep.into_bytes()),
         ("/api/plan".into(), vec![b' '; (1 << 20) + 10]),
         (
