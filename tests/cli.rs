@@ -261,6 +261,7 @@ fn bad_settings_name_their_flag() {
             "--engine",
         ),
         (vec!["--objective", "nonsense"], "--objective"),
+        (vec!["--cuts", "subtours,odd-cycles"], "--cuts"),
     ] {
         on_mission("solve", &g, ["depot", "goal", ""])
             .args(&args)
@@ -743,4 +744,26 @@ fn bench_tsplib_writes_one_row_an_instance_beside_concorde_and_the_run_before() 
         burma.contains(" s (optimal) | 0.06 s, 1 nodes |"),
         "{burma}"
     );
+}
+
+/// Every cut-family choice proves the same optimum (the families only strengthen the LP).
+#[test]
+fn every_cut_family_choice_proves_the_same_optimum() {
+    for graph in ["instances/tsplib/berlin52.tsp", "instances/tsplib/st70.tsp"] {
+        let optima: Vec<f64> = ["subtours", "subtours,fast-blossoms", "all"]
+            .iter()
+            .map(|cuts| {
+                let v = success_json(
+                    on_mission("solve", &repo(graph), ["1", "1", "all"])
+                        .args(["--engine", "reduced", "--cuts", cuts, "--json"]),
+                );
+                assert_eq!(v["status"], "optimal", "{graph} with {cuts}");
+                v["distance"].as_f64().unwrap()
+            })
+            .collect();
+        assert!(
+            optima.windows(2).all(|w| w[0] == w[1]),
+            "{graph}: {optima:?}"
+        );
+    }
 }

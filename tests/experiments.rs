@@ -125,7 +125,10 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
             assert!(w[1].distance >= w[0].distance - 1e-9);
         }
     }
-    let (md, _) = tradeoff::tables(&single_curves);
+    let (md, _) = tradeoff::tables(
+        &single_curves,
+        &agvplan::experiments::bootstrap::Bootstrap::default(),
+    );
     assert!(md.contains("| Oracle | +50 % |"), "{md}");
     // A shard given twice is refused.
     let mut twice = parts.clone();

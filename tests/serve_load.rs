@@ -1,11 +1,19 @@
 //! `agvplan serve` under load and faults on loopback (issue 40), bounded in count and time:
-//! 16 concurrent clients, 2,000 plan requests on the benchmark missions, clients that go away
-//! mid-solve, and a hostile request in every 20. Every well-formed request is answered as it
-//! is when asked alone, or with 503; every hostile one with a 4xx (or 503); the server's
-//! memory stays flat; and afterwards no solve holds a slot and no thread is busy.
+//! 16 concurrent clients, 2,100 plan requests on the benchmark missions in seven rounds,
+//! clients that go away mid-solve, and a hostile request in every 20. Every well-formed
+//! request is answered as it is when asked alone, or with 503; every hostile one with a 4xx
+//! (or 503); the server's memory stays flat (measured idle after each round: what the
+//! allocator has handed out grows by less than 16 MiB from the second round to the last, and
+//! the resident set stays under 512 MiB; the resident set alone moves with the arenas the
+//! abandoned solves happened to use, up and down by 50-90 MiB a round as measured); and
+//! afterwards no solve holds a slot and no thread is busy.
+//!
+//! Linux with glibc only (it reads `/proc/self` and the allocator's counters).
 //!
 //! One test in this file: its process is otherwise idle, so its CPU time and memory are the
 //! server's.
+
+#![cfg(all(target_os = "linux", target_env = "gnu"))]
 
 use agvplan::bench::serve::{exchange, hostile_requests, mission_requests};
 use agvplan::serve::{serve, ServeConfig};
@@ -25,6 +33,15 @@ fn resident() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
     let pages: u64 = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
     pages * 4096
+}
+
+/// Bytes the allocator has handed out and not had back (glibc, every arena; mapped chunks
+/// included): a leak shows here, where the resident set also holds freed memory the
+/// allocator keeps.
+fn allocated() -> u64 {
+    // SAFETY: mallinfo2 only reads the allocator's counters.
+    let info = unsafe { libc::mallinfo2() };
+    (info.uordblks + info.hblkhd) as u64
 }
 
 /// CPU seconds this process has used (user and system, Linux clock ticks of 1/100 s).
@@ -88,7 +105,27 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
         })
         .collect();
     let hostile = hostile_requests();
-    let (requests, clients) = (2000usize, 16usize);
+    let health = || -> Value {
+        let (_, body) = exchange(addr, "GET", "/api/health", b"").unwrap();
+        serde_json::from_slice(&body).unwrap()
+    };
+    // Every slot free again (the abandoned solves stopped).
+    let wait_idle = || {
+        let waiting = Instant::now();
+        loop {
+            let h = health();
+            if h["solves_free"] == json!(pool) && h["queue_free"] == json!(pool + queue) {
+                break;
+            }
+            assert!(
+                waiting.elapsed() < Duration::from_secs(30),
+                "still busy: {h}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    };
+    let (rounds, clients) = (7usize, 16usize);
+    let requests = 300 * rounds;
     let next = AtomicUsize::new(0);
     let (answered, busy, refused) = (
         AtomicUsize::new(0),
@@ -96,14 +133,14 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
         AtomicUsize::new(0),
     );
     let mut memory = Vec::new();
-    for round in 0..2 {
+    for round in 0..rounds {
         std::thread::scope(|scope| {
             for client in 0..clients {
                 let (next, answered, busy, refused) = (&next, &answered, &busy, &refused);
                 let (missions, alone, hostile) = (&missions, &alone, &hostile);
                 scope.spawn(move || loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= requests * (round + 1) / 2 {
+                    if i >= requests * (round + 1) / rounds {
                         return;
                     }
                     if i % 20 == 19 {
@@ -146,7 +183,8 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
                 });
             }
         });
-        memory.push(resident());
+        wait_idle();
+        memory.push((allocated(), resident()));
     }
     let answered = answered.into_inner();
     let busy = busy.into_inner();
@@ -157,30 +195,19 @@ fn the_server_holds_under_load_disconnects_and_hostile_requests() {
         "only {answered} of the plans answered 200 ({busy} busy)"
     );
     assert!(refused.into_inner() >= 100);
-    // Memory flat: the second thousand requests grew it by less than 64 MiB.
+    // Memory flat: no growth in what is allocated after the first round, the resident set
+    // bounded.
+    let mib: Vec<(u64, u64)> = memory.iter().map(|m| (m.0 >> 20, m.1 >> 20)).collect();
+    eprintln!("(allocated, resident) after each round, idle: {mib:?} MiB");
     assert!(
-        memory[1] < memory[0] + (64 << 20),
-        "resident {} MiB after the first half, {} MiB after the second",
-        memory[0] >> 20,
-        memory[1] >> 20
+        memory[rounds - 1].0 < memory[1].0 + (16 << 20),
+        "(allocated, resident) after each round, idle: {mib:?} MiB"
     );
-    // Every slot free again (the abandoned solves stopped), then no thread at work.
-    let health = || -> Value {
-        let (_, body) = exchange(addr, "GET", "/api/health", b"").unwrap();
-        serde_json::from_slice(&body).unwrap()
-    };
-    let waiting = Instant::now();
-    loop {
-        let h = health();
-        if h["solves_free"] == json!(pool) && h["queue_free"] == json!(pool + queue) {
-            break;
-        }
-        assert!(
-            waiting.elapsed() < Duration::from_secs(30),
-            "still busy: {h}"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        memory.iter().all(|m| m.1 < 512 << 20),
+        "(allocated, resident) after each round, idle: {mib:?} MiB"
+    );
+    // No thread at work.
     let before = cpu_seconds();
     std::thread::sleep(Duration::from_secs(1));
     let used = cpu_seconds() - before;

@@ -5,6 +5,7 @@
 
 use crate::errors::{bad_argument, to_py};
 use crate::interruptible;
+use agvplan::experiments::bootstrap::Bootstrap;
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig, Silent};
 use agvplan::experiments::protocol::{write_joined_tables, Protocol};
 use agvplan::experiments::runs::Shard;
@@ -82,8 +83,10 @@ pub fn merge(
     out_dir: PathBuf,
     force: bool,
 ) -> PyResult<Vec<String>> {
-    let (_, written) =
-        interruptible::run(py, || merge_shards(&shards, &out_dir, force))?.map_err(to_py)?;
+    let (_, written) = interruptible::run(py, || {
+        merge_shards(&shards, &out_dir, &Bootstrap::default(), force)
+    })?
+    .map_err(to_py)?;
     Ok(paths(&written))
 }
 

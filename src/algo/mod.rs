@@ -2,6 +2,7 @@
 
 pub mod cost;
 pub mod dijkstra;
+pub mod gomory_hu;
 pub mod held_karp;
 pub mod indexed_heap;
 pub mod label_budget;

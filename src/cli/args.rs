@@ -7,6 +7,7 @@ use agvplan::learn::costs::CostKind;
 use agvplan::learn::onnx::OnnxOutput;
 use agvplan::learn::source::PreferenceSource;
 use agvplan::mission::{MandatorySpec, Mission};
+use agvplan::planning::cuts::CutFamilies;
 use agvplan::planning::model::formulation::Connectivity;
 use agvplan::planning::settings::{DEFAULT_EPS, DEFAULT_LAMBDA};
 use agvplan::planning::{ConnectivityChoice, Engine, LpBound, Objective, Probe, SolveSettings};
@@ -220,6 +221,10 @@ pub struct PlanArgs {
     /// Same as --lp-bound never.
     #[arg(long, conflicts_with = "lp_bound")]
     pub no_lp_bound: bool,
+    /// Cut families of the reduced engine's branch and cut, comma-separated: subtours (always
+    /// separated), fast-blossoms, exact-blossoms, or all.
+    #[arg(long, default_value = "all", value_parser = parse_cuts)]
+    pub cuts: CutFamilies,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -249,8 +254,14 @@ impl PlanArgs {
             })
             .connectivity(conn.into())
             .probe(self.probe.into())
+            .cuts(self.cuts)
             .memory_limit(agvplan::memory::limit())
     }
+}
+
+/// `--cuts`, read by [`CutFamilies::parse`].
+fn parse_cuts(text: &str) -> Result<CutFamilies, String> {
+    CutFamilies::parse(text).map_err(|e| e.to_string())
 }
 
 /// `--cost`.

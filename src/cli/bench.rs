@@ -23,6 +23,8 @@ pub enum BenchCommand {
     Pareto(ParetoArgs),
     /// Solve every TSPLIB instance of a folder as a closed walk through all nodes.
     Tsplib(TsplibArgs),
+    /// The root LP bound of TSPLIB instances with each cut family: what each one closes.
+    Cuts(CutsArgs),
     /// Time filling the preferences of the default graph and a 10,000-edge graph from a model,
     /// and scoring a dataset; another runtime's times beside (one thread).
     Predict(PredictArgs),
@@ -84,6 +86,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Engines(_) => "engines",
         BenchCommand::Pareto(_) => "pareto",
         BenchCommand::Tsplib(_) => "tsplib",
+        BenchCommand::Cuts(_) => "cuts",
         BenchCommand::Predict(_) => "predict",
         BenchCommand::Scale(_) => "scale",
         BenchCommand::Serve(_) => "serve",
@@ -153,6 +156,12 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         #[cfg(not(unix))]
         BenchCommand::Tsplib(_) => {
             anyhow::bail!("bench tsplib measures child processes with wait4: Unix only")
+        }
+        #[cfg(unix)]
+        BenchCommand::Cuts(a) => (cuts_report(&a, progress)?, a.out),
+        #[cfg(not(unix))]
+        BenchCommand::Cuts(_) => {
+            anyhow::bail!("bench cuts reads the optima of bench tsplib: Unix only")
         }
         BenchCommand::Predict(a) => {
             use agvplan::bench::predict::{BenchModel, PeerTime, PredictCases};
@@ -262,6 +271,42 @@ pub struct ParetoArgs {
     seed: u64,
     /// Markdown file to write (`-`: standard output).
     #[arg(long, default_value = "results/bench-pareto.md")]
+    out: PathBuf,
+}
+
+/// Runs `bench cuts` as `a` asks.
+#[cfg(unix)]
+fn cuts_report(a: &CutsArgs, progress: &mut dyn FnMut(String)) -> anyhow::Result<String> {
+    use agvplan::bench::cuts::{run_cuts, CutsBench};
+    if !(a.time_limit.is_finite() && a.time_limit > 0.0) {
+        anyhow::bail!("--time-limit must be a positive number of seconds");
+    }
+    let mut bench = CutsBench::new(&a.dir, a.time_limit);
+    if !a.instances.is_empty() {
+        bench.instances = a
+            .instances
+            .iter()
+            .map(|n| a.dir.join(format!("{n}.tsp")))
+            .collect();
+    }
+    let optima = agvplan::bench::tsplib::published_optima(&a.dir)?;
+    Ok(run_cuts(&bench, &optima, progress)?)
+}
+
+/// `agvplan bench cuts`.
+#[derive(Args)]
+pub struct CutsArgs {
+    /// The folder of the TSPLIB files (and `optima.txt`).
+    #[arg(long, default_value = "../shared/data/tsplib")]
+    dir: PathBuf,
+    /// Instance names, comma-separated (default: ts225, pr439, pr1002, pr2392).
+    #[arg(long, value_delimiter = ',')]
+    instances: Vec<String>,
+    /// Seconds one root LP may take.
+    #[arg(long, default_value_t = 150.0)]
+    time_limit: f64,
+    /// Markdown file to write (`-`: standard output).
+    #[arg(long, default_value = "results/bench-cuts.md")]
     out: PathBuf,
 }
 

@@ -2,6 +2,7 @@
 
 use super::progress::Bar;
 use agvplan::experiments::benchmark::{generate, DEFAULT_PER_GROUP};
+use agvplan::experiments::bootstrap::Bootstrap;
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig};
 use agvplan::experiments::protocol::{write_joined_tables, Protocol};
 use agvplan::experiments::runs::Shard;
@@ -83,6 +84,36 @@ pub struct ExperimentArgs {
     /// Overwrite existing outputs.
     #[arg(long)]
     force: bool,
+    /// Bootstrap resamples of the trade-off tables' 95 % intervals (paired over missions,
+    /// seed 0; 0: no intervals).
+    #[arg(long, default_value_t = Bootstrap::default().resamples)]
+    bootstrap: usize,
+    /// Instead of the experiment: the new-map protocol's trade-off curves on this many
+    /// benchmark maps (the shipped one first), summarised in results/worlds.md.
+    #[arg(long)]
+    worlds: Option<usize>,
+    /// Instances a weather group on each map of --worlds.
+    #[arg(long, default_value_t = agvplan::experiments::benchmark::DEFAULT_PER_GROUP)]
+    worlds_per_group: usize,
+}
+
+/// `experiment --worlds K`: the new-map learners on K benchmark maps -> `results/worlds.md`.
+fn worlds(base: &ExperimentConfig, k: usize, per_group: usize) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::worlds::{run_worlds, worlds_md, WorldsConfig};
+    let doc = agvplan::io::read_graph_document(&base.graph, None)?;
+    let config = WorldsConfig {
+        worlds: k,
+        per_group,
+        learners: Protocol::NewMap.config(base, Path::new(RESULTS))?.learners,
+        loose_ground: agvplan::experiments::world::loose_ground_of(&doc)?,
+    };
+    let rows = run_worlds(&config, &mut |line| eprintln!("{line}"))?;
+    let text = agvplan::provenance::markdown_stamp(&format!("agvplan experiment --worlds {k}"))
+        + &worlds_md(&rows, config.loose_ground, per_group);
+    let out = base.out_dir.join("worlds.md");
+    agvplan::io::files::write_new(&out, text.as_bytes(), base.force)?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Runs every method on the benchmark instances and writes runs, tables and pictures.
@@ -112,7 +143,14 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         shard: args.shard.as_deref().map(Shard::parse).transpose()?,
         force: args.force,
         ceilings: true,
+        bootstrap: Bootstrap {
+            resamples: checked_resamples(args.bootstrap)?,
+            ..Bootstrap::default()
+        },
     };
+    if let Some(k) = args.worlds {
+        return worlds(&base, k, args.worlds_per_group);
+    }
     let configs = if custom {
         vec![base.clone()]
     } else {
@@ -163,11 +201,26 @@ pub struct MergeArgs {
     out_dir: PathBuf,
     #[arg(long)]
     force: bool,
+    /// Bootstrap resamples of the trade-off tables' intervals, as `experiment --bootstrap`.
+    #[arg(long, default_value_t = Bootstrap::default().resamples)]
+    bootstrap: usize,
+}
+
+/// `--bootstrap`: at most 20,000 resamples (each holds a draw of every mission of a class).
+fn checked_resamples(n: usize) -> anyhow::Result<usize> {
+    if n > 20_000 {
+        anyhow::bail!("--bootstrap {n}: at most 20000 resamples");
+    }
+    Ok(n)
 }
 
 /// Joins shards and writes the tables.
 pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
-    let (rows, written) = merge_shards(&args.shards, &args.out_dir, args.force)?;
+    let bootstrap = Bootstrap {
+        resamples: checked_resamples(args.bootstrap)?,
+        ..Bootstrap::default()
+    };
+    let (rows, written) = merge_shards(&args.shards, &args.out_dir, &bootstrap, args.force)?;
     println!("merged {rows} runs");
     for p in written {
         println!("wrote {}", p.display());

@@ -1,8 +1,10 @@
 //! The paper's experiments: benchmark instances, methods, runs, tables and pictures.
 
 pub mod benchmark;
+pub mod bootstrap;
 pub mod calibration;
 pub mod ceilings;
+pub mod differences;
 pub mod figures;
 pub mod learners;
 pub mod pipeline;
@@ -12,3 +14,4 @@ pub mod stats;
 pub mod tables;
 pub mod tradeoff;
 pub mod world;
+pub mod worlds;

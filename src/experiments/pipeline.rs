@@ -3,6 +3,7 @@
 //! the tables, the solve times and the pictures.
 
 use super::benchmark::Benchmark;
+use super::bootstrap::Bootstrap;
 use super::ceilings::Ceilings;
 use super::runs::{self, Learner, Learners, RunRow, Shard};
 use super::{figures, tables, tradeoff};
@@ -38,6 +39,9 @@ pub struct ExperimentConfig {
     /// Add the world's information ceilings to the runs and trade-off curves (when the graph
     /// is a waypoint graph that names its loose-ground model). Default true.
     pub ceilings: bool,
+    /// The intervals of the trade-off tables ([`super::bootstrap`]). Default 2,000 resamples,
+    /// seed 0.
+    pub bootstrap: Bootstrap,
 }
 
 impl Default for ExperimentConfig {
@@ -63,6 +67,7 @@ impl Default for ExperimentConfig {
             shard: None,
             force: false,
             ceilings: true,
+            bootstrap: Bootstrap::default(),
         }
     }
 }
@@ -179,9 +184,13 @@ pub fn run_experiment(
     if config.shard.is_some() {
         return Ok(outcome);
     }
-    outcome
-        .written
-        .extend(write_tables(dir, &rows, &curves, config.force)?);
+    outcome.written.extend(write_tables(
+        dir,
+        &rows,
+        &curves,
+        &config.bootstrap,
+        config.force,
+    )?);
     let times_md = dir.join("solve-times.md");
     let times_text =
         crate::provenance::markdown_stamp(EXPERIMENT) + &tables::solve_times_md(&rows, &times);
@@ -218,6 +227,7 @@ pub fn run_experiment(
 pub fn merge_shards(
     shards: &[PathBuf],
     out_dir: &Path,
+    bootstrap: &Bootstrap,
     force: bool,
 ) -> Result<(usize, Vec<PathBuf>)> {
     if shards.is_empty() {
@@ -243,7 +253,7 @@ pub fn merge_shards(
     let curves_out = tradeoff_file_of(&out);
     runs::write_rows(&curves_out, &curves)?;
     let mut written = vec![out, curves_out];
-    written.extend(write_tables(out_dir, &rows, &curves, force)?);
+    written.extend(write_tables(out_dir, &rows, &curves, bootstrap, force)?);
     Ok((rows.len(), written))
 }
 
@@ -265,15 +275,17 @@ pub fn tradeoff_file_of(runs_file: &Path) -> PathBuf {
 pub const EXPERIMENT: &str = crate::provenance::EXPERIMENT;
 
 /// Writes Table 1, Table 2, the PCMCO probe table and the trade-off table (Markdown and CSV) of
-/// `rows` and `curves` into `dir`, and the trade-off pictures; returns the paths.
+/// `rows` and `curves` into `dir` (the trade-off table's intervals by `bootstrap`), and the
+/// trade-off pictures; returns the paths.
 pub fn write_tables(
     dir: &Path,
     rows: &[RunRow],
     curves: &[tradeoff::TradeoffRow],
+    bootstrap: &Bootstrap,
     force: bool,
 ) -> Result<Vec<PathBuf>> {
     let (t2md, t2csv) = tables::table2(rows);
-    let (tmd, tcsv) = tradeoff::tables(curves);
+    let (tmd, tcsv) = tradeoff::tables(curves, bootstrap);
     let files = [
         ("table1.md", tables::table1_md(rows)),
         ("table1.csv", tables::table1_csv(rows)),

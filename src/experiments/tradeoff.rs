@@ -5,6 +5,7 @@
 //! share of the oracle's cut each learner captures, and paired t-tests against PCO.
 
 use super::benchmark::{Benchmark, Instance};
+use super::bootstrap::{self, Bootstrap, Interval};
 use super::figures::PALETTE;
 use super::runs::{evaluate_walk, first_seen, graph_for, Learners, Shard};
 use super::stats::paired_t;
@@ -147,10 +148,15 @@ pub fn read_rows(path: &Path) -> Result<Vec<TradeoffRow>> {
 }
 
 /// One cell of the trade-off table.
-struct Cell {
-    expected: f64,
+pub(crate) struct Cell {
+    pub(crate) expected: f64,
     distance: f64,
-    captured: Option<f64>,
+    pub(crate) captured: Option<f64>,
+    /// The paired bootstrap interval of `captured` ([`super::bootstrap`]).
+    pub(crate) captured_interval: Option<Interval>,
+    /// Normalised regret against the oracle at the same budget, and its interval.
+    regret: Option<f64>,
+    regret_interval: Option<Interval>,
     p_vs_pco: Option<f64>,
     n: usize,
 }
@@ -159,7 +165,47 @@ fn learner_names(rows: &[TradeoffRow]) -> Vec<String> {
     first_seen(rows.iter().map(|r| r.learner.clone()))
 }
 
-fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
+/// Each instance's expected interventions of `learner` at `budget` in `class`, by instance id.
+pub(crate) fn by_instance(
+    rows: &[TradeoffRow],
+    class: &str,
+    learner: &str,
+    budget: f64,
+) -> std::collections::BTreeMap<u32, f64> {
+    rows.iter()
+        .filter(|r| r.group == class && r.learner == learner && r.budget == budget)
+        .map(|r| (r.instance, r.interventions_expected))
+        .collect()
+}
+
+/// The values of `maps` on the instances all of them hold, in instance order (the pairing of
+/// the bootstrap); `None` when they do not hold the same instances.
+pub(crate) fn paired(maps: &[&std::collections::BTreeMap<u32, f64>]) -> Option<Vec<Vec<f64>>> {
+    let first = maps.first()?;
+    if maps
+        .iter()
+        .any(|m| m.len() != first.len() || !m.keys().eq(first.keys()))
+    {
+        return None;
+    }
+    Some(maps.iter().map(|m| m.values().copied().collect()).collect())
+}
+
+/// The bootstrap stream of a class and budget: every learner of the cell is read on the same
+/// draws.
+pub(crate) fn stream(class: &str, budget: f64) -> u64 {
+    let c = class
+        .bytes()
+        .fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
+    c.wrapping_mul(1000)
+        .wrapping_add((budget * 100.0).round() as u64)
+}
+
+pub(crate) fn cells(
+    rows: &[TradeoffRow],
+    class: &str,
+    bootstrap: &Bootstrap,
+) -> Vec<(String, f64, Cell)> {
     let pick = |learner: &str, budget: f64| -> Vec<&TradeoffRow> {
         rows.iter()
             .filter(|r| r.group == class && r.learner == learner && r.budget == budget)
@@ -173,10 +219,13 @@ fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
     // comparison.
     let pco = pick(ORACLE, 0.0);
     let e_pco = mean(&pco, &|r| r.interventions_expected);
+    let pco_by = by_instance(rows, class, ORACLE, 0.0);
     let mut out = Vec::new();
     for budget in BUDGETS {
         let oracle = pick(ORACLE, budget);
         let e_oracle = mean(&oracle, &|r| r.interventions_expected);
+        let oracle_by = by_instance(rows, class, ORACLE, budget);
+        let draws = bootstrap::draws(pco_by.len(), bootstrap, stream(class, budget));
         for name in learner_names(rows) {
             let sel = pick(&name, budget);
             if sel.is_empty() {
@@ -185,6 +234,20 @@ fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
             let e = mean(&sel, &|r| r.interventions_expected);
             let a: Vec<f64> = sel.iter().map(|r| r.interventions_expected).collect();
             let b: Vec<f64> = pco.iter().map(|r| r.interventions_expected).collect();
+            let learner_by = by_instance(rows, class, &name, budget);
+            let intervals = paired(&[&learner_by, &pco_by, &oracle_by]).map(|v| {
+                let capture: Vec<f64> = draws
+                    .iter()
+                    .map(|d| bootstrap::capture_on(&v[0], &v[1], &v[2], d))
+                    .collect();
+                let regret: Vec<f64> = draws
+                    .iter()
+                    .map(|d| bootstrap::regret_on(&v[0], &v[2], d))
+                    .collect();
+                let at = |s: &[f64]| bootstrap::percentile(s, bootstrap.resamples, bootstrap.level);
+                (at(&capture), at(&regret))
+            });
+            let (captured_interval, regret_interval) = intervals.unwrap_or((None, None));
             out.push((
                 name.clone(),
                 budget,
@@ -192,6 +255,9 @@ fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
                     expected: e,
                     distance: mean(&sel, &|r| r.distance),
                     captured: (e_pco - e_oracle > 1e-9).then(|| (e_pco - e) / (e_pco - e_oracle)),
+                    captured_interval,
+                    regret: (e_oracle > 1e-12).then(|| (e - e_oracle) / e_oracle),
+                    regret_interval,
                     p_vs_pco: (a.len() == b.len())
                         .then(|| paired_t(&a, &b))
                         .flatten()
@@ -208,60 +274,97 @@ fn cells(rows: &[TradeoffRow], class: &str) -> Vec<(String, f64, Cell)> {
 /// minus learner over PCO minus oracle, mean expected interventions); `None` when the class has
 /// no rows for it or the oracle cuts nothing.
 pub fn captured(rows: &[TradeoffRow], class: &str, learner: &str, budget: f64) -> Option<f64> {
-    cells(rows, class)
+    let none = Bootstrap {
+        resamples: 0,
+        ..Bootstrap::default()
+    };
+    cells(rows, class, &none)
         .into_iter()
         .find(|(n, b, _)| n == learner && *b == budget)
         .and_then(|(_, _, c)| c.captured)
 }
 
-/// The trade-off table (Markdown and CSV) per weather class.
-pub fn tables(rows: &[TradeoffRow]) -> (String, String) {
+/// A share as a percentage, `-` when there is none.
+fn percent(x: Option<f64>) -> String {
+    x.map_or("-".to_string(), |x| format!("{:.0} %", 100.0 * x))
+}
+
+/// An interval of shares as percentages, `-` when there is none.
+fn percent_interval(i: Option<Interval>) -> String {
+    i.map_or("-".to_string(), |i| {
+        format!("{:.0} .. {:.0} %", 100.0 * i.low, 100.0 * i.high)
+    })
+}
+
+/// The trade-off table (Markdown and CSV) per weather class, each share with its paired
+/// bootstrap interval over the class's missions (`bootstrap`), then each learner against its
+/// ceiling and the NN ([`super::differences`]).
+pub fn tables(rows: &[TradeoffRow], bootstrap: &Bootstrap) -> (String, String) {
     let mut md = String::from("# Trade-off curves: interventions against the distance budget\n\n");
-    md.push_str(
+    let _ = writeln!(
+        md,
         "For each instance and learner, the least-preference walk (the learner's predicted \
          expected interventions) within +0 .. 50 % of the PCO distance, evaluated under the \
          simulator: mean expected interventions (true probabilities), mean distance, the share \
          of the oracle's cut (PCO minus learner over PCO minus oracle, at the same budget) the \
-         learner captures, and the p-value of a paired t-test of the learner's expected \
-         interventions against PCO's. Generated by `agvplan experiment`.\n",
+         learner captures, normalised regret (learner minus oracle over oracle, at the same \
+         budget), each with its {:.0} % interval (a paired percentile bootstrap over the \
+         class's missions, {} resamples, seed {}: every learner, PCO and the oracle read on the \
+         same resampled missions), and the p-value of a paired t-test of the learner's expected \
+         interventions against PCO's. Generated by `agvplan experiment`.",
+        100.0 * bootstrap.level,
+        bootstrap.resamples,
+        bootstrap.seed
     );
     let mut csv = String::from(
-        "weather,learner,budget,n,interventions_expected_mean,distance_mean,oracle_cut_captured,p_vs_pco\n",
+        "weather,learner,budget,n,interventions_expected_mean,distance_mean,oracle_cut_captured,captured_low,captured_high,regret,regret_low,regret_high,p_vs_pco\n",
     );
+    let bound = |i: Option<Interval>, high: bool| {
+        i.map_or(String::new(), |i| {
+            format!("{:.4}", if high { i.high } else { i.low })
+        })
+    };
     for class in WeatherClass::ALL
         .map(|c| c.name())
         .into_iter()
         .chain(["mixed"])
     {
-        let cs = cells(rows, class);
+        let cs = cells(rows, class, bootstrap);
         if cs.is_empty() {
             continue;
         }
         let _ = writeln!(md, "\n## {class}\n");
-        md.push_str("| learner | budget | n | expected interventions | distance (m) | oracle's cut captured | p vs PCO |\n|---|---|---|---|---|---|---|\n");
+        md.push_str("| learner | budget | n | expected interventions | distance (m) | oracle's cut captured | 95 % interval | normalised regret | 95 % interval | p vs PCO |\n|---|---|---|---|---|---|---|---|---|---|\n");
         for (name, budget, c) in &cs {
-            let captured = c
-                .captured
-                .map_or("-".to_string(), |x| format!("{:.0} %", 100.0 * x));
             let p = c.p_vs_pco.map_or("-".to_string(), |x| format!("{x:.2e}"));
             let _ = writeln!(
                 md,
-                "| {name} | +{:.0} % | {} | {:.3} | {:.0} | {captured} | {p} |",
+                "| {name} | +{:.0} % | {} | {:.3} | {:.0} | {} | {} | {} | {} | {p} |",
                 100.0 * budget,
                 c.n,
                 c.expected,
-                c.distance
+                c.distance,
+                percent(c.captured),
+                percent_interval(c.captured_interval),
+                percent(c.regret),
+                percent_interval(c.regret_interval),
             );
             let _ = writeln!(
                 csv,
-                "{class},{name},{budget},{},{:.5},{:.3},{},{}",
+                "{class},{name},{budget},{},{:.5},{:.3},{},{},{},{},{},{},{}",
                 c.n,
                 c.expected,
                 c.distance,
                 c.captured.map_or(String::new(), |x| format!("{x:.4}")),
+                bound(c.captured_interval, false),
+                bound(c.captured_interval, true),
+                c.regret.map_or(String::new(), |x| format!("{x:.4}")),
+                bound(c.regret_interval, false),
+                bound(c.regret_interval, true),
                 c.p_vs_pco.map_or(String::new(), |x| format!("{x:.4e}"))
             );
         }
+        md.push_str(&super::differences::table(rows, class, bootstrap));
     }
     (md, csv)
 }
@@ -270,8 +373,12 @@ pub fn tables(rows: &[TradeoffRow]) -> (String, String) {
 /// learner and the oracle; written as `tradeoff-CLASS.svg` and `.png` in `dir`.
 pub fn plots(dir: &Path, rows: &[TradeoffRow]) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
+    let none = Bootstrap {
+        resamples: 0,
+        ..Bootstrap::default()
+    };
     for class in WeatherClass::ALL.map(|c| c.name()) {
-        let cs = cells(rows, class);
+        let cs = cells(rows, class, &none);
         if cs.is_empty() {
             continue;
         }

@@ -13,6 +13,7 @@
 //! - `reduction` and `engines` are internal: the Pareto pieces between terminals, and the
 //!   engines `full`, `reduced`, `dp` (Pareto DP) and `scalar-dp` chosen by [`Engine`].
 
+pub mod cuts;
 pub(crate) mod engines;
 pub mod front;
 pub mod model;

@@ -4,6 +4,7 @@
 pub use super::model::formulation::ConnectivityChoice;
 use crate::cancel::{CancelToken, Until};
 use crate::error::{Error, Result};
+use crate::planning::cuts::CutFamilies;
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
@@ -155,6 +156,9 @@ pub struct SolveSettings {
     /// process-wide request of [`crate::interrupt`] stops it early).
     #[serde(skip)]
     pub cancel: Option<CancelToken>,
+    /// The cut families the reduced engine's branch and cut separates beyond subtours.
+    /// Default: [`CutFamilies::default`] (all).
+    pub cuts: CutFamilies,
 }
 
 /// The default memory budget: the run's ([`crate::memory::limit`]; unless set, half the
@@ -210,6 +214,7 @@ impl Default for SolveSettings {
             memory_limit: default_memory_limit(),
             probe: Probe::Greedy,
             cancel: None,
+            cuts: CutFamilies::default(),
         }
     }
 }
@@ -286,6 +291,11 @@ impl SolveSettings {
     /// Sets the cancel token.
     pub fn cancel(mut self, token: Option<CancelToken>) -> Self {
         self.cancel = token;
+        self
+    }
+    /// Sets the cut families of the reduced engine's branch and cut.
+    pub fn cuts(mut self, families: CutFamilies) -> Self {
+        self.cuts = families;
         self
     }
 

@@ -16,9 +16,10 @@ use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::mission::Mission;
+use crate::planning::cuts::Cut;
 use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::linear::{LinearModel, Sense};
-use crate::planning::model::tour::{compile, cut_shortfall, used_pieces, Cut, TourModel};
+use crate::planning::model::tour::{compile, cut_shortfall, used_pieces, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use crate::planning::report::{FirstTourReport, StageReport};
@@ -373,6 +374,7 @@ impl StageSolver for ReducedRun<'_> {
             threads: self.settings.threads,
             node_limit: None,
             memory_limit: Some(self.settings.memory_limit),
+            families: self.settings.cuts,
         };
         let first = COLUMNS_PER_TERMINAL * tg.nodes.len();
         let outcome = branch_and_cut_restricted(

@@ -1,9 +1,8 @@
 //! The model layer, solver-neutral: a linear model ([`linear`]), the paper's flow formulation
 //! on the whole graph ([`formulation`]), the tour model on the terminal multigraph (`tour.rs`, internal),
-//! its blossom separation (`blossom.rs`, internal), walks from arc values ([`walk`]) and LP/MPS
+//! walks from arc values ([`walk`]) and LP/MPS
 //! export ([`export`]).
 
-pub(crate) mod blossom;
 pub mod export;
 pub mod formulation;
 pub mod linear;

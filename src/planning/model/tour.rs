@@ -1,5 +1,5 @@
 //! The tour MILP on the terminal multigraph (`formulations/README.md`, section "Reduced
-//! model"), and the separation of its subtour-elimination constraints.
+//! model"), and its cuts as rows.
 //!
 //! By the first-visit argument of [`crate::planning::reduction::pieces`], some optimal walk visits the
 //! terminals in one order, one piece between consecutive ones: a Hamiltonian path from the
@@ -7,44 +7,13 @@
 //! the closing end-start step implicit, every terminal has degree 2 (eq. R1), and every set of
 //! terminals without the start is crossed at least twice, once if it holds the end (eq. R2,
 //! the subtour elimination constraints of Dantzig, Fulkerson and Johnson, 1954). There are
-//! exponentially many of eq. R2, so they are added in rounds: those violated by the LP
-//! relaxation (minimum cuts, [`fractional_cuts`]) and by integer solutions (components,
-//! [`component_cuts`]).
+//! exponentially many of eq. R2, so they are added in rounds, with the other families of
+//! [`crate::planning::cuts`].
 
-use super::blossom::blossoms;
 use super::formulation::{Cap, Criterion, StageObjective};
 use super::linear::{Col, LinExpr, LinearModel, Sense};
-use crate::algo::max_flow::FlowNetwork;
+use crate::planning::cuts::Cut;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use petgraph::unionfind::UnionFind;
-
-/// A set of terminal indices, sorted.
-pub type TerminalSet = Vec<usize>;
-
-/// A valid inequality for tours in cut form: the crossings of the sets sum to at least `rhs`
-/// (counting the implicit end-start step of an open walk as a used edge).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Cut {
-    pub sets: Vec<TerminalSet>,
-    pub rhs: f64,
-}
-
-impl Cut {
-    /// Subtour elimination (eq. R2): `S` is crossed at least twice.
-    pub fn subtour(set: TerminalSet) -> Cut {
-        Cut {
-            sets: vec![set],
-            rhs: 2.0,
-        }
-    }
-    /// Comb (eq. R4): a handle and an odd number `k >= 3` of disjoint teeth.
-    pub fn comb(handle: TerminalSet, teeth: Vec<TerminalSet>) -> Cut {
-        let rhs = 3.0 * teeth.len() as f64 + 1.0;
-        let mut sets = vec![handle];
-        sets.extend(teeth);
-        Cut { sets, rhs }
-    }
-}
 
 /// A compiled tour model.
 #[derive(Debug, Clone)]
@@ -270,121 +239,12 @@ pub fn compile(
     }
 }
 
-/// Components of an integer solution that do not hold the start (its subtours), as cuts.
-/// Empty when the solution is one tour.
-pub fn component_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
-    let n = tg.nodes.len();
-    let mut sets = UnionFind::<usize>::new(n);
-    for (p, &v) in tg.pieces.iter().zip(values) {
-        if v > 0.5 {
-            sets.union(p.a, p.b);
-        }
-    }
-    if !tg.is_closed() {
-        sets.union(0, tg.end);
-    }
-    let root = sets.find_mut(0);
-    let mut groups: Vec<(usize, TerminalSet)> = Vec::new();
-    for v in 1..n {
-        let r = sets.find_mut(v);
-        if r == root {
-            continue;
-        }
-        match groups.iter_mut().find(|(g, _)| *g == r) {
-            Some((_, set)) => set.push(v),
-            None => groups.push((r, vec![v])),
-        }
-    }
-    groups.into_iter().map(|(_, s)| Cut::subtour(s)).collect()
-}
-
-/// Cuts violated at a fractional point: first eq. R2, exactly (for each terminal not yet in
-/// a found set, a minimum cut between it and the start, by Dinic's algorithm); if none is
-/// violated (up to `1e-6`), combs by the blossom heuristic ([`blossoms`]).
-pub fn fractional_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
-    let subtours = subtour_cuts(tg, values);
-    if subtours.is_empty() {
-        blossoms(tg, values)
-            .into_iter()
-            .map(|b| Cut::comb(b.handle, b.teeth))
-            .collect()
-    } else {
-        subtours
-    }
-}
-
-/// Eq. R2 violated at `values`, on the support graph with the closing step as an edge of
-/// value 1. Pairs whose pieces sum to 1 are shrunk first (Padberg and Rinaldi 1990): with every
-/// degree 2, if `S` is violated and separates `u` from `v` with `x_uv >= 1`, then
-/// `x(δ(S ∪ {v})) = x(δ(S)) + 2 - 2 x(v, S) <= x(δ(S))`, so some violated set (or its
-/// complement) keeps them together. Then one maximum flow from the start's group to each
-/// other group not yet in a found set.
-fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
-    let n = tg.nodes.len();
-    let mut pair: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
-    for (p, &v) in tg.pieces.iter().zip(values) {
-        if v > 1e-9 {
-            *pair.entry((p.a, p.b)).or_default() += v;
-        }
-    }
-    if !tg.is_closed() {
-        *pair.entry((0, tg.end)).or_default() += 1.0;
-    }
-    let mut groups = UnionFind::<usize>::new(n);
-    for (&(a, b), &v) in &pair {
-        if v >= 1.0 - 1e-9 {
-            groups.union(a, b);
-        }
-    }
-    // Dense group numbers, the start's group first.
-    let mut index = vec![usize::MAX; n];
-    let mut members: Vec<Vec<usize>> = Vec::new();
-    for v in std::iter::once(0).chain(1..n) {
-        let r = groups.find_mut(v);
-        if index[r] == usize::MAX {
-            index[r] = members.len();
-            members.push(Vec::new());
-        }
-        members[index[r]].push(v);
-    }
-    let group = |v: usize, g: &mut UnionFind<usize>| index[g.find_mut(v)];
-    let mut net = FlowNetwork::new(members.len());
-    for (&(a, b), &v) in &pair {
-        let (ga, gb) = (group(a, &mut groups), group(b, &mut groups));
-        if ga != gb {
-            net.add_arc(ga, gb, v);
-            net.add_arc(gb, ga, v);
-        }
-    }
-    let mut found: Vec<TerminalSet> = Vec::new();
-    let mut covered = vec![false; members.len()];
-    for g in 1..members.len() {
-        if covered[g] {
-            continue;
-        }
-        let (flow, source_side) = net.max_flow(0, g, 2.0);
-        if let Some(source_side) = source_side.filter(|_| flow < 2.0 - 1e-6) {
-            let mut set: TerminalSet = (1..members.len())
-                .filter(|&h| !source_side[h])
-                .flat_map(|h| members[h].iter().copied())
-                .collect();
-            set.sort_unstable();
-            for h in (1..members.len()).filter(|&h| !source_side[h]) {
-                covered[h] = true;
-            }
-            if !found.contains(&set) {
-                found.push(set);
-            }
-        }
-    }
-    found.into_iter().map(Cut::subtour).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::algo::Lex;
     use crate::mission::Mission;
+    use crate::planning::cuts::{component_cuts, separate, CutFamilies};
 
     /// Two triangles joined by one long edge: a-b-c and d-e-f, c-d.
     fn two_triangles() -> TerminalGraph {
@@ -414,14 +274,17 @@ mod tests {
             x[tri(u, v)] = 1.0;
         }
         assert_eq!(component_cuts(&tg, &x), vec![Cut::subtour(vec![3, 4, 5])]);
-        assert_eq!(fractional_cuts(&tg, &x), vec![Cut::subtour(vec![3, 4, 5])]);
+        assert_eq!(
+            separate(&tg, &x, CutFamilies::default()),
+            vec![Cut::subtour(vec![3, 4, 5])]
+        );
         // A tour has neither.
         let mut tour = vec![0.0; tg.pieces.len()];
         for (u, v) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 0)] {
             tour[tri(u, v)] = 1.0;
         }
         assert!(component_cuts(&tg, &tour).is_empty());
-        assert!(fractional_cuts(&tg, &tour).is_empty());
+        assert!(separate(&tg, &tour, CutFamilies::default()).is_empty());
         // Half a tour on each of two 6-cycles passes eq. R2 with equality.
         let mut half = vec![0.0; tg.pieces.len()];
         for (u, v) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 0)] {
@@ -430,7 +293,7 @@ mod tests {
         for (u, v) in [(0, 2), (2, 1), (1, 3), (3, 5), (5, 4), (4, 0)] {
             half[tri(u, v)] += 0.5;
         }
-        assert!(fractional_cuts(&tg, &half).is_empty());
+        assert!(separate(&tg, &half, CutFamilies::default()).is_empty());
         assert_eq!(model.model.rows.len(), 6);
     }
 }

@@ -27,7 +27,8 @@ use super::safe_bound::SafeBound;
 use super::tour_lp::{core_columns, Lp, INTEGRALITY};
 use crate::cancel::Until;
 use crate::error::Result;
-use crate::planning::model::tour::{Cut, TourModel};
+use crate::planning::cuts::{Cut, CutFamilies};
+use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 
 /// Columns of each terminal in the LP's first core (see [`super::tour_lp`]).
@@ -49,6 +50,8 @@ pub struct SearchLimits {
     /// Bytes the search may hold at most ([`CutLp::bytes`]), checked before each node and after
     /// each round of cuts; a search stopped by it ends `MemoryLimit`.
     pub memory_limit: Option<u64>,
+    /// The cut families separated beyond subtour elimination.
+    pub families: CutFamilies,
 }
 
 /// How a branch and cut ended.
@@ -154,7 +157,14 @@ impl<'a> Search<'a> {
         let exactly_integral = super::safe_bound::exactly_integral(&costs);
         let core = core_columns(tg, tour, &costs, incumbent.as_deref(), core_per_terminal);
         let lp = Lp::new(tg, tour, cuts, limits.threads, limits.deadline, core)?;
-        let cut = CutLp::new(tg, tour, cuts, lp, limits.deadline, limits.memory_limit);
+        let cut = CutLp::new(
+            tg,
+            tour,
+            cuts,
+            lp,
+            (limits.deadline, limits.memory_limit),
+            limits.families,
+        );
         let best = incumbent.map(|x| (value(&costs, &x), x));
         let mut heap = OpenNodes::default();
         heap.push(Node {

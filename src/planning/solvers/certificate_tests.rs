@@ -9,8 +9,9 @@ use super::super::safe_bound::certifies;
 use super::super::test_tours::random_tour;
 use super::super::tour_lp::{Lp, LpResult};
 use crate::algo::held_karp::held_karp;
+use crate::planning::cuts::Cut;
 use crate::planning::model::formulation::StageObjective;
-use crate::planning::model::tour::{compile, Cut};
+use crate::planning::model::tour::compile;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use rand::{Rng, SeedableRng};
 

@@ -6,7 +6,7 @@
 //! rows of a 400-terminal instance hold gigabytes; stored as bitsets they hold kilobytes, and
 //! the LP keeps terms only on the columns it holds (the core, see [`super::tour_lp`]).
 
-use crate::planning::model::tour::Cut;
+use crate::planning::cuts::Cut;
 
 /// The sets of one cut, each as a bitset over the terminals, and the smaller side of each
 /// (the set or its complement: the same pieces cross both).

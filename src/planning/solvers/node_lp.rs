@@ -11,13 +11,17 @@ use super::safe_bound::SafeBound;
 use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
-use crate::planning::model::tour::{component_cuts, fractional_cuts, Cut, TerminalSet, TourModel};
+use crate::planning::cuts::exact_blossom::exact_blossoms;
+use crate::planning::cuts::{component_cuts, separate, Cut, CutFamilies, TerminalSet};
+use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use std::collections::HashMap;
 
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
 const MAX_NODE_ROUNDS: usize = 30;
 const MAX_ROOT_ROUNDS: usize = 2000;
+/// Optimal solves a cut row's dual must stay zero for before the root's loop deletes it.
+const ROOT_DROP_AGE: u32 = 10;
 
 /// An optimal LP point of the root and its reduced costs, by column: a tour using column `j`
 /// (at zero in `x`) costs at least `objective + reduced[j]` (LP duality).
@@ -45,6 +49,8 @@ pub(super) struct CutLp<'a> {
     deadline: Until,
     /// Bytes the search may hold at most ([`CutLp::bytes`] with its open nodes).
     memory_limit: Option<u64>,
+    /// The cut families separated beyond subtours.
+    families: CutFamilies,
     /// The root's last LP (every column priced), once solved.
     pub(super) root: Option<RootLp>,
     /// Whether the memory limit stopped a node's cut rounds.
@@ -101,14 +107,15 @@ enum Step {
 }
 
 impl<'a> CutLp<'a> {
-    /// The LP of `tour` with the rows of `cuts`, under `deadline` and `memory_limit`.
+    /// The LP of `tour` with the rows of `cuts`, under `deadline` and `memory_limit`,
+    /// separating `families`.
     pub(super) fn new(
         tg: &'a TerminalGraph,
         tour: &'a TourModel,
         cuts: &'a mut Vec<Cut>,
         lp: Lp,
-        deadline: Until,
-        memory_limit: Option<u64>,
+        (deadline, memory_limit): (Until, Option<u64>),
+        families: CutFamilies,
     ) -> Self {
         let index_of = cuts
             .iter()
@@ -124,6 +131,7 @@ impl<'a> CutLp<'a> {
             index_of,
             deadline,
             memory_limit,
+            families,
             root: None,
             memory_stopped: false,
         }
@@ -171,6 +179,46 @@ impl<'a> CutLp<'a> {
         added
     }
 
+    /// The families separated at every point: all but exact blossoms, which run at the root
+    /// only, at a point priced over every column (their maximum flows a round cost the
+    /// search's nodes more than they gained there, as measured on TSPLIB).
+    fn cheap_families(&self) -> CutFamilies {
+        CutFamilies {
+            exact_blossoms: false,
+            ..self.families
+        }
+    }
+
+    /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the
+    /// new rows have no dual yet; the bound is that of the solve they were found at).
+    fn after_a_round(
+        &mut self,
+        search: &NodeContext,
+        core_objective: f64,
+        duals: &[f64],
+        proven: &mut f64,
+    ) -> Step {
+        let out_of_time = self.deadline.passed();
+        self.memory_stopped = !out_of_time && self.over_memory(search.open_bytes);
+        if out_of_time || self.memory_stopped {
+            *proven = proven.max(self.lp.corrected_bound(core_objective, duals));
+            return Step::Done(infeasible(*proven, None));
+        }
+        Step::Again
+    }
+
+    /// At the root, where the cutting loop solves the LP hundreds of times (HiGHS passes over
+    /// the whole matrix at each solve): deletes the cut rows slack for `ROOT_DROP_AGE` solves in
+    /// a row once they are a quarter of the rows, in place (the basis kept).
+    fn drop_slack_cuts(&mut self) -> Result<()> {
+        if self.lp.aged_cuts(ROOT_DROP_AGE) >= (self.lp.rows.len() / 4).max(100) {
+            for c in self.lp.drop_aged(ROOT_DROP_AGE)? {
+                self.in_lp[c] = false;
+            }
+        }
+        Ok(())
+    }
+
     /// Solves `node`'s LP with cuts and pricing (the LP's bounds are the node's already).
     pub(super) fn solve_node(&mut self, node: &Node, search: &NodeContext) -> Result<NodeLp> {
         let max_rounds = if node.depth == 0 {
@@ -183,6 +231,9 @@ impl<'a> CutLp<'a> {
         // it keeps if a limit stops it before its cuts are done.
         let mut proven = node.bound;
         loop {
+            if node.depth == 0 {
+                self.drop_slack_cuts()?;
+            }
             let point = match self.lp.solve()? {
                 LpResult::Optimal {
                     objective,
@@ -244,25 +295,28 @@ impl<'a> CutLp<'a> {
         } else if integral {
             component_cuts(self.tg, &pieces)
         } else if *rounds < max_rounds {
-            fractional_cuts(self.tg, &pieces)
+            separate(self.tg, &pieces, self.cheap_families())
         } else {
             Vec::new() // enough rounds here: branch on this point
         };
         if self.add_cuts(found) > 0 {
             *rounds += 1;
-            let out_of_time = self.deadline.passed();
-            self.memory_stopped = !out_of_time && self.over_memory(search.open_bytes);
-            if out_of_time || self.memory_stopped {
-                // The new rows have no dual yet; the core is that of this solve.
-                *proven = proven.max(self.lp.corrected_bound(core_objective, &duals));
-                return Ok(Step::Done(infeasible(*proven, None)));
-            }
-            return Ok(Step::Again);
+            return Ok(self.after_a_round(search, core_objective, &duals, proven));
         }
         let priced = self.lp.price(core_objective, &core_reduced, &duals)?;
         *proven = proven.max(priced.bound);
         if priced.entered > 0 {
             return Ok(Step::Again);
+        }
+        // Exact blossoms only at a point priced over every column, when the cheaper families
+        // find nothing more: before that, pricing and those families still move the point.
+        let exact = self.families.exact_blossoms && node.depth == 0;
+        if exact && !integral && !prunes(core_objective) && *rounds < max_rounds {
+            let found = exact_blossoms(self.tg, &pieces);
+            if self.add_cuts(found) > 0 {
+                *rounds += 1;
+                return Ok(self.after_a_round(search, core_objective, &duals, proven));
+            }
         }
         let objective = priced.bound.min(core_objective);
         let reduced = priced.reduced;
@@ -285,7 +339,7 @@ impl<'a> CutLp<'a> {
         if !integral && prunes(core_objective) {
             // Pruned on the core, not on the whole LP: separate this point after all.
             let found = if *rounds < max_rounds {
-                fractional_cuts(self.tg, &pieces)
+                separate(self.tg, &pieces, self.cheap_families())
             } else {
                 Vec::new()
             };

@@ -4,7 +4,7 @@
 //! Traveling Salesman Problem: A Computational Study", 2006, ch. 12).
 
 use super::tour_lp::{CutRow, Lp};
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// What pricing the columns outside the core found at a core optimum.
 pub(super) struct Pricing {
@@ -110,13 +110,11 @@ impl Lp {
         for (k, &j) in js.iter().enumerate() {
             slot[j] = k;
         }
-        let mut factors: Vec<Vec<(highs::Row, f64)>> = vec![Vec::new(); js.len()];
-        let rows = self
-            .rows
-            .iter_mut()
-            .zip(&self.cut_of)
-            .zip(&self.row_handles);
-        for (((terms, _, _), cut), &row) in rows {
+        // Every row in HiGHS first: a row's HiGHS index is then its position.
+        self.flush_rows()?;
+        let mut factors: Vec<Vec<(usize, f64)>> = vec![Vec::new(); js.len()];
+        let rows = self.rows.iter_mut().zip(&self.cut_of).enumerate();
+        for (row, ((terms, _, _), cut)) in rows {
             match cut {
                 // The entering columns' terms, from the cut's sets (kept in column order).
                 Some(CutRow { sets, .. }) => {
@@ -144,10 +142,7 @@ impl Lp {
         }
         for (&j, f) in js.iter().zip(factors) {
             let (cost, lo, hi) = (self.costs[j], self.lower[j], self.upper[j]);
-            let col = self
-                .model()
-                .try_add_column(cost, lo..=hi, f)
-                .map_err(|e| Error::Solver(format!("adding a column to the HiGHS LP: {e:?}")))?;
+            let col = super::highs_rows::add_column(self.model(), cost, (lo, hi), &f)?;
             self.local[j] = Some(col);
             self.active.push(j);
             self.in_core[j] = true;

@@ -17,7 +17,8 @@ use super::directed::add_down;
 use super::highs::MilpStatus;
 use super::safe_bound::exactly_integral;
 use crate::error::Result;
-use crate::planning::model::tour::{Cut, TourModel};
+use crate::planning::cuts::Cut;
+use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 
 /// A heuristic given the root LP: a feasible tour's column values, if it finds one.

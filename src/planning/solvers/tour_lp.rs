@@ -11,10 +11,12 @@
 //! the core has `O(n)` columns instead of `O(n^2)`, and the cut rows are as much sparser.
 
 use super::cut_sets::CutSets;
+use super::highs_rows::{self, LocalRow};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
+use crate::planning::cuts::Cut;
 use crate::planning::model::linear::Sense;
-use crate::planning::model::tour::{cut_rhs, Cut, TourModel};
+use crate::planning::model::tour::{cut_rhs, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use highs::HighsModelStatus;
 
@@ -42,8 +44,8 @@ pub(super) struct Lp {
     pub(super) rows: Vec<LpRow>,
     pub(super) threads: Option<u32>,
     pub(super) model: Option<highs::Model>,
-    /// The LP's column of each column, if it is in the LP.
-    pub(super) local: Vec<Option<highs::Col>>,
+    /// The LP's column (HiGHS's index) of each column, if it is in the LP.
+    pub(super) local: Vec<Option<usize>>,
     /// The column of each LP column.
     pub(super) active: Vec<usize>,
     /// Columns whose bounds the current node changed, and how.
@@ -53,13 +55,14 @@ pub(super) struct Lp {
     pub(super) deadline: Until,
     /// Whether each column is in the core (the only columns the HiGHS LP holds).
     pub(super) in_core: Vec<bool>,
-    /// HiGHS's handle of each row, in the order of `rows`.
-    pub(super) row_handles: Vec<highs::Row>,
+    /// How many of `rows` HiGHS holds (the first ones, in order: a row's HiGHS index is its
+    /// position); the others are added at the next solve, all in one call.
+    pub(super) in_highs: usize,
     /// The cut each row is, if it is one: only those are purged. A cut row's terms are on
     /// the core's columns only; its sets give the others' coefficients.
     pub(super) cut_of: Vec<Option<CutRow>>,
     /// Consecutive optimal solves in which each row's dual was zero.
-    age: Vec<u32>,
+    pub(super) age: Vec<u32>,
     /// Whether HiGHS solves without scaling and at its tightest feasibility tolerance
     /// ([`Lp::set_strict`]).
     strict: bool,
@@ -164,7 +167,7 @@ impl Lp {
             node_fixes: Vec::new(),
             deadline,
             in_core: core.unwrap_or_else(|| vec![true; m.columns.len()]),
-            row_handles: Vec::new(),
+            in_highs: 0,
             cut_of: Vec::new(),
             age: Vec::new(),
             strict: false,
@@ -248,7 +251,8 @@ impl Lp {
             if self.fixed_at_zero(j) || !self.in_core[j] {
                 continue;
             }
-            self.local[j] = Some(problem.add_column(self.costs[j], self.lower[j]..=self.upper[j]));
+            let col = problem.add_column(self.costs[j], self.lower[j]..=self.upper[j]);
+            self.local[j] = Some(col.index());
             self.active.push(j);
         }
         let (lower, upper) = (&self.lower, &self.upper);
@@ -271,18 +275,9 @@ impl Lp {
         if self.strict {
             set_strictness(&mut model, true)?;
         }
-        self.row_handles.clear();
-        for (terms, lo, hi) in &self.rows {
-            let local: Vec<(highs::Col, f64)> = terms
-                .iter()
-                .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
-                .collect();
-            let row = model
-                .try_add_row(*lo..=*hi, local)
-                .map_err(|e| Error::Solver(format!("adding a row to the HiGHS LP: {e:?}")))?;
-            self.row_handles.push(row);
-        }
         self.model = Some(model);
+        self.in_highs = 0;
+        self.flush_rows()?;
         self.changed.clear();
         self.node_fixes.clear();
         Ok(())
@@ -329,8 +324,30 @@ impl Lp {
 
     pub(super) fn set_col_bounds(&mut self, j: usize, lo: f64, hi: f64) {
         if let Some(col) = self.local[j] {
-            self.model().change_column_bounds(col, lo..=hi);
+            highs_rows::change_column_bounds(self.model(), col, lo, hi)
+                .expect("HiGHS changes the bounds of a column it holds");
         }
+    }
+
+    /// Adds the rows HiGHS does not hold yet, in one call.
+    pub(super) fn flush_rows(&mut self) -> Result<()> {
+        if self.in_highs == self.rows.len() {
+            return Ok(());
+        }
+        let pending: Vec<LocalRow> = self.rows[self.in_highs..]
+            .iter()
+            .map(|(terms, lo, hi)| {
+                let local = terms
+                    .iter()
+                    .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
+                    .collect();
+                (local, *lo, *hi)
+            })
+            .collect();
+        let model = self.model.as_mut().expect("the LP is kept between solves");
+        highs_rows::add_rows(model, &pending)?;
+        self.in_highs = self.rows.len();
+        Ok(())
     }
 
     /// Sets the bounds of a node: the whole search's, changed by its fixes.
@@ -367,58 +384,14 @@ impl Lp {
     }
 
     /// Adds the row of `cut`, cut `index` of the search's list.
+    /// HiGHS gets it at the next solve ([`Lp::flush_rows`]).
     pub(super) fn add_cut(&mut self, tg: &TerminalGraph, cut: &Cut, index: usize) {
         self.push_cut_row(tg, cut, index);
-        let (terms, lo, hi) = self.rows.last().expect("just pushed");
-        let local: Vec<(highs::Col, f64)> = terms
-            .iter()
-            .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
-            .collect();
-        let (lo, hi) = (*lo, *hi);
-        let row = self.model().add_row(lo..=hi, local);
-        self.row_handles.push(row);
     }
 
-    /// Cut rows whose dual has been zero for at least `age` optimal solves in a row.
-    pub(super) fn aged_cuts(&self, age: u32) -> usize {
-        (0..self.rows.len())
-            .filter(|&i| self.cut_of[i].is_some() && self.age[i] >= age)
-            .count()
-    }
-
-    /// Takes the cut rows counted by [`Lp::aged_cuts`] out of the LP (rebuilt without them)
-    /// and returns their cuts. Any cut is valid, so bounds stay valid without them; the
-    /// search adds one back when it is violated again.
-    pub(super) fn purge(&mut self, age: u32) -> Result<Vec<usize>> {
-        let mut purged = Vec::new();
-        let mut keep = Vec::with_capacity(self.rows.len());
-        for i in 0..self.rows.len() {
-            match &self.cut_of[i] {
-                Some(c) if self.age[i] >= age => purged.push(c.cut),
-                _ => keep.push(i),
-            }
-        }
-        let rows = std::mem::take(&mut self.rows);
-        let mut slots: Vec<Option<LpRow>> = rows.into_iter().map(Some).collect();
-        self.rows = keep
-            .iter()
-            .map(|&i| slots[i].take().expect("kept once"))
-            .collect();
-        let mut cut_of = std::mem::take(&mut self.cut_of);
-        self.cut_of = keep.iter().map(|&i| cut_of[i].take()).collect();
-        self.age = vec![0; keep.len()];
-        self.rebuild()?;
-        Ok(purged)
-    }
-
-    /// Adds the row `lo <= terms <= hi` (not a cut: never purged).
+    /// Adds the row `lo <= terms <= hi` (not a cut: never purged); HiGHS gets it at the
+    /// next solve.
     pub(super) fn add_ranged_row(&mut self, terms: Vec<(usize, f64)>, lo: f64, hi: f64) {
-        let local: Vec<(highs::Col, f64)> = terms
-            .iter()
-            .filter_map(|&(c, a)| self.local[c].map(|col| (col, a)))
-            .collect();
-        let row = self.model().add_row(lo..=hi, local);
-        self.row_handles.push(row);
         self.rows.push((terms, lo, hi));
         self.cut_of.push(None);
         self.age.push(0);
@@ -503,6 +476,7 @@ impl Lp {
         // No HiGHS time limit here: its clock adds up over the runs of one instance. The
         // deadline is checked before each solve; one LP of the search takes a fraction of a
         // second.
+        self.flush_rows()?;
         let model = self.model.take().expect("the LP is kept between solves");
         let solved = model
             .try_solve()

@@ -1,6 +1,8 @@
-//! Blossom inequalities: combs (eq. R4) whose teeth are single edges, separated at a point
-//! that meets eq. R1 and R2 by the heuristic of Padberg and Hong (1980) on the fractional
-//! edges.
+//! Fast blossoms: combs (eq. R4) whose teeth are single edges, separated at a point that
+//! meets eq. R1 and R2 by the heuristic of Padberg and Hong (1980) on the fractional edges
+//! (M. W. Padberg and S. Hong, "On the symmetric travelling salesman problem: a
+//! computational study", Math. Programming Study 12, 1980). Complexity `O(E log E)` a
+//! threshold, three thresholds.
 //!
 //! With handle `H` and an odd set `F` of edges crossing it, eq. R4's form
 //! `x(δ(H)) + Σ_{e∈F} x(δ(e)) >= 3|F| + 1` is, under the degree equations
@@ -9,6 +11,8 @@
 //! every tour whether or not the edges of `F` share ends (Padberg and Rao's form). Parallel
 //! pieces count as one edge; the closing step of an open walk is an edge of value 1.
 
+use super::support::Support;
+use super::Cut;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use petgraph::unionfind::UnionFind;
 use std::collections::BTreeMap;
@@ -21,21 +25,6 @@ pub struct Blossom {
     pub handle: Vec<usize>,
     /// The teeth, each the two ends of an edge.
     pub teeth: Vec<Vec<usize>>,
-}
-
-/// The point's value on each terminal pair (parallel pieces summed), with the closing step
-/// of an open walk as a pair of value 1.
-fn pair_values(tg: &TerminalGraph, values: &[f64]) -> BTreeMap<(usize, usize), f64> {
-    let mut pair: BTreeMap<(usize, usize), f64> = Default::default();
-    for (p, &v) in tg.pieces.iter().zip(values) {
-        if v > 1e-9 {
-            *pair.entry((p.a, p.b)).or_default() += v;
-        }
-    }
-    if !tg.is_closed() {
-        *pair.entry((0, tg.end)).or_default() += 1.0;
-    }
-    pair
 }
 
 /// The comb with handle `inside` and the edges `teeth` (each crossing it) as its teeth, if the
@@ -79,7 +68,7 @@ fn violated_comb(
 /// Parallel pieces count as one edge.
 pub fn blossoms(tg: &TerminalGraph, values: &[f64]) -> Vec<Blossom> {
     let n = tg.nodes.len();
-    let pair = pair_values(tg, values);
+    let pair = Support::new(tg, values).pairs;
     let mut found: Vec<Blossom> = Vec::new();
     for eps in [1e-6, 0.1, 0.3] {
         let mut sets = UnionFind::<usize>::new(n);
@@ -136,6 +125,13 @@ pub fn blossoms(tg: &TerminalGraph, values: &[f64]) -> Vec<Blossom> {
         }
     }
     found
+}
+
+impl Blossom {
+    /// The blossom as a cut (eq. R4).
+    pub fn into_cut(self) -> Cut {
+        Cut::comb(self.handle, self.teeth)
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,150 @@
+//! Cutting planes for the tour model on the terminal multigraph (`formulations/README.md`,
+//! "Reduced model"), one family a file, each with its reference:
+//!
+//! - [`subtour`]: subtour elimination (eq. R2), exact by minimum cuts;
+//! - [`fast_blossom`]: blossoms (eq. R4 with single-edge teeth) by Padberg and Hong's heuristic;
+//! - [`exact_blossom`]: the most violated blossom, exactly (Letchford, Reinelt and Theis).
+//!
+//! A point is read through its [`support::Support`]; [`separate`] runs the families that
+//! [`CutFamilies`] turns on, the cheaper first. Every cut is valid for every tour and open
+//! walk of the model (`validity_tests.rs` checks each family against every tour of small
+//! instances).
+
+pub mod exact_blossom;
+pub mod fast_blossom;
+pub mod subtour;
+pub mod support;
+#[cfg(test)]
+mod validity_tests;
+
+pub use subtour::component_cuts;
+
+use crate::error::{Error, Result};
+use crate::planning::reduction::terminal_graph::TerminalGraph;
+
+/// A set of terminal indices, sorted.
+pub type TerminalSet = Vec<usize>;
+
+/// A valid inequality for tours in cut form: the crossings of the sets sum to at least `rhs`
+/// (counting the implicit end-start step of an open walk as a used edge).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cut {
+    /// The sets whose crossings are summed: a subtour's set, or a comb's handle then teeth.
+    pub sets: Vec<TerminalSet>,
+    /// The least sum of crossings.
+    pub rhs: f64,
+}
+
+impl Cut {
+    /// Subtour elimination (eq. R2): `S` is crossed at least twice.
+    pub fn subtour(set: TerminalSet) -> Cut {
+        Cut {
+            sets: vec![set],
+            rhs: 2.0,
+        }
+    }
+    /// Comb (eq. R4): a handle and an odd number `k >= 3` of teeth.
+    pub fn comb(handle: TerminalSet, teeth: Vec<TerminalSet>) -> Cut {
+        let rhs = 3.0 * teeth.len() as f64 + 1.0;
+        let mut sets = vec![handle];
+        sets.extend(teeth);
+        Cut { sets, rhs }
+    }
+}
+
+/// Which cut families the branch and cut separates beyond subtour elimination (always on:
+/// without it the LP bounds nothing).
+///
+/// Defaults: fast blossoms on, exact blossoms on (see `formulations/README.md`, "Cut
+/// families at the root", for what each closes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct CutFamilies {
+    /// Padberg and Hong's blossom heuristic ([`fast_blossom`]).
+    pub fast_blossoms: bool,
+    /// Exact blossom separation ([`exact_blossom`]), when the heuristic finds none; at the
+    /// branch and cut's root only.
+    pub exact_blossoms: bool,
+}
+
+impl Default for CutFamilies {
+    fn default() -> Self {
+        CutFamilies {
+            fast_blossoms: true,
+            exact_blossoms: true,
+        }
+    }
+}
+
+impl CutFamilies {
+    /// Subtour elimination alone.
+    pub const SUBTOURS: CutFamilies = CutFamilies {
+        fast_blossoms: false,
+        exact_blossoms: false,
+    };
+
+    /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
+    /// `exact-blossoms` and `all` (subtours are always separated; `subtours` alone turns the
+    /// others off).
+    ///
+    /// ```
+    /// use agvplan::planning::cuts::CutFamilies;
+    /// let only_fast = CutFamilies::parse("subtours,fast-blossoms").unwrap();
+    /// assert!(only_fast.fast_blossoms && !only_fast.exact_blossoms);
+    /// assert!(CutFamilies::parse("odd-cycles").is_err());
+    /// ```
+    pub fn parse(text: &str) -> Result<CutFamilies> {
+        let mut families = CutFamilies::SUBTOURS;
+        for name in text.split(',').map(str::trim) {
+            match name {
+                "subtours" => {}
+                "fast-blossoms" => families.fast_blossoms = true,
+                "exact-blossoms" => families.exact_blossoms = true,
+                "all" => families = CutFamilies::default(),
+                other => {
+                    return Err(Error::InvalidSetting {
+                        setting: "cuts".into(),
+                        message: format!(
+                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, all)"
+                        ),
+                    })
+                }
+            }
+        }
+        Ok(families)
+    }
+
+    /// The families' names, as [`CutFamilies::parse`] reads them.
+    pub fn name(&self) -> String {
+        let mut names = vec!["subtours"];
+        if self.fast_blossoms {
+            names.push("fast-blossoms");
+        }
+        if self.exact_blossoms {
+            names.push("exact-blossoms");
+        }
+        names.join(",")
+    }
+}
+
+/// Cuts violated at a fractional point: subtours ([`subtour::subtour_cuts`]) first; when the
+/// point meets every one, the blossom families that `families` turns on, each only if the
+/// one before found none.
+pub fn separate(tg: &TerminalGraph, values: &[f64], families: CutFamilies) -> Vec<Cut> {
+    let subtours = subtour::subtour_cuts(tg, values);
+    if !subtours.is_empty() {
+        return subtours;
+    }
+    if families.fast_blossoms {
+        let fast: Vec<Cut> = fast_blossom::blossoms(tg, values)
+            .into_iter()
+            .map(fast_blossom::Blossom::into_cut)
+            .collect();
+        if !fast.is_empty() {
+            return fast;
+        }
+    }
+    if families.exact_blossoms {
+        return exact_blossom::exact_blossoms(tg, values);
+    }
+    Vec::new()
+}

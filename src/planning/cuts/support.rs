@@ -1,0 +1,62 @@
+//! The support graph of an LP point on the terminal multigraph: each terminal pair with the
+//! sum of its pieces' values, and the implicit end-start step of an open walk as a pair of
+//! value 1. Every separator reads the point through it, so a cut's crossings here are its
+//! left-hand side with the closing step counted as a used edge (the cut's full `rhs`).
+
+use super::Cut;
+use crate::planning::reduction::terminal_graph::TerminalGraph;
+use std::collections::BTreeMap;
+
+/// Pair values below this are left out of the support.
+const ZERO: f64 = 1e-9;
+
+/// The support of a point: terminal pairs `(a, b)`, `a < b`, with positive value.
+#[derive(Debug, Clone)]
+pub struct Support {
+    /// Terminals.
+    pub n: usize,
+    /// Each pair's value (parallel pieces summed, the closing step included).
+    pub pairs: BTreeMap<(usize, usize), f64>,
+}
+
+impl Support {
+    /// The support of the point whose piece values are `values`.
+    pub fn new(tg: &TerminalGraph, values: &[f64]) -> Self {
+        let mut pairs: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+        for (p, &v) in tg.pieces.iter().zip(values) {
+            if v > ZERO {
+                *pairs.entry((p.a.min(p.b), p.a.max(p.b))).or_default() += v;
+            }
+        }
+        if !tg.is_closed() {
+            *pairs.entry((0, tg.end)).or_default() += 1.0;
+        }
+        Support {
+            n: tg.nodes.len(),
+            pairs,
+        }
+    }
+
+    /// The value crossing the set whose members are marked in `inside`.
+    pub fn crossing(&self, inside: &[bool]) -> f64 {
+        self.pairs
+            .iter()
+            .filter(|(&(a, b), _)| inside[a] != inside[b])
+            .map(|(_, &v)| v)
+            .sum()
+    }
+
+    /// How far the point falls short of `cut` (at most zero when it meets it).
+    pub fn shortfall(&self, cut: &Cut) -> f64 {
+        let mut inside = vec![false; self.n];
+        let mut lhs = 0.0;
+        for set in &cut.sets {
+            inside.iter_mut().for_each(|b| *b = false);
+            for &v in set {
+                inside[v] = true;
+            }
+            lhs += self.crossing(&inside);
+        }
+        cut.rhs - lhs
+    }
+}
