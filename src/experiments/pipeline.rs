@@ -285,7 +285,9 @@ pub fn write_tables(
     force: bool,
 ) -> Result<Vec<PathBuf>> {
     let (t2md, t2csv) = tables::table2(rows);
-    let (tmd, tcsv) = tradeoff::tables(curves, bootstrap);
+    let (tmd, tcsv) = tradeoff::tables_with(curves, bootstrap, &|class| {
+        super::differences::table(curves, class, bootstrap)
+    });
     let files = [
         ("table1.md", tables::table1_md(rows)),
         ("table1.csv", tables::table1_csv(rows)),

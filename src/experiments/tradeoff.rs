@@ -297,9 +297,19 @@ fn percent_interval(i: Option<Interval>) -> String {
 }
 
 /// The trade-off table (Markdown and CSV) per weather class, each share with its paired
-/// bootstrap interval over the class's missions (`bootstrap`), then each learner against its
-/// ceiling and the NN ([`super::differences`]).
+/// bootstrap interval over the class's missions (`bootstrap`).
 pub fn tables(rows: &[TradeoffRow], bootstrap: &Bootstrap) -> (String, String) {
+    tables_with(rows, bootstrap, &|_| String::new())
+}
+
+/// [`tables`], with `after_class(class)` appended to each class's Markdown section (the
+/// experiment puts each learner against its ceiling and the NN there,
+/// [`super::differences::table`]).
+pub fn tables_with(
+    rows: &[TradeoffRow],
+    bootstrap: &Bootstrap,
+    after_class: &dyn Fn(&str) -> String,
+) -> (String, String) {
     let mut md = String::from("# Trade-off curves: interventions against the distance budget\n\n");
     let _ = writeln!(
         md,
@@ -364,7 +374,7 @@ pub fn tables(rows: &[TradeoffRow], bootstrap: &Bootstrap) -> (String, String) {
                 c.p_vs_pco.map_or(String::new(), |x| format!("{x:.4e}"))
             );
         }
-        md.push_str(&super::differences::table(rows, class, bootstrap));
+        md.push_str(&after_class(class));
     }
     (md, csv)
 }
