@@ -5,7 +5,7 @@
 use super::benchmark::Benchmark;
 use super::bootstrap::Bootstrap;
 use super::ceilings::Ceilings;
-use super::runs::{self, Learner, Learners, RunRow, Shard};
+use super::runs::{self, Learners, RunRow, Shard};
 use super::{figures, tables, tradeoff};
 use crate::error::{Error, Result};
 use crate::io::files::{check_writable, write_bytes, write_new};
@@ -130,19 +130,7 @@ pub fn run_experiment(
         (true, Some(loose)) => Some(Ceilings::of_world(FailureModel::default(), loose)?),
         _ => None,
     };
-    let mut learners = Learners {
-        list: config
-            .learners
-            .iter()
-            .zip(&files)
-            .map(|((name, _), f)| Learner {
-                name: name.clone(),
-                model: f,
-                features: f.feature_set(),
-            })
-            .collect(),
-        teacher: FailureModel::default(),
-    };
+    let mut learners = Learners::of_models(&config.learners, &files, FailureModel::default());
     let models = learners.list.len();
     if let Some(c) = &ceilings {
         learners.list.extend(c.learners());

@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::learn::costs::{apply_model, apply_oracle, CostKind};
 use crate::learn::data::FeatureSet;
+use crate::learn::model_file::AnyModel;
 use crate::learn::Predict;
 use crate::planning::{solve, Engine, Objective, Probe, SolveSettings, SolveStatus};
 use crate::sim::dataset::interventions;
@@ -64,6 +65,29 @@ pub struct Learners<'a> {
     pub list: Vec<Learner<'a>>,
     /// The world's teacher.
     pub teacher: FailureModel,
+}
+
+impl<'a> Learners<'a> {
+    /// The learners named in `named` (name, model file), each with its loaded model in
+    /// `models` (the same order), under `teacher`.
+    pub fn of_models<P>(
+        named: &[(String, P)],
+        models: &'a [AnyModel],
+        teacher: FailureModel,
+    ) -> Self {
+        Learners {
+            list: named
+                .iter()
+                .zip(models)
+                .map(|((name, _), f)| Learner {
+                    name: name.clone(),
+                    model: f,
+                    features: f.feature_set(),
+                })
+                .collect(),
+            teacher,
+        }
+    }
 }
 
 impl Learners<'_> {

@@ -9,7 +9,7 @@
 use super::benchmark::generate;
 use super::ceilings::{Ceilings, CEILING_PREFIX};
 use super::differences::ceiling_of;
-use super::runs::{Learner, Learners, Shard};
+use super::runs::{Learners, Shard};
 use super::tradeoff::{self, TradeoffRow, ORACLE};
 use super::world::{WorldMap, TRAINING_WINDOWS};
 use crate::error::{Error, Result};
@@ -82,19 +82,7 @@ pub fn run_worlds(
         .collect::<Result<Vec<_>>>()?;
     let teacher = FailureModel::default();
     let ceilings = Ceilings::of_world(teacher, config.loose_ground)?;
-    let mut learners = Learners {
-        list: config
-            .learners
-            .iter()
-            .zip(&files)
-            .map(|((name, _), f)| Learner {
-                name: name.clone(),
-                model: f,
-                features: f.feature_set(),
-            })
-            .collect(),
-        teacher,
-    };
+    let mut learners = Learners::of_models(&config.learners, &files, teacher);
     learners.list.extend(ceilings.learners());
     let mut out = Vec::new();
     for k in 0..config.worlds {

@@ -137,7 +137,7 @@ impl Blossom {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planning::solvers::test_tours::random_tour;
+    use crate::planning::solvers::test_tours::{permute, random_tour};
 
     /// The crossings of the blossom's sets at the point with these pair values, less `3 k + 1`.
     fn slack(cut: &Blossom, value: &dyn Fn(usize, usize) -> f64, n: usize) -> f64 {
@@ -204,17 +204,5 @@ mod tests {
             .map(|p| f64::from(u8::from(p.b == p.a + 1 || (p.a, p.b) == (0, 5))))
             .collect();
         assert!(blossoms(&tg, &tour).is_empty());
-    }
-
-    fn permute(items: &mut [usize], k: usize, visit: &mut dyn FnMut(&[usize])) {
-        if k == items.len() {
-            visit(items);
-            return;
-        }
-        for i in k..items.len() {
-            items.swap(k, i);
-            permute(items, k + 1, visit);
-            items.swap(k, i);
-        }
     }
 }

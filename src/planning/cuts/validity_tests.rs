@@ -13,7 +13,7 @@ use super::*;
 use crate::planning::model::formulation::StageObjective;
 use crate::planning::model::tour::{compile, cut_terms};
 use crate::planning::solvers::branch_cut::{branch_and_cut, SearchLimits};
-use crate::planning::solvers::test_tours::random_tour;
+use crate::planning::solvers::test_tours::{permute, random_tour};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 
@@ -34,18 +34,6 @@ fn every_tour(tg: &TerminalGraph) -> Vec<Vec<usize>> {
         out.push(cycle);
     });
     out
-}
-
-fn permute(items: &mut [usize], k: usize, visit: &mut dyn FnMut(&[usize])) {
-    if k == items.len() {
-        visit(items);
-        return;
-    }
-    for i in k..items.len() {
-        items.swap(k, i);
-        permute(items, k + 1, visit);
-        items.swap(k, i);
-    }
 }
 
 /// The edges of a cycle of terminals, each `(a, b)` with `a < b`.

@@ -40,3 +40,16 @@ pub(crate) fn index_order_tour(tg: &TerminalGraph) -> Vec<f64> {
     }
     x
 }
+
+/// Calls `visit` with every permutation of `items[k..]` (after `items[..k]`), in place.
+pub(crate) fn permute(items: &mut [usize], k: usize, visit: &mut dyn FnMut(&[usize])) {
+    if k == items.len() {
+        visit(items);
+        return;
+    }
+    for i in k..items.len() {
+        items.swap(k, i);
+        permute(items, k + 1, visit);
+        items.swap(k, i);
+    }
+}
