@@ -140,6 +140,12 @@ impl Until {
         Self { at, ..*self }
     }
 
+    /// The same token with the deadline brought forward by `reserve` (none stays none): time
+    /// kept for what must run after the search.
+    pub fn earlier_by(&self, reserve: std::time::Duration) -> Self {
+        self.with_at(self.at.map(|d| d.checked_sub(reserve).unwrap_or(d)))
+    }
+
     /// The same token with the deadline brought forward to `1 / part` of the time left
     /// (none stays none).
     pub fn share(&self, part: u32) -> Self {

@@ -333,6 +333,48 @@ fn time_limits_cover_the_whole_command_and_never_claim_optimal() {
     assert!(secs < 0.05 + 2.0, "{secs} s");
 }
 
+/// A TSPLIB file of `n` cities at random integer points of a 10,000 square (a fixed LCG, so
+/// the instance is the same on every run).
+fn random_euclidean_tsp(n: usize) -> String {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) % 10_000
+    };
+    let mut text = format!("NAME : random{n}\nTYPE : TSP\nDIMENSION : {n}\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n");
+    for i in 1..=n {
+        text.push_str(&format!("{i} {} {}\n", next(), next()));
+    }
+    text + "EOF\n"
+}
+
+#[test]
+fn a_time_limit_holds_on_fifteen_hundred_cities() {
+    // 1,500 cities: reading the complete graph (a second), then the searches for the
+    // terminal graph's pieces (7 s on 2 cores) stop at the limit, where before they ran to
+    // the end and the first tour's local search after them. The bound asked is 1 % or 1 s;
+    // the test allows 3 s on a shared CI machine (`agvplan bench tsplib` measures it).
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("random1500.tsp");
+    std::fs::write(&file, random_euclidean_tsp(1500)).unwrap();
+    let mut args = closed_walk(file.to_str().unwrap());
+    args.extend(["--time-limit", "3", "--json"]);
+    let started = std::time::Instant::now();
+    let out = Command::cargo_bin("agvplan")
+        .unwrap()
+        .args(&args)
+        .output()
+        .unwrap();
+    let secs = started.elapsed().as_secs_f64();
+    // Exit 1: stopped with no walk (or 0 with one on a fast machine); never proven.
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "time-limit");
+    assert!(secs < 3.0 + 3.0, "{secs} s under a 3 s limit");
+}
+
 #[test]
 fn the_reduced_engine_with_root_bound_restrictions_equals_the_dp_on_the_street_graph() {
     // Thousands of Pareto pieces between 14 terminals: the branch and cut runs on the

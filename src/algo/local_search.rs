@@ -51,7 +51,7 @@ pub fn good_order(
         return trivial(n, ends);
     }
     let mut order = nearest_neighbour(n, ends, &cost);
-    improve(&mut order, ends, &cost);
+    improve(&mut order, ends, &cost, until);
     let lists = nearest_lists(&order, &cost);
     improve_order(&order, ends, &cost, &lists, kicks, seed, until)
 }
@@ -86,7 +86,7 @@ pub fn improve_order(
                     found[1..].reverse(); // 0, end, ..., x -> 0, x, ..., end
                 }
             }
-            improve(&mut found, ends, cost);
+            improve(&mut found, ends, cost, until);
             (order_cost(&found, ends, cost), found)
         })
         .collect();
@@ -136,8 +136,15 @@ fn nearest_neighbour(n: usize, ends: Ends, cost: &impl Fn(usize, usize) -> f64) 
     order
 }
 
-/// 2-opt and Or-opt moves until neither improves. Node 0 stays first and a path's end last.
-fn improve(order: &mut Vec<usize>, ends: Ends, cost: &impl Fn(usize, usize) -> f64) {
+/// 2-opt and Or-opt moves until neither improves or `until` passes (each full pass costs
+/// `O(n^2)`: 18 s from a nearest-neighbour tour of 2,392 cities). Node 0 stays first and a
+/// path's end last.
+fn improve(
+    order: &mut Vec<usize>,
+    ends: Ends,
+    cost: &impl Fn(usize, usize) -> f64,
+    until: crate::cancel::Until,
+) {
     let n = order.len();
     let closed = ends == Ends::Cycle;
     // Edges are (order[p], order[p + 1]) for p in 0..m, with order[n] = order[0] for a cycle.
@@ -148,6 +155,9 @@ fn improve(order: &mut Vec<usize>, ends: Ends, cost: &impl Fn(usize, usize) -> f
         let mut improved = false;
         // 2-opt: replace edges p and q by (p, q) and (p+1, q+1), reversing p+1..=q.
         for p in 0..m {
+            if until.passed() {
+                return;
+            }
             for q in p + 2..m {
                 if closed && p == 0 && q == m - 1 {
                     continue;
@@ -166,6 +176,9 @@ fn improve(order: &mut Vec<usize>, ends: Ends, cost: &impl Fn(usize, usize) -> f
             let last_free = if closed { n - 1 } else { n - 2 };
             for s in 1..=last_free {
                 let e = s + len - 1;
+                if until.passed() {
+                    break 'segments;
+                }
                 if e > last_free {
                     break;
                 }

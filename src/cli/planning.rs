@@ -31,8 +31,13 @@ pub struct SolveArgs {
     report: Option<PathBuf>,
 }
 
+/// The least time limit the solve is given when reading the input took the whole limit: it
+/// then stops at its first check and says so.
+const MIN_TIME_LEFT: f64 = 1e-3;
+
 /// Plans a mission and prints the report.
 pub fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
+    let started = std::time::Instant::now();
     args.outputs.check()?;
     if let Some(p) = &args.report {
         check_writable(p, args.outputs.force)?;
@@ -47,6 +52,15 @@ pub fn solve(args: SolveArgs) -> anyhow::Result<ExitCode> {
     let settings = args
         .plan
         .settings(args.mission.max_passes, args.mission.connectivity);
+    // --time-limit is the whole command's: reading the graph (seconds for a complete graph of
+    // thousands of nodes) counts against it.
+    let settings = match args.plan.time_limit {
+        Some(t) if t > 0.0 => {
+            let left = t - started.elapsed().as_secs_f64();
+            settings.time_limit(Some(left.max(MIN_TIME_LEFT)))
+        }
+        _ => settings,
+    };
     let report = agvplan::planning::solve(&graph, &mission, &settings)?;
     args.outputs.write(&doc, &graph, &mission, &report)?;
     if let (Some(path), Some(terrain)) = (&args.report, &terrain) {

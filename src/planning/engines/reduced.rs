@@ -22,7 +22,7 @@ use crate::planning::model::linear::{LinearModel, Sense};
 use crate::planning::model::tour::{compile, cut_shortfall, used_pieces, TourModel};
 use crate::planning::reduction::pieces::{ParetoTrees, PieceCache};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
-use crate::planning::report::{FirstTourReport, StageReport};
+use crate::planning::report::{FirstTourReport, StageReport, StageStatus};
 use crate::planning::settings::{LpBound, SolveSettings};
 use crate::planning::solvers::branch_cut::{BranchCutOutcome, RootLp, SearchLimits};
 use crate::planning::solvers::certificate::Certification;
@@ -96,32 +96,46 @@ impl<'a> ReducedRun<'a> {
             .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64())
     }
 
-    /// The terminal graph a stage needs (built on first use); an error if its Pareto searches
-    /// would hold more than the memory limit.
+    /// The terminal graph a stage needs (built on first use); `None` if the deadline passed
+    /// while its cheapest pieces were searched, an error if its Pareto searches would hold
+    /// more than the memory limit.
     fn terminal_graph(
         &mut self,
         objective: StageObjective,
         caps: &[Cap],
-    ) -> Result<&TerminalGraph> {
+    ) -> Result<Option<&TerminalGraph>> {
         let (g, m) = (self.graph, self.mission);
         if caps.is_empty() {
             if let Some(i) = self.cheapest.iter().position(|(o, _)| *o == objective) {
-                return Ok(&self.cheapest[i].1);
+                return Ok(Some(&self.cheapest[i].1));
             }
+            let until = self.deadline;
             let tg = match objective {
-                StageObjective::Distance => {
-                    TerminalGraph::cheapest(g, m, |e| Lex(g.distance(e), g.preference(e)))
-                }
-                StageObjective::Preference => {
-                    TerminalGraph::cheapest(g, m, |e| Lex(g.preference(e), g.distance(e)))
-                }
-                StageObjective::Weighted(l) => {
-                    TerminalGraph::cheapest(g, m, |e| g.distance(e) + l * g.preference(e))
-                }
+                StageObjective::Distance => TerminalGraph::cheapest_until(
+                    g,
+                    m,
+                    |e| Lex(g.distance(e), g.preference(e)),
+                    until,
+                ),
+                StageObjective::Preference => TerminalGraph::cheapest_until(
+                    g,
+                    m,
+                    |e| Lex(g.preference(e), g.distance(e)),
+                    until,
+                ),
+                StageObjective::Weighted(l) => TerminalGraph::cheapest_until(
+                    g,
+                    m,
+                    |e| g.distance(e) + l * g.preference(e),
+                    until,
+                ),
+            };
+            let Some(tg) = tg else {
+                return Ok(None);
             };
             self.reduction_seconds += tg.seconds;
             self.cheapest.push((objective, tg));
-            return Ok(&self.cheapest.last().expect("just pushed").1);
+            return Ok(self.cheapest.last().map(|(_, tg)| tg));
         }
         let bound = caps
             .iter()
@@ -147,7 +161,7 @@ impl<'a> ReducedRun<'a> {
             self.pareto_generation += 1;
             self.previous = None;
         }
-        Ok(&self.pareto.as_ref().expect("just built").1)
+        Ok(self.pareto.as_ref().map(|(_, tg)| tg))
     }
 
     /// A feasible tour to start from for a stage with caps: the better of the previous
@@ -319,7 +333,16 @@ impl StageSolver for ReducedRun<'_> {
             model_caps.extend(prev.caps.iter().cloned());
         }
         // Owned: the search below borrows `self` mutably.
-        let tg = Arc::new(self.terminal_graph(objective, &model_caps)?.clone());
+        let Some(tg) = self.terminal_graph(objective, &model_caps)? else {
+            // The time limit ended the pieces' searches: no walk to return.
+            report.status = StageStatus::TimeLimit;
+            report.seconds = started.elapsed().as_secs_f64();
+            return Ok(StageResult {
+                report,
+                solution: None,
+            });
+        };
+        let tg = Arc::new(tg.clone());
         let by_pairs = self
             .pair_bounds
             .as_ref()
@@ -328,7 +351,11 @@ impl StageSolver for ReducedRun<'_> {
         let excluded = either_excludes(by_previous, by_pairs);
         // The stage's model (the branch and cut adds the cuts), the excluded pieces' columns
         // fixed at zero.
+        let compiling = Instant::now();
         let tour = stage_model(&tg, objective, &model_caps, &[], excluded.as_deref());
+        // The search ends early enough for the final model's compilation and the checks after
+        // it (on 2,392 cities a second): twice this compilation's time.
+        let reserve = 2 * compiling.elapsed();
         report.excluded_pieces = excluded.as_ref().map(|e| e.iter().filter(|&&e| e).count());
         // The LP bound beside the search, built on its own thread: the stage's model with the
         // cuts known now, or without them where their rows (up to n^2/4 terms each) are too
@@ -370,7 +397,7 @@ impl StageSolver for ReducedRun<'_> {
                 .filter(|x| satisfies_strictly(&tour.model, x))
         };
         let limits = SearchLimits {
-            deadline: self.deadline,
+            deadline: self.deadline.earlier_by(reserve),
             threads: self.settings.threads,
             node_limit: None,
             memory_limit: Some(self.settings.memory_limit),

@@ -9,6 +9,7 @@
 use super::pieces::ParetoTrees;
 use crate::algo::dijkstra::{costed_adjacency, dijkstra_costed};
 use crate::algo::PathCost;
+use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::graph::{EdgeId, Graph, NodeId};
 use crate::mission::Mission;
@@ -96,12 +97,28 @@ impl TerminalGraph {
         mission: &Mission,
         cost: impl Fn(EdgeId) -> C + Sync,
     ) -> TerminalGraph {
+        Self::cheapest_until(graph, mission, cost, Until::never())
+            .expect("searches without a deadline finish")
+    }
+
+    /// As [`TerminalGraph::cheapest`], `None` if `until` passes first (checked before each
+    /// terminal's search: on a complete graph of 2,000 nodes the searches take tens of
+    /// seconds, each a few milliseconds).
+    pub fn cheapest_until<C: PathCost + Send + Sync>(
+        graph: &Graph,
+        mission: &Mission,
+        cost: impl Fn(EdgeId) -> C + Sync,
+        until: Until,
+    ) -> Option<TerminalGraph> {
         use rayon::prelude::*;
         let started = Instant::now();
         let (nodes, end) = terminals(mission);
         // Costs beside the edges: on a complete graph (TSPLIB) the searches scan n^3 edges.
         let adjacency = costed_adjacency(graph, &cost);
-        let from = |a: usize| -> Vec<Piece> {
+        let from = |a: usize| -> Option<Vec<Piece>> {
+            if until.passed() {
+                return None;
+            }
             let tree = dijkstra_costed(&adjacency, nodes[a]);
             let mut pieces = Vec::new();
             for (b, &to) in nodes.iter().enumerate().skip(a + 1) {
@@ -122,19 +139,19 @@ impl TerminalGraph {
                     path,
                 });
             }
-            pieces
+            Some(pieces)
         };
-        let by_source: Vec<Vec<Piece>> = (0..nodes.len().saturating_sub(1))
+        let by_source: Option<Vec<Vec<Piece>>> = (0..nodes.len().saturating_sub(1))
             .into_par_iter()
             .map(from)
             .collect();
-        let pieces = by_source.into_iter().flatten().collect();
-        TerminalGraph {
+        let pieces = by_source?.into_iter().flatten().collect();
+        Some(TerminalGraph {
             nodes,
             end,
             pieces,
             seconds: started.elapsed().as_secs_f64(),
-        }
+        })
     }
 
     /// Whether the walk must return to the start.

@@ -125,3 +125,20 @@ pub(super) fn delete_rows(model: &mut highs::Model, rows: &[usize]) -> Result<()
     };
     check(status, "deleting rows of the LP")
 }
+
+/// Lets HiGHS's next run take at most `seconds` (none: no limit). HiGHS's clock adds up over
+/// the runs of one instance, so it is zeroed first (HiGHS's C API documents this work-around).
+pub(super) fn limit_next_run(model: &mut highs::Model, seconds: Option<f64>) -> Result<()> {
+    let limit = seconds.map_or(f64::INFINITY, |s| s.max(0.0));
+    let key = c"time_limit";
+    // SAFETY: the pointer is the live HiGHS instance of `model`; the option name is a
+    // NUL-terminated C string that outlives both calls.
+    let (zeroed, set) = unsafe {
+        (
+            highs_sys::Highs_zeroAllClocks(model.as_mut_ptr()),
+            highs_sys::Highs_setDoubleOptionValue(model.as_mut_ptr(), key.as_ptr(), limit),
+        )
+    };
+    check(zeroed, "zeroing its clocks")?;
+    check(set, "setting its time limit")
+}

@@ -473,10 +473,13 @@ impl Lp {
                 LpResult::Infeasible { ray: None }
             }));
         }
-        // No HiGHS time limit here: its clock adds up over the runs of one instance. The
-        // deadline is checked before each solve; one LP of the search takes a fraction of a
-        // second.
+        // HiGHS stops at the deadline too: one LP of a 2,392-city root takes seconds.
         self.flush_rows()?;
+        let left = self.deadline.at().map(|at| {
+            at.saturating_duration_since(std::time::Instant::now())
+                .as_secs_f64()
+        });
+        highs_rows::limit_next_run(self.model(), left)?;
         let model = self.model.take().expect("the LP is kept between solves");
         let solved = model
             .try_solve()
@@ -504,6 +507,7 @@ impl Lp {
             HighsModelStatus::Infeasible => LpResult::Infeasible {
                 ray: dual_ray(&solved, self.rows.len()),
             },
+            HighsModelStatus::ReachedTimeLimit => LpResult::TimedOut,
             _ => {
                 self.model = Some(highs::Model::from(solved));
                 return Ok(None);
