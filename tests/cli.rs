@@ -767,3 +767,102 @@ fn every_cut_family_choice_proves_the_same_optimum() {
         );
     }
 }
+
+#[test]
+fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n);
+    agvplan()
+        .args([
+            "simulate",
+            "--missions",
+            "300",
+            "--calibration",
+            "5",
+            "--graph",
+        ])
+        .arg(repo("instances/jacksboro.json"))
+        .arg("--out")
+        .arg(p("d.csv"))
+        .assert()
+        .success();
+    let train = |loss: &str, out: &str| {
+        let mut cmd = agvplan();
+        cmd.args(["train", "--quiet", "--model", "logistic", "--loss", loss])
+            .arg("--data")
+            .arg(p("d.csv"))
+            .arg("--decision-graph")
+            .arg(repo("instances/jacksboro.json"))
+            .args(["--decision-per-group", "4", "--decision-epochs", "2"])
+            .args(["--pfyl-samples", "2", "--out"])
+            .arg(p(out))
+            .arg("--metrics")
+            .arg(p(&format!("{out}.metrics")));
+        cmd
+    };
+    for loss in ["spo+", "pfyl"] {
+        let (a, b) = (format!("{loss}-a.json"), format!("{loss}-b.json"));
+        train(loss, &a).assert().success();
+        train(loss, &b).assert().success();
+        let read = |n: &str| std::fs::read(p(n)).unwrap();
+        assert_eq!(
+            read(&a),
+            read(&b),
+            "{loss}: the same seed gives the same model file"
+        );
+        let metrics = std::fs::read_to_string(p(&format!("{a}.metrics"))).unwrap();
+        let m: serde_json::Value = serde_json::from_str(&metrics).unwrap();
+        assert_eq!(m["decision"]["instances"], serde_json::json!([12, 4]));
+        assert!(m["decision"]["solves"].as_u64().unwrap() > 0, "{loss}");
+    }
+    // The network's decision-focused training is not built: said, not silently BCE.
+    agvplan()
+        .args([
+            "train", "--quiet", "--model", "mlp", "--loss", "spo+", "--data",
+        ])
+        .arg(p("d.csv"))
+        .arg("--decision-graph")
+        .arg(repo("instances/jacksboro.json"))
+        .arg("--out")
+        .arg(p("m.json"))
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("logistic only"));
+    agvplan()
+        .args([
+            "train", "--quiet", "--model", "logistic", "--loss", "pfyl", "--data",
+        ])
+        .arg(p("d.csv"))
+        .arg("--out")
+        .arg(p("m.json"))
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("--decision-graph"));
+    let decisions = |force: bool| {
+        let mut cmd = agvplan();
+        cmd.args(["decisions", "--decision-per-group", "2", "--decision-graph"])
+            .arg(repo("instances/jacksboro.json"))
+            .arg("--out")
+            .arg(p("d.npz"));
+        if force {
+            cmd.arg("--force");
+        }
+        cmd
+    };
+    decisions(false).assert().success();
+    let npz = std::fs::read(p("d.npz")).unwrap();
+    assert_eq!(&npz[..2], b"PK", "a .npz is a zip archive");
+    decisions(false)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("exists"));
+    decisions(true).assert().success();
+    agvplan()
+        .args(["decisions", "--decision-per-group", "0", "--decision-graph"])
+        .arg(repo("instances/jacksboro.json"))
+        .arg("--out")
+        .arg(p("e.npz"))
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("--decision-per-group"));
+}

@@ -1,13 +1,14 @@
 //! `agvplan bench ...`: timed benchmarks that write Markdown to `results/`. One file a
 //! subject: the engines side by side on random geometric graphs ([`engines`]), the Pareto
 //! engine's targets on terrain graphs ([`pareto`]), TSPLIB closed walks ([`tsplib`]), what each cut family closes at the root ([`cuts`]) and
-//! prediction time ([`predict`]), exact fronts and lex with slack at scale on a street graph
+//! prediction time ([`predict`]), the decision oracle's throughput ([`decisions`]), exact fronts and lex with slack at scale on a street graph
 //! (`scale`, Unix), and `agvplan serve` under load (`serve`). Speed targets are checked here,
 //! not by timed unit tests.
 
 #[cfg(unix)]
 pub mod child;
 pub mod cuts;
+pub mod decisions;
 pub mod engines;
 pub mod pareto;
 pub mod predict;

@@ -34,6 +34,9 @@ pub enum BenchCommand {
     /// `agvplan serve` under load on loopback: plans and fronts of the benchmark missions at
     /// 1, 4 and 16 concurrent clients (throughput, p50 and p99 latency).
     Serve(ServeBenchArgs),
+    /// The decision-focused learners' oracle: budget decisions solved a second on the
+    /// same-map and new-map decision instances, one thread and every core.
+    Decisions(super::decisions::DecisionBenchArgs),
 }
 
 /// `agvplan bench serve`.
@@ -90,6 +93,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Predict(_) => "predict",
         BenchCommand::Scale(_) => "scale",
         BenchCommand::Serve(_) => "serve",
+        BenchCommand::Decisions(_) => "decisions",
     };
     let (table, out) = match command {
         BenchCommand::Engines(a) => {
@@ -163,6 +167,7 @@ pub fn bench(command: BenchCommand) -> anyhow::Result<ExitCode> {
         BenchCommand::Cuts(_) => {
             anyhow::bail!("bench cuts reads the optima of bench tsplib: Unix only")
         }
+        BenchCommand::Decisions(a) => (super::decisions::bench_table(&a)?, a.out.clone()),
         BenchCommand::Predict(a) => {
             use agvplan::bench::predict::{BenchModel, PeerTime, PredictCases};
             let files = a

@@ -1,9 +1,11 @@
 //! Data and learning commands: `terrain`, `simulate`, `train`, `evaluate`.
 
+use super::decisions::{DecisionFitArgs, DecisionSource, LossArg};
 use super::progress::Bar;
 use agvplan::io::files::{check_writable, write_bytes};
 use agvplan::io::read_graph;
 use agvplan::learn::data::FeatureSet;
+use agvplan::learn::decision_fit::DecisionLoss;
 use agvplan::learn::forest::ForestParams;
 use agvplan::learn::logistic::LogisticParams;
 use agvplan::learn::metrics::Scores;
@@ -276,6 +278,14 @@ pub struct TrainArgs {
     /// test), so another learner can be fitted and scored on the same rows.
     #[arg(long)]
     split_out: Option<PathBuf>,
+    /// The loss: binary cross-entropy, or (logistic regression) SPO+ or PFYL through the
+    /// budget decision, starting from the BCE fit.
+    #[arg(long, value_enum, default_value_t = LossArg::Bce)]
+    loss: LossArg,
+    #[command(flatten)]
+    decision_source: DecisionSource,
+    #[command(flatten)]
+    decision_fit: DecisionFitArgs,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -322,11 +332,16 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         alpha: args.alpha,
         ..Default::default()
     };
+    let by_decision = args.loss != LossArg::Bce;
     let bar = Bar::new(
-        !args.quiet && kind == LearnerKind::Mlp,
+        !args.quiet && (kind == LearnerKind::Mlp || by_decision),
         "{bar:40} epoch {pos}/{len} {msg}",
     );
-    bar.start_with(args.max_epochs);
+    bar.start_with(if by_decision {
+        args.decision_fit.decision_epochs
+    } else {
+        args.max_epochs
+    });
     let mut progress = |epoch: usize, tl: f64, vl: f64| {
         bar.set(epoch, format!("train loss {tl:.4} validation loss {vl:.4}"));
     };
@@ -339,7 +354,29 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         logistic,
         forest,
     };
-    let (file, metrics) = fit(&rows, kind, set, args.seed, &params, &mut progress)?;
+    let (file, metrics) = match args.loss {
+        LossArg::Bce => fit(&rows, kind, set, args.seed, &params, &mut progress)?,
+        loss => {
+            if kind != LearnerKind::Logistic {
+                anyhow::bail!("--loss spo+ and pfyl train --model logistic only (the network's decision-focused training is not built yet)");
+            }
+            let loss = match loss {
+                LossArg::SpoPlus => DecisionLoss::SpoPlus,
+                _ => DecisionLoss::Pfyl,
+            };
+            let decisions = args.decision_source.load()?;
+            let fit_params = args.decision_fit.params(loss, args.seed);
+            agvplan::learn::train_decision::train_decision_focused(
+                &rows,
+                set,
+                args.seed,
+                &params,
+                &decisions,
+                &fit_params,
+                &mut progress,
+            )?
+        }
+    };
     bar.finish();
     write_bytes(
         &args.out,

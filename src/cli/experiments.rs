@@ -3,6 +3,7 @@
 use super::progress::Bar;
 use agvplan::experiments::benchmark::{generate, DEFAULT_PER_GROUP};
 use agvplan::experiments::bootstrap::Bootstrap;
+use agvplan::experiments::decision_report::write_decision_report;
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig};
 use agvplan::experiments::protocol::{write_joined_tables, Protocol};
 use agvplan::experiments::runs::Shard;
@@ -183,6 +184,15 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
     }
     if !custom && base.shard.is_none() {
         for p in write_joined_tables(&base.out_dir, base.force)? {
+            println!("wrote {}", p.display());
+        }
+        let report = write_decision_report(
+            &base.out_dir,
+            Path::new(RESULTS),
+            &base.bootstrap,
+            base.force,
+        )?;
+        if let Some(p) = report {
             println!("wrote {}", p.display());
         }
     }

@@ -5,6 +5,7 @@
 mod args;
 mod bench;
 mod data;
+mod decisions;
 mod errors;
 mod experiments;
 mod maps;
@@ -59,7 +60,11 @@ enum Command {
     Report(maps::ReportArgs),
     /// Simulate random missions on a terrain graph and write one CSV row per traversed edge.
     Simulate(data::SimulateArgs),
-    /// Train a learner of autonomous feasibility on a dataset.
+    /// Simulate decision instances (missions with a full observed cost vector each) for
+    /// decision-focused learning; writes a .npz archive.
+    Decisions(decisions::DecisionsArgs),
+    /// Train a learner of autonomous feasibility on a dataset (with --loss spo+ or pfyl, for
+    /// the decision).
     Train(data::TrainArgs),
     /// Score a trained model on a dataset (every row).
     Evaluate(data::EvaluateArgs),
@@ -99,6 +104,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Osm(a) => maps::osm(a),
         Command::Report(a) => maps::report(a),
         Command::Simulate(a) => data::simulate(a),
+        Command::Decisions(a) => decisions::decisions(a),
         Command::Train(a) => data::train(a),
         Command::Evaluate(a) => data::evaluate(a),
         Command::Features(a) => data::features(a),

@@ -3,12 +3,17 @@
 
 /// The learners of each protocol, by name and the model file's stem (`model-STEM.json`): the
 /// paper's network, logistic regression and the random forest, on the paper's five features
-/// and on the extended ones.
-pub const LEARNERS: [(&str, &str); 6] = [
+/// and on the extended ones; then logistic regression trained for the decision by SPO+ and by
+/// PFYL (`agvplan train --loss`), on each feature set.
+pub const LEARNERS: [(&str, &str); 10] = [
     ("NN", "mlp"),
     ("LR", "logistic"),
     ("Forest", "forest"),
     ("NN-ext", "mlp-extended"),
     ("LR-ext", "logistic-extended"),
     ("Forest-ext", "forest-extended"),
+    ("LR-SPO+", "logistic-spo"),
+    ("LR-PFYL", "logistic-pfyl"),
+    ("LR-SPO+-ext", "logistic-extended-spo"),
+    ("LR-PFYL-ext", "logistic-extended-pfyl"),
 ];

@@ -4,6 +4,8 @@ pub mod benchmark;
 pub mod bootstrap;
 pub mod calibration;
 pub mod ceilings;
+pub mod decision_report;
+pub mod decision_sim;
 pub mod differences;
 pub mod figures;
 pub mod learners;

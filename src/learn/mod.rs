@@ -3,6 +3,9 @@
 
 pub mod costs;
 pub mod data;
+pub mod decision;
+pub mod decision_data;
+pub mod decision_fit;
 pub mod exchange;
 pub mod forest;
 pub mod logistic;
@@ -10,8 +13,11 @@ pub mod metrics;
 pub mod mlp;
 pub mod model_file;
 pub mod onnx;
+pub mod pfyl;
 pub mod source;
+pub mod spo_plus;
 pub mod train;
+pub mod train_decision;
 
 pub use data::Samples;
 
@@ -39,3 +45,5 @@ pub trait Fit {
         progress: &mut dyn FnMut(usize, f64, f64),
     ) -> Result<(Self::Model, Self::History)>;
 }
+#[cfg(test)]
+mod decision_tests;

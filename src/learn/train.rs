@@ -47,6 +47,9 @@ pub struct Metrics {
     pub epochs: Option<usize>,
     /// The epoch kept (MLP).
     pub best_epoch: Option<usize>,
+    /// Decision-focused training after the BCE fit ([`super::train_decision`]), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decision: Option<super::decision_fit::DecisionHistory>,
 }
 
 /// The hyper-parameters of every learner; [`train`] uses those of the kind it trains.
@@ -130,21 +133,37 @@ pub fn train(
             (Model::Forest(m), h.seconds, None, None, None, record)
         }
     };
-    let scores = |s: &Samples| score(&model.predict_feasible(&s.x), &s.y, BINS);
+    let [train_scores, valid_scores, test_scores] = split_scores(&model, [&train, &valid, &test]);
     let metrics = Metrics {
         learner: kind,
         features: set,
-        train: scores(&train),
-        validation: scores(&valid),
-        test: scores(&test),
+        train: train_scores,
+        validation: valid_scores,
+        test: test_scores,
         train_seconds: seconds,
         rows_per_second,
         epochs,
         best_epoch,
+        decision: None,
     };
     let mut record = record;
     record["split_seed"] = serde_json::json!(seed);
     record["rows"] =
         serde_json::json!({ "train": train.len(), "validation": valid.len(), "test": test.len() });
     Ok((ModelFile::with_features(model, set, record), metrics))
+}
+
+/// `model`'s scores on the training, validation and test samples.
+pub(crate) fn split_scores(model: &dyn Predict, splits: [&Samples; 3]) -> [Scores; 3] {
+    splits.map(|s| score(&model.predict_feasible(&s.x), &s.y, BINS))
+}
+
+/// The samples of `rows`'s training, validation and test splits (by mission, with `seed`).
+pub(crate) fn split_samples(rows: &[Row], set: FeatureSet, seed: u64) -> Result<[Samples; 3]> {
+    let [tr, va, te] = split_by_mission(rows, SPLIT, seed);
+    Ok([
+        Samples::from_rows(rows, &tr, set)?,
+        Samples::from_rows(rows, &va, set)?,
+        Samples::from_rows(rows, &te, set)?,
+    ])
 }
