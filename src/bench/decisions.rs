@@ -34,24 +34,25 @@ fn problems(set: &DecisionSet, budget: f64) -> Result<Vec<(DecisionProblem, &[f6
         .collect()
 }
 
-/// Seconds of the median of `rounds` runs of solving every problem, serially or in parallel.
+/// Seconds of the median of `rounds` runs of solving every problem on `threads` threads
+/// (a pool of its own: a decision's own searches are parallel too, so one thread means one).
 fn round_seconds(
     problems: &[(DecisionProblem, &[f64])],
     rounds: usize,
-    parallel: bool,
+    threads: usize,
 ) -> Result<f64> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| crate::error::Error::Internal(format!("a thread pool: {e}")))?;
     let mut times = Vec::with_capacity(rounds);
     for _ in 0..rounds {
-        let ((), secs) = timed(|| {
-            if parallel {
+        let ((), secs) = pool.install(|| {
+            timed(|| {
                 problems
                     .par_iter()
                     .try_for_each(|(p, c)| p.solve(c).map(|_| ()))
-            } else {
-                problems
-                    .iter()
-                    .try_for_each(|(p, c)| p.solve(c).map(|_| ()))
-            }
+            })
         })?;
         times.push(secs);
     }
@@ -65,7 +66,8 @@ pub fn bench_decisions(cases: &[DecisionCase], budget: f64, rounds: usize) -> Re
         "# The decision oracle: budget decisions solved a second\n\n\
          Each decision instance solved at the +{:.0} % distance budget with its observed costs \
          (the exact Pareto DP within the cap, the least-cost walk validated), median of {rounds} \
-         rounds; one thread, then {threads} threads (rayon). Target (issue 41): 1,000 \
+         rounds; on a pool of one thread, then of {threads} (rayon; a decision's own searches \
+         run on the same pool). Target (issue 41): 1,000 \
          decisions a second on 2 cores.\n\n\
          | decisions | instances | maps | ms a decision (1 thread) | decisions a second (1 thread) | decisions a second ({threads} threads) |\n\
          |---|---|---|---|---|---|\n",
@@ -74,8 +76,8 @@ pub fn bench_decisions(cases: &[DecisionCase], budget: f64, rounds: usize) -> Re
     for case in cases {
         let problems = problems(case.set, budget)?;
         let n = problems.len() as f64;
-        let serial = round_seconds(&problems, rounds, false)?;
-        let parallel = round_seconds(&problems, rounds, true)?;
+        let serial = round_seconds(&problems, rounds, 1)?;
+        let parallel = round_seconds(&problems, rounds, threads)?;
         let _ = writeln!(
             out,
             "| {} | {} | {} | {:.3} | {:.0} | {:.0} |",
