@@ -794,7 +794,7 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
             .arg("--decision-graph")
             .arg(repo("instances/jacksboro.json"))
             .args(["--decision-per-group", "4", "--decision-epochs", "2"])
-            .args(["--pfyl-samples", "2", "--out"])
+            .arg("--out")
             .arg(p(out))
             .arg("--metrics")
             .arg(p(&format!("{out}.metrics")));
@@ -802,8 +802,14 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
     };
     for loss in ["spo+", "pfyl"] {
         let (a, b) = (format!("{loss}-a.json"), format!("{loss}-b.json"));
-        train(loss, &a).assert().success();
-        train(loss, &b).assert().success();
+        train(loss, &a)
+            .args(["--pfyl-samples", "2"])
+            .assert()
+            .success();
+        train(loss, &b)
+            .args(["--pfyl-samples", "2"])
+            .assert()
+            .success();
         let read = |n: &str| std::fs::read(p(n)).unwrap();
         assert_eq!(
             read(&a),
@@ -838,6 +844,19 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
         .assert()
         .failure()
         .stderr(predicate::str::contains("--decision-graph"));
+    // A parameter out of range is named by its flag.
+    for (flag, value) in [
+        ("--pfyl-samples", "0"),
+        ("--pfyl-sigma", "9"),
+        ("--decision-traversals", "0"),
+        ("--decision-learning-rate", "0"),
+    ] {
+        train("pfyl", "bad.json")
+            .args([flag, value])
+            .assert()
+            .failure()
+            .stderr(predicate::str::contains(format!("error: {flag} ")));
+    }
     let decisions = |force: bool| {
         let mut cmd = agvplan();
         cmd.args(["decisions", "--decision-per-group", "2", "--decision-graph"])

@@ -30,7 +30,7 @@ pub fn simulate_decisions(
 ) -> Result<DecisionSet> {
     if !(1..=1000).contains(&traversals) {
         return Err(crate::error::Error::setting(
-            "traversals",
+            "decision_traversals",
             format!("{traversals} is not 1 to 1000 traversals an edge"),
         ));
     }

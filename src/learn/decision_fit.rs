@@ -106,13 +106,13 @@ impl DecisionFitParams {
             return bad("budget", "must be in [0, 10]");
         }
         if !(1..=10_000).contains(&self.epochs) {
-            return bad("epochs", "must be 1 to 10000");
+            return bad("decision_epochs", "must be 1 to 10000");
         }
         if self.batch == 0 {
             return bad("batch", "must be at least 1");
         }
         if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
-            return bad("learning_rate", "must be finite and > 0");
+            return bad("decision_learning_rate", "must be finite and > 0");
         }
         if !(0.0..1.0).contains(&self.momentum) {
             return bad("momentum", "must be in [0, 1)");

@@ -45,13 +45,13 @@ impl Perturbation {
     pub fn check(&self) -> Result<()> {
         if !(1..=1000).contains(&self.samples) {
             return Err(Error::setting(
-                "samples",
+                "pfyl_samples",
                 format!("{} is not 1 to 1000 perturbed samples", self.samples),
             ));
         }
         if !(self.sigma > 0.0 && self.sigma <= 5.0) {
             return Err(Error::setting(
-                "sigma",
+                "pfyl_sigma",
                 format!("{} is not a noise scale in (0, 5]", self.sigma),
             ));
         }
