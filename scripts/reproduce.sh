@@ -59,4 +59,7 @@ run $A bench predict --model results/model-mlp.json --model results/model-forest
 run $A benchmark-instances --force
 # Both protocols (results/new-map/, results/same-map/), their tables joined in results/.
 run $A experiment --quiet --force
+# The new-map learners over five benchmark maps, and the paper ceiling's own error.
+run $A experiment --worlds 5 --force
+run $A experiment --ceiling-error --force
 echo "reproduce.sh: $(( $(date +%s) - start )) s after the build" | tee -a "$log"

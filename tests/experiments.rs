@@ -138,12 +138,12 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
         .to_string()
         .contains("two shard files"));
 
-    let t1 = table1_csv(&merged);
+    let t1 = table1_csv(&merged, &Default::default());
     assert!(t1.starts_with("weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std"));
     assert_eq!(t1.lines().count(), 1 + 5 * methods.len());
     let (t2, _) = table2(&merged);
     assert!(t2.contains("| all | NN + PCMCO | 8 |"));
-    let probes = agvplan::experiments::tables::probes_md(&merged);
+    let probes = agvplan::experiments::tables::probes_md(&merged, &Default::default());
     assert!(
         probes.contains("| all | NN + PCMCO (greedy probe) | 8 |"),
         "{probes}"
@@ -151,4 +151,119 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
     assert!(
         Shard::parse("0/3").is_err() && Shard::parse("4/3").is_err() && Shard::parse("x").is_err()
     );
+}
+
+fn repo(path: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+#[test]
+fn worlds_run_one_task_a_world_merge_to_the_single_run_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let agvplan = || {
+        let mut c = assert_cmd::Command::cargo_bin("agvplan").unwrap();
+        c.current_dir(repo("."));
+        c
+    };
+    let one = dir.path().join("one");
+    let two = dir.path().join("two");
+    agvplan()
+        .args([
+            "experiment",
+            "--worlds",
+            "2",
+            "--worlds-per-group",
+            "1",
+            "--out-dir",
+        ])
+        .arg(&one)
+        .assert()
+        .success();
+    // The worlds in the other order, as an array job may finish them.
+    for k in ["2", "1"] {
+        agvplan()
+            .args(["experiment", "--worlds", "2", "--world", k])
+            .args(["--worlds-per-group", "1", "--out-dir"])
+            .arg(&two)
+            .assert()
+            .success();
+    }
+    let world = |k: usize| two.join(format!("worlds/tradeoff-world-{k}-of-2.csv"));
+    agvplan()
+        .args(["merge", "--worlds"])
+        .arg(world(2))
+        .arg(world(1))
+        .arg("--out-dir")
+        .arg(&two)
+        .assert()
+        .success();
+    let read = |d: &std::path::Path| std::fs::read(d.join("worlds.md")).unwrap();
+    assert_eq!(read(&one), read(&two));
+    // A world missing, or one outside the count, is refused by name.
+    agvplan()
+        .args(["merge", "--worlds"])
+        .arg(world(2))
+        .arg("--out-dir")
+        .arg(dir.path().join("three"))
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("names no file of world 1 of 2"));
+    agvplan()
+        .args(["experiment", "--worlds", "2", "--world", "3", "--out-dir"])
+        .arg(dir.path().join("four"))
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--world must be 1..=2, got 3"));
+}
+
+#[test]
+fn the_ceiling_error_measures_every_neighbour_count_and_resample_the_same_way_twice() {
+    use agvplan::experiments::ceiling_error::{
+        ceiling_error_md, run_ceiling_error, CeilingErrorSettings,
+    };
+    let doc = agvplan::io::read_graph_document(&repo("instances/jacksboro.json"), None).unwrap();
+    let loose = agvplan::experiments::world::loose_ground_of(&doc).unwrap();
+    let bench = generate(&doc.graph, "jacksboro", 2, 1);
+    let settings = CeilingErrorSettings {
+        resamples: 3,
+        seed: 0,
+    };
+    let rows = run_ceiling_error(&doc.graph, &bench, loose, &settings).unwrap();
+    let mut names: Vec<&str> = Vec::new();
+    for r in &rows {
+        if !names.contains(&r.learner.as_str()) {
+            names.push(&r.learner);
+        }
+    }
+    assert_eq!(
+        names,
+        [
+            "Ceiling k16",
+            "Ceiling k64",
+            "Ceiling k256",
+            "Ceiling r1",
+            "Ceiling r2",
+            "Ceiling r3",
+            "Oracle"
+        ]
+    );
+    let md = ceiling_error_md(&rows, &settings);
+    for class in ["| fine |", "| moderate |", "| difficult |"] {
+        assert!(md.contains(class), "{md}");
+    }
+    let again = run_ceiling_error(&doc.graph, &bench, loose, &settings).unwrap();
+    assert_eq!(ceiling_error_md(&again, &settings), md);
+    let too_many = CeilingErrorSettings {
+        resamples: 201,
+        seed: 0,
+    };
+    let err = run_ceiling_error(&doc.graph, &bench, loose, &too_many).unwrap_err();
+    assert!(err.to_string().contains("at most 200"), "{err}");
+    let population = [doc.graph.clone()];
+    let teacher = FailureModel::default();
+    use agvplan::experiments::ceilings::PaperCeiling;
+    for k in [0, 1_000_000] {
+        let err = PaperCeiling::with_neighbours(teacher, loose, &population, k).unwrap_err();
+        assert!(err.to_string().contains("neighbours"), "{err}");
+    }
 }

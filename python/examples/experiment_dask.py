@@ -12,6 +12,11 @@ LocalCluster of two workers).
     python experiment_dask.py                                   # a LocalCluster on this machine
     python experiment_dask.py --scheduler tcp://head:8786       # a running cluster
     python experiment_dask.py --protocol new-map --shards 40 --out-dir results
+    python experiment_dask.py --worlds 5                        # one task a world -> worlds.md
+
+With ``--worlds K`` it runs `agvplan experiment --worlds K` instead: one task a benchmark map
+(`agvplan.experiment_world`), each sending back that world's trade-off rows; the client merges
+them into ``worlds.md`` (`agvplan.merge_worlds`), byte-identical to the command's.
 
 On a real cluster, each worker needs agvplan installed (`pip install .` from this repository)
 and the input files at the paths given here (`--root`: a checkout of the repository at the same
@@ -48,6 +53,45 @@ def run_shard(protocol, index, count, root, graph, instances):
         return {pathlib.Path(f).name: pathlib.Path(f).read_bytes() for f in files}
 
 
+def run_world(world, worlds, per_group, root, graph):
+    """On a worker: one world of `--worlds`; its rows' file as (name, bytes)."""
+    import agvplan
+
+    root = pathlib.Path(root)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = pathlib.Path(agvplan.experiment_world(
+            world,
+            worlds,
+            per_group=per_group,
+            graph=str(root / graph),
+            models=str(root / "results"),
+            out_dir=tmp,
+            force=True,
+        ))
+        return path.name, path.read_bytes()
+
+
+def write_worlds(client, args):
+    """`--worlds K`: one task a world, then worlds.md in --out-dir."""
+    import agvplan
+
+    futures = [
+        client.submit(run_world, k, args.worlds, args.worlds_per_group, args.root, args.graph, pure=False)
+        for k in range(1, args.worlds + 1)
+    ]
+    folder = pathlib.Path(args.out_dir) / "worlds"
+    folder.mkdir(parents=True, exist_ok=True)
+    files = []
+    for f in futures:
+        name, data = f.result()
+        path = folder / name
+        if path.exists() and not args.force:
+            sys.exit(f"{path} exists; pass --force to overwrite it")
+        path.write_bytes(data)
+        files.append(str(path))
+    print("wrote", agvplan.merge_worlds(files, args.out_dir, force=args.force))
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
@@ -59,6 +103,8 @@ def main(argv=None):
     parser.add_argument("--instances", default="instances/benchmarks/instances.json")
     parser.add_argument("--out-dir", default="results")
     parser.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    parser.add_argument("--worlds", type=int, help="run `--worlds K` instead, one task a world")
+    parser.add_argument("--worlds-per-group", type=int, default=50, help="missions a weather group on each world")
     args = parser.parse_args(argv)
 
     import agvplan
@@ -71,6 +117,10 @@ def main(argv=None):
     else:
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True)
         client = Client(cluster)
+    if args.worlds:
+        with client:
+            write_worlds(client, args)
+        return
     with client:
         futures = {
             (p, i): client.submit(

@@ -9,6 +9,8 @@ use agvplan::experiments::bootstrap::Bootstrap;
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig, Silent};
 use agvplan::experiments::protocol::{write_joined_tables, Protocol};
 use agvplan::experiments::runs::Shard;
+use agvplan::experiments::world_shards::write_one_world;
+use agvplan::experiments::worlds::WorldsConfig;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -98,4 +100,59 @@ pub fn join_tables(out_dir: PathBuf, force: bool) -> PyResult<Vec<String>> {
     write_joined_tables(&out_dir, force)
         .map(|w| paths(&w))
         .map_err(to_py)
+}
+
+/// Runs world `world` (1-based) of `worlds` benchmark maps of `agvplan experiment --worlds`
+/// (the new-map learners and the world's ceilings on that map, `per_group` missions a weather
+/// group) and writes its trade-off rows to `out_dir/worlds/tradeoff-world-I-of-K.csv`, for
+/// `merge_worlds`: one Dask task a world. Returns the file's path.
+#[pyfunction]
+#[pyo3(signature = (world, worlds, *, per_group=agvplan::experiments::benchmark::DEFAULT_PER_GROUP, graph=None, models=PathBuf::from("results"), out_dir=PathBuf::from("results"), force=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn experiment_world(
+    py: Python<'_>,
+    world: usize,
+    worlds: usize,
+    per_group: usize,
+    graph: Option<PathBuf>,
+    models: PathBuf,
+    out_dir: PathBuf,
+    force: bool,
+) -> PyResult<String> {
+    let defaults = ExperimentConfig::default();
+    let base = ExperimentConfig {
+        graph: graph.unwrap_or(defaults.graph.clone()),
+        out_dir: out_dir.clone(),
+        ..defaults
+    };
+    let run = || -> agvplan::Result<PathBuf> {
+        let doc = agvplan::io::read_graph_document(&base.graph, None)?;
+        let config = WorldsConfig {
+            worlds,
+            per_group,
+            learners: Protocol::NewMap.config(&base, &models)?.learners,
+            loose_ground: agvplan::experiments::world::loose_ground_of(&doc)?,
+        };
+        write_one_world(&config, world, &out_dir, force, &mut |_| {})
+    };
+    let path = interruptible::run(py, run)?.map_err(to_py)?;
+    Ok(path.display().to_string())
+}
+
+/// Merges the world files of `experiment_world` (every world of one count once) into
+/// `out_dir/worlds.md`, byte-identical to one `agvplan experiment --worlds K` (`agvplan merge
+/// --worlds`). Returns its path.
+#[pyfunction]
+#[pyo3(signature = (files, out_dir, *, force=false))]
+pub fn merge_worlds(
+    py: Python<'_>,
+    files: Vec<PathBuf>,
+    out_dir: PathBuf,
+    force: bool,
+) -> PyResult<String> {
+    let path = interruptible::run(py, || {
+        agvplan::experiments::world_shards::merge_worlds(&files, &out_dir, force)
+    })?
+    .map_err(to_py)?;
+    Ok(path.display().to_string())
 }

@@ -28,6 +28,8 @@ fn _agvplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiment::experiment, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::merge, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::join_tables, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::experiment_world, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment::merge_worlds, m)?)?;
     // PEP 440 with the commit as its local label: 0.2.0+1a2b3c4d5e6f.
     m.add(
         "__version__",

@@ -63,3 +63,27 @@ def test_experiment_shards_merge_and_refusals(tmp_path):
         agvplan.experiment("elsewhere", out_dir=str(tmp_path / "x"))
     with pytest.raises(ValueError, match="not both"):
         agvplan.experiment("new-map", learners=[("NN", "results/model-mlp.json")], out_dir=str(tmp_path / "x"))
+
+
+def test_the_dask_example_runs_worlds_one_task_a_world_as_the_cli_does(tmp_path):
+    cli("experiment", "--worlds", "2", "--worlds-per-group", "1", "--out-dir", tmp_path / "cli", json_out=False)
+    out = subprocess.run([sys.executable, str(EXAMPLE), "--workers", "2", "--worlds", "2",
+                          "--worlds-per-group", "1", "--out-dir", str(tmp_path / "dask")],
+                         cwd=REPO, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert (tmp_path / "dask" / "worlds.md").read_bytes() == (tmp_path / "cli" / "worlds.md").read_bytes()
+    assert sorted(p.name for p in (tmp_path / "dask" / "worlds").iterdir()) == [
+        "tradeoff-world-1-of-2.csv", "tradeoff-world-2-of-2.csv"]
+
+
+def test_worlds_from_python_merge_and_refusals(tmp_path):
+    files = [agvplan.experiment_world(k, 2, per_group=1, out_dir=str(tmp_path)) for k in (2, 1)]
+    assert files[0].endswith("tradeoff-world-2-of-2.csv")
+    report = agvplan.merge_worlds(files, str(tmp_path))
+    assert report.endswith("worlds.md") and "## difficult" in open(report).read()
+    with pytest.raises(ValueError, match="exists"):
+        agvplan.merge_worlds(files, str(tmp_path))
+    with pytest.raises(ValueError, match="no file of world 1 of 2"):
+        agvplan.merge_worlds(files[:1], str(tmp_path / "x"))
+    with pytest.raises(ValueError, match="must be 1..=2, got 3"):
+        agvplan.experiment_world(3, 2, per_group=1, out_dir=str(tmp_path / "x"))

@@ -3,6 +3,7 @@
 use super::progress::Bar;
 use agvplan::experiments::benchmark::{generate, DEFAULT_PER_GROUP};
 use agvplan::experiments::bootstrap::Bootstrap;
+use agvplan::experiments::ceiling_error::CeilingErrorSettings;
 use agvplan::experiments::decision_report::write_decision_report;
 use agvplan::experiments::pipeline::{merge_shards, run_experiment, ExperimentConfig};
 use agvplan::experiments::protocol::{write_joined_tables, Protocol};
@@ -93,14 +94,53 @@ pub struct ExperimentArgs {
     /// benchmark maps (the shipped one first), summarised in results/worlds.md.
     #[arg(long)]
     worlds: Option<usize>,
+    /// With --worlds: run only this world (1..=K) and write its rows to
+    /// results/worlds/tradeoff-world-I-of-K.csv, for `agvplan merge --worlds` (one task of an
+    /// array job or of a Dask cluster a world).
+    #[arg(long, requires = "worlds")]
+    world: Option<usize>,
     /// Instances a weather group on each map of --worlds.
     #[arg(long, default_value_t = agvplan::experiments::benchmark::DEFAULT_PER_GROUP)]
     worlds_per_group: usize,
+    /// Instead of the experiment: the paper ceiling's own error on the benchmark missions
+    /// (16, 64 and 256 neighbours; population resamples), in results/ceiling-error.md.
+    #[arg(long, conflicts_with = "worlds")]
+    ceiling_error: bool,
+    /// Population resamples of --ceiling-error (at most 200).
+    #[arg(long, default_value_t = CeilingErrorSettings::default().resamples)]
+    ceiling_resamples: usize,
 }
 
-/// `experiment --worlds K`: the new-map learners on K benchmark maps -> `results/worlds.md`.
-fn worlds(base: &ExperimentConfig, k: usize, per_group: usize) -> anyhow::Result<ExitCode> {
-    use agvplan::experiments::worlds::{run_worlds, worlds_md, WorldsConfig};
+/// `experiment --ceiling-error`: the paper ceiling's error -> `results/ceiling-error.md`.
+fn ceiling_error(base: &ExperimentConfig, resamples: usize) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::ceiling_error::{ceiling_error_md, run_ceiling_error};
+    let doc = agvplan::io::read_graph_document(&base.graph, None)?;
+    let loose = agvplan::experiments::world::loose_ground_of(&doc)?;
+    let bench = agvplan::experiments::benchmark::Benchmark::load(&base.instances)?;
+    let settings = CeilingErrorSettings {
+        resamples,
+        ..CeilingErrorSettings::default()
+    };
+    let out = base.out_dir.join("ceiling-error.md");
+    agvplan::io::files::check_writable(&out, base.force)?;
+    let rows = run_ceiling_error(&doc.graph, &bench, loose, &settings)?;
+    let text = agvplan::provenance::markdown_stamp("agvplan experiment --ceiling-error")
+        + &ceiling_error_md(&rows, &settings);
+    agvplan::io::files::write_new(&out, text.as_bytes(), base.force)?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `experiment --worlds K [--world I]`: the new-map learners on K benchmark maps ->
+/// `results/worlds.md`, or world I only -> `results/worlds/tradeoff-world-I-of-K.csv`.
+fn worlds(
+    base: &ExperimentConfig,
+    k: usize,
+    only: Option<usize>,
+    per_group: usize,
+) -> anyhow::Result<ExitCode> {
+    use agvplan::experiments::world_shards::{write_one_world, write_worlds};
+    use agvplan::experiments::worlds::WorldsConfig;
     let doc = agvplan::io::read_graph_document(&base.graph, None)?;
     let config = WorldsConfig {
         worlds: k,
@@ -108,11 +148,11 @@ fn worlds(base: &ExperimentConfig, k: usize, per_group: usize) -> anyhow::Result
         learners: Protocol::NewMap.config(base, Path::new(RESULTS))?.learners,
         loose_ground: agvplan::experiments::world::loose_ground_of(&doc)?,
     };
-    let rows = run_worlds(&config, &mut |line| eprintln!("{line}"))?;
-    let text = agvplan::provenance::markdown_stamp(&format!("agvplan experiment --worlds {k}"))
-        + &worlds_md(&rows, config.loose_ground, per_group);
-    let out = base.out_dir.join("worlds.md");
-    agvplan::io::files::write_new(&out, text.as_bytes(), base.force)?;
+    let mut progress = |line: String| eprintln!("{line}");
+    let out = match only {
+        Some(i) => write_one_world(&config, i, &base.out_dir, base.force, &mut progress)?,
+        None => write_worlds(&config, &base.out_dir, base.force, &mut progress)?,
+    };
     println!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -150,7 +190,10 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<ExitCode> {
         },
     };
     if let Some(k) = args.worlds {
-        return worlds(&base, k, args.worlds_per_group);
+        return worlds(&base, k, args.world, args.worlds_per_group);
+    }
+    if args.ceiling_error {
+        return ceiling_error(&base, args.ceiling_resamples);
     }
     let configs = if custom {
         vec![base.clone()]
@@ -214,6 +257,10 @@ pub struct MergeArgs {
     /// Bootstrap resamples of the trade-off tables' intervals, as `experiment --bootstrap`.
     #[arg(long, default_value_t = Bootstrap::default().resamples)]
     bootstrap: usize,
+    /// The files are the worlds of `experiment --worlds K --world I`
+    /// (tradeoff-world-I-of-K.csv): merge them into worlds.md.
+    #[arg(long)]
+    worlds: bool,
 }
 
 /// `--bootstrap`: at most 20,000 resamples (each holds a draw of every mission of a class).
@@ -226,6 +273,15 @@ fn checked_resamples(n: usize) -> anyhow::Result<usize> {
 
 /// Joins shards and writes the tables.
 pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
+    if args.worlds {
+        let out = agvplan::experiments::world_shards::merge_worlds(
+            &args.shards,
+            &args.out_dir,
+            args.force,
+        )?;
+        println!("wrote {}", out.display());
+        return Ok(ExitCode::SUCCESS);
+    }
     let bootstrap = Bootstrap {
         resamples: checked_resamples(args.bootstrap)?,
         ..Bootstrap::default()

@@ -31,7 +31,8 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-/// Neighbours of the paper ceiling's regression.
+/// Neighbours of the paper ceiling's regression (the default; `super::ceiling_error` measures
+/// 16 and 256 beside it).
 pub const NEIGHBOURS: usize = 64;
 
 fn weather_of(row: &[f64]) -> Weather {
@@ -97,25 +98,48 @@ pub struct PaperCeiling {
     /// `(max_slope, distance)` of each population edge, scaled.
     keys: Vec<[f64; 2]>,
     scale: [f64; 2],
+    /// How many neighbours the regression averages.
+    neighbours: usize,
     /// Neighbour lists by the bits of a row's `(max_slope, distance)`: the experiment asks for
     /// the same edges under many weathers.
     cache: Mutex<HashMap<[u64; 2], Arc<Vec<u32>>>>,
 }
 
 impl PaperCeiling {
-    /// The ceiling on the edges of `population` (terrain graphs) under `teacher` and `loose`.
+    /// The ceiling on the edges of `population` (terrain graphs) under `teacher` and `loose`,
+    /// with [`NEIGHBOURS`] neighbours.
     pub fn new(teacher: FailureModel, loose: LooseGround, population: &[Graph]) -> Result<Self> {
+        Self::with_neighbours(teacher, loose, population, NEIGHBOURS)
+    }
+
+    /// [`PaperCeiling::new`] with `neighbours` neighbours (at least 1, at most the population).
+    pub fn with_neighbours(
+        teacher: FailureModel,
+        loose: LooseGround,
+        population: &[Graph],
+        neighbours: usize,
+    ) -> Result<Self> {
         let mut edges = Vec::new();
         for g in population {
             for e in g.edge_ids() {
                 edges.push(EdgeConditions::of(g.edge(e))?);
             }
         }
-        if edges.len() < NEIGHBOURS {
+        Self::on_edges(teacher, loose, edges, neighbours)
+    }
+
+    fn on_edges(
+        teacher: FailureModel,
+        loose: LooseGround,
+        edges: Vec<EdgeConditions>,
+        neighbours: usize,
+    ) -> Result<Self> {
+        if neighbours == 0 || edges.len() < neighbours {
             return Err(Error::setting(
                 "population",
                 format!(
-                    "{} edges; the paper ceiling needs at least {NEIGHBOURS}",
+                    "{} edges; the paper ceiling with {neighbours} neighbours needs at least \
+                     {neighbours} (and at least one neighbour)",
                     edges.len()
                 ),
             ));
@@ -138,8 +162,21 @@ impl PaperCeiling {
             population: edges,
             keys,
             scale,
+            neighbours,
             cache: Mutex::new(HashMap::new()),
         })
+    }
+
+    /// The same estimate on a bootstrap resample of the population: as many edges, drawn with
+    /// replacement from a ChaCha8 stream of `seed` (the same for the same seed).
+    pub fn resampled(&self, seed: u64) -> Result<Self> {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let n = self.population.len();
+        let edges = (0..n)
+            .map(|_| self.population[rng.random_range(0..n)])
+            .collect();
+        Self::on_edges(self.teacher, self.loose, edges, self.neighbours)
     }
 
     /// Population edges.
@@ -147,7 +184,12 @@ impl PaperCeiling {
         self.population.len()
     }
 
-    /// The [`NEIGHBOURS`] population edges nearest to `(max_slope, distance)` (ties by index).
+    /// How many neighbours the regression averages.
+    pub fn neighbours_used(&self) -> usize {
+        self.neighbours
+    }
+
+    /// The `neighbours` population edges nearest to `(max_slope, distance)` (ties by index).
     fn neighbours(&self, max_slope: f64, distance: f64) -> Arc<Vec<u32>> {
         let bits = [max_slope.to_bits(), distance.to_bits()];
         if let Some(n) = self.cache.lock().expect("cache").get(&bits) {
@@ -161,8 +203,8 @@ impl PaperCeiling {
             .map(|(i, k)| ((k[0] - q[0]).powi(2) + (k[1] - q[1]).powi(2), i as u32))
             .collect();
         let by = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-        d.select_nth_unstable_by(NEIGHBOURS - 1, by);
-        let mut near: Vec<u32> = d[..NEIGHBOURS].iter().map(|x| x.1).collect();
+        d.select_nth_unstable_by(self.neighbours - 1, by);
+        let mut near: Vec<u32> = d[..self.neighbours].iter().map(|x| x.1).collect();
         near.sort_unstable();
         let near = Arc::new(near);
         self.cache.lock().expect("cache").insert(bits, near.clone());

@@ -9,6 +9,7 @@
 //! decisions` (`results/bench-decisions.md`).
 
 use super::bootstrap::{self, Bootstrap, Interval};
+use super::format::{points_with, share_with};
 use super::protocol::Protocol;
 use super::tradeoff::{by_instance, paired, read_rows, stream, TradeoffRow, ORACLE};
 use crate::error::Result;
@@ -88,32 +89,6 @@ fn compare(
     })
 }
 
-/// A share with its interval, as percentages.
-fn share(x: f64, i: Option<Interval>) -> String {
-    match i {
-        Some(i) => format!(
-            "{:.0} % ({:.0} .. {:.0})",
-            100.0 * x,
-            100.0 * i.low,
-            100.0 * i.high
-        ),
-        None => format!("{:.0} %", 100.0 * x),
-    }
-}
-
-/// A difference in points with its interval.
-fn points(x: f64, i: Option<Interval>) -> String {
-    match i {
-        Some(i) => format!(
-            "{:+.0} ({:+.0} .. {:+.0})",
-            100.0 * x,
-            100.0 * i.low,
-            100.0 * i.high
-        ),
-        None => format!("{:+.0}", 100.0 * x),
-    }
-}
-
 /// What a decision-focused fit did, from its metrics file: `best epoch / epochs run`, the
 /// validation figure before and at the kept epoch, the decisions solved, the training's
 /// seconds as its metrics file recorded them (the BCE twin's included) and decisions solved
@@ -165,13 +140,13 @@ fn protocol_section(rows: &[TradeoffRow], models: &Path, settings: &Bootstrap) -
                 let vs = if *name == twin.0 {
                     "-".to_string()
                 } else {
-                    points(c.versus_twin, c.versus_twin_interval)
+                    points_with(c.versus_twin, c.versus_twin_interval)
                 };
                 let _ = writeln!(
                     out,
                     "| {name} | {class} | {} | {} | {vs} |",
-                    share(c.capture, c.capture_interval),
-                    share(c.regret, c.regret_interval)
+                    share_with(c.capture, c.capture_interval),
+                    share_with(c.regret, c.regret_interval)
                 );
             }
         }

@@ -277,11 +277,11 @@ pub fn write_tables(
         super::differences::table(curves, class, bootstrap)
     });
     let files = [
-        ("table1.md", tables::table1_md(rows)),
-        ("table1.csv", tables::table1_csv(rows)),
+        ("table1.md", tables::table1_md(rows, bootstrap)),
+        ("table1.csv", tables::table1_csv(rows, bootstrap)),
         ("table2.md", t2md),
         ("table2.csv", t2csv),
-        ("probes.md", tables::probes_md(rows)),
+        ("probes.md", tables::probes_md(rows, bootstrap)),
         ("tradeoff.md", tmd),
         ("tradeoff.csv", tcsv),
     ];

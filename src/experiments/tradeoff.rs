@@ -7,6 +7,7 @@
 use super::benchmark::{Benchmark, Instance};
 use super::bootstrap::{self, Bootstrap, Interval};
 use super::figures::PALETTE;
+use super::format::{percent, percent_interval};
 use super::runs::{evaluate_walk, first_seen, graph_for, Learners, Shard};
 use super::stats::paired_t;
 use crate::error::{Error, Result};
@@ -282,18 +283,6 @@ pub fn captured(rows: &[TradeoffRow], class: &str, learner: &str, budget: f64) -
         .into_iter()
         .find(|(n, b, _)| n == learner && *b == budget)
         .and_then(|(_, _, c)| c.captured)
-}
-
-/// A share as a percentage, `-` when there is none.
-fn percent(x: Option<f64>) -> String {
-    x.map_or("-".to_string(), |x| format!("{:.0} %", 100.0 * x))
-}
-
-/// An interval of shares as percentages, `-` when there is none.
-fn percent_interval(i: Option<Interval>) -> String {
-    i.map_or("-".to_string(), |i| {
-        format!("{:.0} .. {:.0} %", 100.0 * i.low, 100.0 * i.high)
-    })
 }
 
 /// The trade-off table (Markdown and CSV) per weather class, each share with its paired

@@ -64,15 +64,37 @@ pub fn world_map(k: usize, loose_ground: LooseGround) -> WorldMap {
     }
 }
 
+/// The name of the `k`-th benchmark map (from 0), as [`world_map`] gives it.
+pub fn world_name(k: usize) -> String {
+    world_map(k, LooseGround::default()).name
+}
+
 /// The trade-off rows of every world, in world order.
 pub fn run_worlds(
     config: &WorldsConfig,
+    progress: &mut dyn FnMut(String),
+) -> Result<Vec<Vec<TradeoffRow>>> {
+    let all: Vec<usize> = (0..config.worlds).collect();
+    run_some_worlds(config, &all, progress)
+}
+
+/// The trade-off rows of the worlds `which` (from 0, each below `config.worlds`), in that
+/// order: one task of a scheduler runs one world ([`super::world_shards`]).
+pub fn run_some_worlds(
+    config: &WorldsConfig,
+    which: &[usize],
     progress: &mut dyn FnMut(String),
 ) -> Result<Vec<Vec<TradeoffRow>>> {
     if config.worlds == 0 || config.worlds > 50 {
         return Err(Error::setting(
             "worlds",
             format!("must be 1..=50, got {}", config.worlds),
+        ));
+    }
+    if let Some(k) = which.iter().find(|&&k| k >= config.worlds) {
+        return Err(Error::setting(
+            "world",
+            format!("must be 1..={}, got {}", config.worlds, k + 1),
         ));
     }
     let files = config
@@ -85,7 +107,7 @@ pub fn run_worlds(
     let mut learners = Learners::of_models(&config.learners, &files, teacher);
     learners.list.extend(ceilings.learners());
     let mut out = Vec::new();
-    for k in 0..config.worlds {
+    for &k in which {
         let map = world_map(k, config.loose_ground);
         progress(format!(
             "world {} of {}: {}",
@@ -123,14 +145,8 @@ fn t_interval(v: &[f64]) -> Option<(f64, f64)> {
 }
 
 /// `results/worlds.md` from the rows of each world (names as [`world_map`] gives them).
-pub fn worlds_md(
-    worlds: &[Vec<TradeoffRow>],
-    loose_ground: LooseGround,
-    per_group: usize,
-) -> String {
-    let names: Vec<String> = (0..worlds.len())
-        .map(|k| world_map(k, loose_ground).name)
-        .collect();
+pub fn worlds_md(worlds: &[Vec<TradeoffRow>], per_group: usize) -> String {
+    let names: Vec<String> = (0..worlds.len()).map(world_name).collect();
     let mut md =
         String::from("# Repeats over worlds: the new-map protocol on other benchmark maps\n\n");
     let _ = writeln!(
