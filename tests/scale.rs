@@ -469,3 +469,37 @@ fn a_front_under_a_time_limit_holds_only_exact_points_and_says_so() {
         assert!(full.points.iter().any(|q| same_point(q, p)));
     }
 }
+
+#[test]
+fn a_time_limit_ends_the_pareto_piece_searches_of_a_capped_stage() {
+    // Lex at eps 0.3 on the street graph with 100 mandatory nodes: the preference stage's
+    // Pareto searches (one a terminal, within the distance cap) take seconds; a limit that
+    // passes during them ends the stage without a walk of its own, and the solve returns the
+    // distance stage's walk as `time-limit`.
+    use agvplan::planning::Engine;
+    let g = street_graph_of(&agvplan::io::osm::HighwayFilter::All);
+    let n = g.node_count();
+    let picks: Vec<usize> = (0..102).map(|i| (i * 7919 + 11) % n).collect();
+    let m = mission(&g, &picks);
+    let at = |limit: Option<f64>| {
+        let settings = SolveSettings::default()
+            .objective(Objective::Lex { eps: 0.3 })
+            .engine(Engine::Reduced)
+            .lp_bound(agvplan::planning::LpBound::Never)
+            .time_limit(limit);
+        let started = std::time::Instant::now();
+        let r = solve(&g, &m, &settings).unwrap();
+        (r, started.elapsed().as_secs_f64())
+    };
+    // Unlimited, the solve takes 6 s on 2 cores (distance 1.1 s, preference 3.1 s, of which
+    // most is the Pareto searches). Under 1 s it took 2.95 s before the searches had a
+    // deadline; the bound is T + 1 % + 1 s, and the test allows 1.5 s on a shared CI machine
+    // (the tests of this file run side by side).
+    let (limited, secs) = at(Some(1.0));
+    assert_eq!(limited.status, SolveStatus::TimeLimit);
+    assert!(secs < 2.5, "{secs} s under a 1 s limit");
+    let preference = limited.stages.iter().find(|s| s.name == "preference");
+    if let Some(p) = preference {
+        assert_ne!(p.status, agvplan::planning::StageStatus::Optimal);
+    }
+}

@@ -97,8 +97,8 @@ impl<'a> ReducedRun<'a> {
     }
 
     /// The terminal graph a stage needs (built on first use); `None` if the deadline passed
-    /// while its cheapest pieces were searched, an error if its Pareto searches would hold
-    /// more than the memory limit.
+    /// while its pieces (cheapest or Pareto) were searched, an error if its Pareto searches
+    /// would hold more than the memory limit.
     fn terminal_graph(
         &mut self,
         objective: StageObjective,
@@ -145,9 +145,10 @@ impl<'a> ReducedRun<'a> {
         let fits = self.pareto.as_ref().is_some_and(|(b, _)| *b >= bound);
         if !fits {
             let limit = self.settings.memory_limit;
-            let trees = match self.cache.as_deref_mut() {
-                Some(cache) => ParetoTrees::cached(g, m, cache, limit, self.deadline)?,
-                None => ParetoTrees::compute(g, m, bound, limit, self.deadline)?,
+            let cache = self.cache.as_deref_mut();
+            let Some(trees) = ParetoTrees::compute_until(g, m, bound, limit, cache, self.deadline)?
+            else {
+                return Ok(None);
             };
             self.reused_searches += trees.reused;
             let searched = if self.cache.is_some() {

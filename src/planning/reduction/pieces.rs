@@ -68,6 +68,37 @@ impl ParetoTrees {
         Self::build(graph, mission, scope, None).map_err(over_budget)
     }
 
+    /// As [`ParetoTrees::compute`] and [`ParetoTrees::cached`] (with `cache`), stopping at
+    /// `until`'s deadline too: `Ok(None)` if it passed first (a capped stage under a time
+    /// limit then ends without a walk of its own), an error on a cancel request or the memory
+    /// limit.
+    pub fn compute_until(
+        graph: &Graph,
+        mission: &Mission,
+        max_distance: f64,
+        memory_limit: u64,
+        cache: Option<&mut PieceCache>,
+        until: Until,
+    ) -> Result<Option<ParetoTrees>> {
+        let max_distance = if cache.is_some() {
+            f64::INFINITY
+        } else {
+            max_distance
+        };
+        let scope = SearchScope {
+            lex: None,
+            max_distance,
+            front: None,
+            until,
+            memory_limit,
+        };
+        match Self::build(graph, mission, scope, cache) {
+            Ok(trees) => Ok(Some(trees)),
+            Err(Stopped::Deadline) if !until.cancelled() => Ok(None),
+            Err(stopped) => Err(over_budget(stopped)),
+        }
+    }
+
     /// As [`ParetoTrees::compute`], only the pieces of walks below the `front`'s corners
     /// (the boxes of [`piece_boxes`], leg by leg) if there is a front, the completion bounds
     /// read off `lex`. Stops if `until` passes first or the searches would hold more than
