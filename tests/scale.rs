@@ -265,6 +265,11 @@ fn closed_walk(graph: &str) -> Vec<&str> {
 
 /// Runs `agvplan ARGS` and returns its JSON report and wall time.
 fn timed_json(args: &[&str]) -> (serde_json::Value, f64) {
+    timed_json_exiting(args, &[0])
+}
+
+/// [`timed_json`], accepting any of the exit `codes`.
+fn timed_json_exiting(args: &[&str], codes: &[i32]) -> (serde_json::Value, f64) {
     let started = std::time::Instant::now();
     let out = Command::cargo_bin("agvplan")
         .unwrap()
@@ -275,8 +280,8 @@ fn timed_json(args: &[&str]) -> (serde_json::Value, f64) {
         .unwrap();
     let secs = started.elapsed().as_secs_f64();
     assert!(
-        out.status.success(),
-        "{}",
+        out.status.code().is_some_and(|c| codes.contains(&c)),
+        "{out:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     (serde_json::from_slice(&out.stdout).unwrap(), secs)
@@ -360,17 +365,9 @@ fn a_time_limit_holds_on_fifteen_hundred_cities() {
     let file = dir.path().join("random1500.tsp");
     std::fs::write(&file, random_euclidean_tsp(1500)).unwrap();
     let mut args = closed_walk(file.to_str().unwrap());
-    args.extend(["--time-limit", "3", "--json"]);
-    let started = std::time::Instant::now();
-    let out = Command::cargo_bin("agvplan")
-        .unwrap()
-        .args(&args)
-        .output()
-        .unwrap();
-    let secs = started.elapsed().as_secs_f64();
+    args.extend(["--time-limit", "3"]);
     // Exit 1: stopped with no walk (or 0 with one on a fast machine); never proven.
-    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (v, secs) = timed_json_exiting(&args, &[0, 1]);
     assert_eq!(v["status"], "time-limit");
     assert!(secs < 3.0 + 3.0, "{secs} s under a 3 s limit");
 }

@@ -6,7 +6,7 @@
 
 use super::{median, timed};
 use crate::error::Result;
-use crate::learn::decision::{bare, DecisionProblem};
+use crate::learn::decision::{problems_of, DecisionProblem};
 use crate::learn::decision_data::DecisionSet;
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -24,14 +24,12 @@ pub struct DecisionCase<'a> {
 
 /// The problems of `set` at `budget`.
 fn problems(set: &DecisionSet, budget: f64) -> Result<Vec<(DecisionProblem, &[f64])>> {
-    let graphs: Vec<_> = set.maps.iter().map(|(_, g)| bare(g)).collect();
-    set.instances
-        .iter()
-        .map(|i| {
-            let p = DecisionProblem::new(graphs[i.map].clone(), i.mission.clone(), budget)?;
-            Ok((p, i.observed.as_slice()))
-        })
-        .collect()
+    let problems = problems_of(set, budget)?;
+    Ok(problems
+        .into_iter()
+        .zip(&set.instances)
+        .map(|(p, i)| (p, i.observed.as_slice()))
+        .collect())
 }
 
 /// Seconds of the median of `rounds` runs of solving every problem on `threads` threads

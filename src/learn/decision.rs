@@ -62,6 +62,21 @@ pub fn bare(graph: &Graph) -> Arc<Graph> {
     Arc::new(g)
 }
 
+/// The decision problem of every instance of `set` at `budget`, in instance order (the
+/// problems on one map share its [`bare`] graph), built on every core: each solves for its
+/// shortest distance.
+pub fn problems_of(
+    set: &super::decision_data::DecisionSet,
+    budget: f64,
+) -> Result<Vec<DecisionProblem>> {
+    use rayon::prelude::*;
+    let graphs: Vec<Arc<Graph>> = set.maps.iter().map(|(_, g)| bare(g)).collect();
+    set.instances
+        .par_iter()
+        .map(|i| DecisionProblem::new(graphs[i.map].clone(), i.mission.clone(), budget))
+        .collect()
+}
+
 impl DecisionProblem {
     /// The decision of `mission` on `graph` (from [`bare`]) within `(1 + budget)` times its
     /// shortest distance. An error when no walk reaches every mandatory node or `budget` is

@@ -13,7 +13,7 @@
 //! parallel and summed in order: the same seed gives the same model.
 
 use super::data::FeatureSet;
-use super::decision::{bare, dot, Decision, DecisionProblem};
+use super::decision::{dot, problems_of, Decision, DecisionProblem};
 use super::decision_data::DecisionSet;
 use super::logistic::Logistic;
 use super::pfyl::{pfyl, Perturbation};
@@ -249,13 +249,12 @@ fn prepare(
     set: FeatureSet,
     budget: f64,
 ) -> Result<Vec<Prepared>> {
-    let graphs: Vec<_> = data.maps.iter().map(|(_, g)| bare(g)).collect();
-    (0..data.instances.len())
+    let problems = problems_of(data, budget)?;
+    problems
         .into_par_iter()
-        .map(|i| {
+        .enumerate()
+        .map(|(i, problem)| {
             let inst = &data.instances[i];
-            let problem =
-                DecisionProblem::new(graphs[inst.map].clone(), inst.mission.clone(), budget)?;
             let xs = start.standardizer.transform(&data.features(i, set)?);
             if xs.ncols() != start.weights.len() {
                 return Err(Error::setting(
