@@ -88,7 +88,8 @@ def solve_many(
     time_limit: Optional[float] = None,
     max_passes: Optional[int] = None,
     lp_bound: str = "auto",
-) -> list[Plan]: ...
+    return_edges: bool = False,
+) -> Union[list[Plan], Tuple[list[Plan], npt.NDArray[np.float64]]]: ...
 def pareto_front(
     graph: Graph,
     start: str,

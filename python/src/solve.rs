@@ -8,7 +8,7 @@ use crate::interruptible;
 use crate::plan::Plan;
 use agvplan::mission::{MandatorySpec, Mission};
 use agvplan::planning::{Engine, LpBound, Objective, Probe, SolveSettings};
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
@@ -172,11 +172,14 @@ pub fn solve(
 /// Solves many missions on one graph in parallel over the cores (the GIL released), in input
 /// order. `missions`: `(start, end, mandatory)` tuples; `preferences`: an array of shape
 /// `[len(missions), edge_count]`, row `i` the costs of mission `i` (or None: the graph's own).
+/// With `return_edges=True`, returns `(plans, uses)`: `uses` a float64 array
+/// `[len(missions), edge_count]`, row `i` how many times plan `i`'s walk takes each edge (a row
+/// of zeros where the plan has no walk), what a decision-focused training loop needs.
 #[pyfunction]
-#[pyo3(signature = (graph, missions, preferences=None, *, objective="lex", eps=0.0, lam=1.0, probe="greedy", engine="auto", time_limit=None, max_passes=None, lp_bound="auto"))]
+#[pyo3(signature = (graph, missions, preferences=None, *, objective="lex", eps=0.0, lam=1.0, probe="greedy", engine="auto", time_limit=None, max_passes=None, lp_bound="auto", return_edges=false))]
 #[allow(clippy::too_many_arguments)]
-pub fn solve_many(
-    py: Python<'_>,
+pub fn solve_many<'py>(
+    py: Python<'py>,
     graph: &Graph,
     missions: Vec<(String, String, Mandatory)>,
     preferences: Option<PyReadonlyArray2<'_, f64>>,
@@ -188,7 +191,8 @@ pub fn solve_many(
     time_limit: Option<f64>,
     max_passes: Option<u32>,
     lp_bound: &str,
-) -> PyResult<Vec<Plan>> {
+    return_edges: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let options = Options::new(
         objective, eps, lam, probe, engine, time_limit, max_passes, lp_bound,
     )?;
@@ -229,5 +233,26 @@ pub fn solve_many(
             })
             .collect::<Vec<_>>()
     })?;
-    plans.into_iter().map(|p| p.map_err(to_py)).collect()
+    let plans = plans
+        .into_iter()
+        .map(|p| p.map_err(to_py))
+        .collect::<PyResult<Vec<Plan>>>()?;
+    if !return_edges {
+        return plans.into_pyobject(py).map(|l| l.into_any());
+    }
+    let uses = edge_uses(&plans, graph.inner.edge_count());
+    (plans, uses.into_pyarray(py))
+        .into_pyobject(py)
+        .map(|t| t.into_any())
+}
+
+/// Each plan's edge-use counts: row `i`, column `e` the times plan `i`'s walk takes edge `e`.
+fn edge_uses(plans: &[Plan], edges: usize) -> numpy::ndarray::Array2<f64> {
+    let mut uses = numpy::ndarray::Array2::<f64>::zeros((plans.len(), edges));
+    for (i, plan) in plans.iter().enumerate() {
+        for &e in &plan.edges {
+            uses[[i, e]] += 1.0;
+        }
+    }
+    uses
 }

@@ -98,6 +98,28 @@ def test_solve_many_equals_solve_in_input_order():
         agvplan.solve_many(g, missions, prefs[:3])
 
 
+def test_return_edges_counts_the_walks_of_solve():
+    # Closed walks through every node of berlin52 revisit nothing; the sample graph's walks
+    # may take an edge twice, which the counts must show.
+    g = agvplan.Graph.read(SAMPLE)
+    labels = g.labels()
+    rng = np.random.default_rng(3)
+    missions = [(labels[i % len(labels)], labels[(5 * i + 2) % len(labels)], [labels[(7 * i + 3) % len(labels)]])
+                for i in range(10)]
+    prefs = rng.uniform(0.0, 1.0, size=(len(missions), g.edge_count))
+    plans, uses = agvplan.solve_many(g, missions, prefs, objective="lex", eps=0.3, return_edges=True)
+    assert uses.shape == (len(missions), g.edge_count) and uses.dtype == np.float64
+    for (s, e, m), row, plan, used in zip(missions, prefs, plans, uses):
+        one = agvplan.solve(g, s, e, m, objective="lex", eps=0.3, preferences=row)
+        counts = np.zeros(g.edge_count)
+        for edge in one.edges:
+            counts[edge] += 1
+        assert np.array_equal(used, counts) and plan.walk == one.walk
+        assert used.sum() == len(one.walk) - 1
+        assert abs(float(row @ used) - one.preference) < 1e-9 * max(1.0, one.preference)
+    assert isinstance(agvplan.solve_many(g, missions[:1]), list)
+
+
 def test_the_gil_is_released_during_a_solve():
     # While a 2 s solve runs on a thread, this thread keeps running Python.
     g = agvplan.Graph.read(str(REPO / "instances" / "tsplib" / "pcb442.tsp"))
