@@ -35,20 +35,23 @@ for learner in mlp logistic forest; do
       --metrics results/new-map/metrics-$learner$suffix.json --force
   done
 done
-# The decision-focused learners (issue 41): logistic regression trained by SPO+ and PFYL
-# through the budget decision, from its BCE twin; decisions on each protocol's training maps.
-for loss in spo pfyl; do
-  flag=$([ "$loss" = spo ] && echo "spo+" || echo "pfyl")
-  for features in paper extended; do
-    suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
-    run $A train --quiet --model logistic --loss $flag --features $features \
-      --data target/default-dataset.csv --decision-graph instances/jacksboro.json \
-      --out results/model-logistic$suffix-$loss.json \
-      --metrics results/metrics-logistic$suffix-$loss.json --force
-    run $A train --quiet --model logistic --loss $flag --features $features \
-      --data target/new-map-dataset.csv --decision-graph instances/jacksboro.json \
-      --decision-training-maps --out results/new-map/model-logistic$suffix-$loss.json \
-      --metrics results/new-map/metrics-logistic$suffix-$loss.json --force
+# The decision-focused learners (issue 41): logistic regression and the network trained by
+# SPO+ and PFYL through the budget decision, from their BCE twins; decisions on each
+# protocol's training maps.
+for model in logistic mlp; do
+  for loss in spo pfyl; do
+    flag=$([ "$loss" = spo ] && echo "spo+" || echo "pfyl")
+    for features in paper extended; do
+      suffix=$([ "$features" = paper ] && echo "" || echo "-extended")
+      run $A train --quiet --model $model --loss $flag --features $features \
+        --data target/default-dataset.csv --decision-graph instances/jacksboro.json \
+        --out results/model-$model$suffix-$loss.json \
+        --metrics results/metrics-$model$suffix-$loss.json --force
+      run $A train --quiet --model $model --loss $flag --features $features \
+        --data target/new-map-dataset.csv --decision-graph instances/jacksboro.json \
+        --decision-training-maps --out results/new-map/model-$model$suffix-$loss.json \
+        --metrics results/new-map/metrics-$model$suffix-$loss.json --force
+    done
   done
 done
 # agvplan's own models here; scripts/bench_onnx.py (Python, its own venv) rewrites the file

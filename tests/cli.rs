@@ -786,9 +786,9 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
         .arg(p("d.csv"))
         .assert()
         .success();
-    let train = |loss: &str, out: &str| {
+    let train_model = |model: &str, loss: &str, out: &str| {
         let mut cmd = agvplan();
-        cmd.args(["train", "--quiet", "--model", "logistic", "--loss", loss])
+        cmd.args(["train", "--quiet", "--model", model, "--loss", loss])
             .arg("--data")
             .arg(p("d.csv"))
             .arg("--decision-graph")
@@ -800,13 +800,22 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
             .arg(p(&format!("{out}.metrics")));
         cmd
     };
-    for loss in ["spo+", "pfyl"] {
-        let (a, b) = (format!("{loss}-a.json"), format!("{loss}-b.json"));
-        train(loss, &a)
+    let train = |loss: &str, out: &str| train_model("logistic", loss, out);
+    for (model, loss) in [
+        ("logistic", "spo+"),
+        ("logistic", "pfyl"),
+        ("mlp", "spo+"),
+        ("mlp", "pfyl"),
+    ] {
+        let (a, b) = (
+            format!("{model}-{loss}-a.json"),
+            format!("{model}-{loss}-b.json"),
+        );
+        train_model(model, loss, &a)
             .args(["--pfyl-samples", "2"])
             .assert()
             .success();
-        train(loss, &b)
+        train_model(model, loss, &b)
             .args(["--pfyl-samples", "2"])
             .assert()
             .success();
@@ -814,17 +823,19 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
         assert_eq!(
             read(&a),
             read(&b),
-            "{loss}: the same seed gives the same model file"
+            "{model} {loss}: the same seed gives the same model file"
         );
+        let file: serde_json::Value = serde_json::from_slice(&read(&a)).unwrap();
+        assert_eq!(file["model"]["kind"], model);
         let metrics = std::fs::read_to_string(p(&format!("{a}.metrics"))).unwrap();
         let m: serde_json::Value = serde_json::from_str(&metrics).unwrap();
         assert_eq!(m["decision"]["instances"], serde_json::json!([12, 4]));
         assert!(m["decision"]["solves"].as_u64().unwrap() > 0, "{loss}");
     }
-    // The network's decision-focused training is not built: said, not silently BCE.
+    // The forest has no gradient: said, not silently BCE.
     agvplan()
         .args([
-            "train", "--quiet", "--model", "mlp", "--loss", "spo+", "--data",
+            "train", "--quiet", "--model", "forest", "--loss", "spo+", "--data",
         ])
         .arg(p("d.csv"))
         .arg("--decision-graph")
@@ -833,7 +844,7 @@ fn decision_focused_training_is_seeded_and_its_bad_options_are_named() {
         .arg(p("m.json"))
         .assert()
         .failure()
-        .stderr(predicate::str::contains("logistic only"));
+        .stderr(predicate::str::contains("logistic or mlp"));
     agvplan()
         .args([
             "train", "--quiet", "--model", "logistic", "--loss", "pfyl", "--data",

@@ -357,8 +357,8 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     let (file, metrics) = match args.loss {
         LossArg::Bce => fit(&rows, kind, set, args.seed, &params, &mut progress)?,
         loss => {
-            if kind != LearnerKind::Logistic {
-                anyhow::bail!("--loss spo+ and pfyl train --model logistic only (the network's decision-focused training is not built yet)");
+            if !matches!(kind, LearnerKind::Logistic | LearnerKind::Mlp) {
+                anyhow::bail!("--loss spo+ and pfyl train --model logistic or mlp (not the forest: it has no gradient)");
             }
             let loss = match loss {
                 LossArg::SpoPlus => DecisionLoss::SpoPlus,
@@ -368,6 +368,7 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
             let fit_params = args.decision_fit.params(loss, args.seed);
             agvplan::learn::train_decision::train_decision_focused(
                 &rows,
+                kind,
                 set,
                 args.seed,
                 &params,

@@ -4,7 +4,8 @@
 //! intervals, the difference to the twin with its interval, and what each fit did (epochs
 //! kept, validation figure, decisions solved, training time) from its metrics file.
 //!
-//! The twins: `LR` for `LR-SPO+` and `LR-PFYL`, `LR-ext` for the `-ext` ones
+//! The twins: `LR` for `LR-SPO+` and `LR-PFYL`, `LR-ext` for their `-ext` ones, `NN` and
+//! `NN-ext` for the network's
 //! ([`super::learners::LEARNERS`]). The oracle's own rate is timed by `agvplan bench
 //! decisions` (`results/bench-decisions.md`).
 
@@ -23,9 +24,9 @@ pub const BUDGET: f64 = 0.3;
 
 /// Each feature set's BCE twin and its decision-focused learners, by experiment name and the
 /// model file's stem.
-pub const FAMILIES: [(&str, [(&str, &str); 3]); 2] = [
+pub const FAMILIES: [(&str, [(&str, &str); 3]); 4] = [
     (
-        "paper features",
+        "logistic regression, paper features",
         [
             ("LR", "logistic"),
             ("LR-SPO+", "logistic-spo"),
@@ -33,11 +34,27 @@ pub const FAMILIES: [(&str, [(&str, &str); 3]); 2] = [
         ],
     ),
     (
-        "extended features",
+        "logistic regression, extended features",
         [
             ("LR-ext", "logistic-extended"),
             ("LR-SPO+-ext", "logistic-extended-spo"),
             ("LR-PFYL-ext", "logistic-extended-pfyl"),
+        ],
+    ),
+    (
+        "the network, paper features",
+        [
+            ("NN", "mlp"),
+            ("NN-SPO+", "mlp-spo"),
+            ("NN-PFYL", "mlp-pfyl"),
+        ],
+    ),
+    (
+        "the network, extended features",
+        [
+            ("NN-ext", "mlp-extended"),
+            ("NN-SPO+-ext", "mlp-extended-spo"),
+            ("NN-PFYL-ext", "mlp-extended-pfyl"),
         ],
     ),
 ];

@@ -28,16 +28,26 @@ pub fn share_with(x: f64, i: Option<Interval>) -> String {
     }
 }
 
+/// A share's difference in signed whole points; one that rounds to zero is `+0`, never `-0`.
+fn signed_points(x: f64) -> String {
+    let p = (100.0 * x).round();
+    if p == 0.0 {
+        "+0".into()
+    } else {
+        format!("{p:+.0}")
+    }
+}
+
 /// A difference of shares in signed points with its interval (`+6 (+1 .. +11)`).
 pub fn points_with(x: f64, i: Option<Interval>) -> String {
     match i {
         Some(i) => format!(
-            "{:+.0} ({:+.0} .. {:+.0})",
-            100.0 * x,
-            100.0 * i.low,
-            100.0 * i.high
+            "{} ({} .. {})",
+            signed_points(x),
+            signed_points(i.low),
+            signed_points(i.high)
         ),
-        None => format!("{:+.0}", 100.0 * x),
+        None => signed_points(x),
     }
 }
 
@@ -64,6 +74,11 @@ mod tests {
         assert_eq!(share_with(0.756, i), "76 % (61 .. 88)");
         assert_eq!(share_with(0.756, None), "76 %");
         assert_eq!(points_with(0.06, i), "+6 (+61 .. +88)");
+        let tiny = Some(Interval {
+            low: -0.001,
+            high: 0.002,
+        });
+        assert_eq!(points_with(-0.001, tiny), "+0 (+0 .. +0)");
         assert_eq!(interval(i, 2), "0.61 .. 0.88");
         assert_eq!(interval(None, 2), "-");
     }

@@ -3,9 +3,9 @@
 
 /// The learners of each protocol, by name and the model file's stem (`model-STEM.json`): the
 /// paper's network, logistic regression and the random forest, on the paper's five features
-/// and on the extended ones; then logistic regression trained for the decision by SPO+ and by
-/// PFYL (`agvplan train --loss`), on each feature set.
-pub const LEARNERS: [(&str, &str); 10] = [
+/// and on the extended ones; then logistic regression and the network trained for the
+/// decision by SPO+ and by PFYL (`agvplan train --loss`), on each feature set.
+pub const LEARNERS: [(&str, &str); 14] = [
     ("NN", "mlp"),
     ("LR", "logistic"),
     ("Forest", "forest"),
@@ -16,4 +16,8 @@ pub const LEARNERS: [(&str, &str); 10] = [
     ("LR-PFYL", "logistic-pfyl"),
     ("LR-SPO+-ext", "logistic-extended-spo"),
     ("LR-PFYL-ext", "logistic-extended-pfyl"),
+    ("NN-SPO+", "mlp-spo"),
+    ("NN-PFYL", "mlp-pfyl"),
+    ("NN-SPO+-ext", "mlp-extended-spo"),
+    ("NN-PFYL-ext", "mlp-extended-pfyl"),
 ];

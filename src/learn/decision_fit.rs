@@ -1,10 +1,12 @@
-//! Decision-focused training of the logistic model: its weights moved by SPO+ or PFYL
-//! ([`super::spo_plus`], [`super::pfyl`]) through the exact budget decision
+//! Decision-focused training of logistic regression and the network: their parameters moved by
+//! SPO+ or PFYL ([`super::spo_plus`], [`super::pfyl`]) through the exact budget decision
 //! ([`super::decision`]) on the instances of a [`DecisionSet`].
 //!
-//! The model predicts `p(feasible) = sigmoid(theta . [x; 1])` on standardised features; the
-//! predicted cost of an edge is `c_hat = 1 - p` (the expected interventions, as the planner
-//! uses it), so `d c_hat / d theta = -p (1 - p) [x; 1]`. Training starts from the model fitted
+//! A model ([`DecisionModel`]) predicts `p(feasible) = sigmoid(z(x; theta))` on standardised
+//! features (`z = theta . [x; 1]` for logistic regression, the network's logit for the MLP);
+//! the predicted cost of an edge is `c_hat = 1 - p` (the expected interventions, as the
+//! planner uses it), so `d c_hat / d theta = -p (1 - p) d z / d theta`, the last factor by
+//! backpropagation ([`DecisionModel::logit_gradient`]). Training starts from the model fitted
 //! by binary cross-entropy (its standardisation kept), takes mini-batch SGD steps with
 //! momentum, and keeps the weights of least observed interventions on a validation share of
 //! the instances (observed costs: what a user has; an unbiased estimate of the expected ones,
@@ -15,7 +17,7 @@
 use super::data::FeatureSet;
 use super::decision::{dot, problems_of, Decision, DecisionProblem};
 use super::decision_data::DecisionSet;
-use super::logistic::Logistic;
+use super::decision_model::DecisionModel;
 use super::pfyl::{pfyl, Perturbation};
 use super::spo_plus::{spo_plus, LossGradient};
 use crate::error::{Error, Result};
@@ -159,13 +161,13 @@ struct Prepared {
 }
 
 /// `start` trained by `params.loss` on `data`'s instances with the features `set`.
-pub fn fit_logistic(
-    start: &Logistic,
+pub fn fit_decision<M: DecisionModel>(
+    start: &M,
     data: &DecisionSet,
     set: FeatureSet,
     params: &DecisionFitParams,
     progress: &mut dyn FnMut(usize, f64, f64),
-) -> Result<(Logistic, DecisionHistory)> {
+) -> Result<(M, DecisionHistory)> {
     params.check()?;
     let started = Instant::now();
     let prepared = prepare(start, data, set, params.budget)?;
@@ -182,15 +184,10 @@ pub fn fit_logistic(
         ));
     }
     let (valid, train) = order.split_at(n_valid);
-    let mut theta: Vec<f64> = start
-        .weights
-        .iter()
-        .copied()
-        .chain([start.intercept])
-        .collect();
+    let mut theta = start.theta();
     let mut velocity = vec![0.0; theta.len()];
     let mut solves = prepared.len();
-    let (start_cost, s) = validation_cost(&prepared, valid, &theta)?;
+    let (start_cost, s) = validation_cost(start, &prepared, valid, &theta)?;
     solves += s;
     let mut history = DecisionHistory {
         params: *params,
@@ -209,7 +206,7 @@ pub fn fit_logistic(
         ));
         let mut total = 0.0;
         for batch in batches.chunks(params.batch) {
-            let (loss, grad, s) = batch_gradient(&prepared, batch, &theta, params, epoch)?;
+            let (loss, grad, s) = batch_gradient(start, &prepared, batch, &theta, params, epoch)?;
             solves += s;
             total += loss;
             for ((t, v), g) in theta.iter_mut().zip(&mut velocity).zip(&grad) {
@@ -217,7 +214,7 @@ pub fn fit_logistic(
                 *t += *v;
             }
         }
-        let (r, s) = validation_cost(&prepared, valid, &theta)?;
+        let (r, s) = validation_cost(start, &prepared, valid, &theta)?;
         solves += s;
         history.train_loss.push(total / train.len() as f64);
         history.valid_interventions.push(r);
@@ -232,19 +229,11 @@ pub fn fit_logistic(
     }
     history.solves = solves;
     history.seconds = started.elapsed().as_secs_f64();
-    let intercept = best.pop().expect("an intercept");
-    Ok((
-        Logistic {
-            standardizer: start.standardizer.clone(),
-            weights: best,
-            intercept,
-        },
-        history,
-    ))
+    Ok((start.with_theta(&best), history))
 }
 
-fn prepare(
-    start: &Logistic,
+fn prepare<M: DecisionModel>(
+    start: &M,
     data: &DecisionSet,
     set: FeatureSet,
     budget: f64,
@@ -255,13 +244,13 @@ fn prepare(
         .enumerate()
         .map(|(i, problem)| {
             let inst = &data.instances[i];
-            let xs = start.standardizer.transform(&data.features(i, set)?);
-            if xs.ncols() != start.weights.len() {
+            let xs = start.standardizer().transform(&data.features(i, set)?);
+            if xs.ncols() != start.inputs() {
                 return Err(Error::setting(
                     "features",
                     format!(
                         "the model reads {} features, the set {:?} has {}",
-                        start.weights.len(),
+                        start.inputs(),
                         set,
                         xs.ncols()
                     ),
@@ -284,20 +273,18 @@ fn bce(p: f64, y: f64) -> f64 {
     -(y * p.ln() + (1.0 - y) * (1.0 - p).ln())
 }
 
-/// `p(feasible)` of each edge under `theta` (weights, then the intercept).
-fn probabilities(xs: &Array2<f64>, theta: &[f64]) -> Vec<f64> {
-    let (weights, intercept) = theta.split_at(theta.len() - 1);
-    xs.rows()
+/// `p(feasible)` of each edge under `theta`.
+fn probabilities<M: DecisionModel>(model: &M, xs: &Array2<f64>, theta: &[f64]) -> Vec<f64> {
+    model
+        .logits(xs, theta)
         .into_iter()
-        .map(|r| {
-            let z: f64 = r.iter().zip(weights).map(|(a, w)| a * w).sum::<f64>() + intercept[0];
-            1.0 / (1.0 + (-z).exp())
-        })
+        .map(|z| 1.0 / (1.0 + (-z).exp()))
         .collect()
 }
 
 /// The batch's summed loss, summed gradient with respect to `theta`, and solves.
-fn batch_gradient(
+fn batch_gradient<M: DecisionModel>(
+    model: &M,
     prepared: &[Prepared],
     batch: &[usize],
     theta: &[f64],
@@ -308,7 +295,7 @@ fn batch_gradient(
         .par_iter()
         .map(|&i| {
             let inst = &prepared[i];
-            let p = probabilities(&inst.xs, theta);
+            let p = probabilities(model, &inst.xs, theta);
             let c_hat: Vec<f64> = p.iter().map(|p| 1.0 - p).collect();
             let LossGradient {
                 loss,
@@ -328,25 +315,19 @@ fn batch_gradient(
                     )?
                 }
             };
-            let mut grad = vec![0.0; theta.len()];
             let mut loss = loss;
             let w = params.bce_weight;
+            let mut chain = vec![0.0; gradient.len()];
             for (e, g) in gradient.iter().enumerate() {
                 // d c_hat / d z = -p (1 - p); the BCE's d / d z = p - (1 - c).
-                let mut chain = -g * p[e] * (1.0 - p[e]);
+                chain[e] = -g * p[e] * (1.0 - p[e]);
                 if w > 0.0 {
                     let feasible = 1.0 - inst.costs[e];
                     loss += w * bce(p[e], feasible);
-                    chain += w * (p[e] - feasible);
+                    chain[e] += w * (p[e] - feasible);
                 }
-                if chain == 0.0 {
-                    continue;
-                }
-                for (j, x) in inst.xs.row(e).iter().enumerate() {
-                    grad[j] += chain * x;
-                }
-                grad[theta.len() - 1] += chain;
             }
+            let grad = model.logit_gradient(&inst.xs, theta, &chain);
             Ok((loss, grad, solves))
         })
         .collect();
@@ -364,7 +345,8 @@ fn batch_gradient(
 
 /// Mean observed cost (interventions) of the decisions of `instances` under `theta`, and the
 /// solves it took.
-fn validation_cost(
+fn validation_cost<M: DecisionModel>(
+    model: &M,
     prepared: &[Prepared],
     instances: &[usize],
     theta: &[f64],
@@ -373,7 +355,7 @@ fn validation_cost(
         .par_iter()
         .map(|&i| {
             let inst = &prepared[i];
-            let c_hat: Vec<f64> = probabilities(&inst.xs, theta)
+            let c_hat: Vec<f64> = probabilities(model, &inst.xs, theta)
                 .iter()
                 .map(|p| 1.0 - p)
                 .collect();

@@ -199,8 +199,24 @@ impl Mlp {
             .sum::<f64>()
             / n;
         // d loss / d logit = (sigmoid(z) - y) / n.
-        let mut dz =
-            Array2::from_shape_fn((xs.nrows(), 1), |(i, _)| (sigmoid(z[[i, 0]]) - y[i]) / n);
+        let dz = Array2::from_shape_fn((xs.nrows(), 1), |(i, _)| (sigmoid(z[[i, 0]]) - y[i]) / n);
+        (loss, self.backprop_from(xs, &pre, dz))
+    }
+
+    /// Each layer's `(w, b)` gradient of `sum_i dz_i z_i`, `z` the logits of the standardised
+    /// rows `xs` (`dz`: one row a row of `xs`, one column).
+    pub(crate) fn backprop(&self, xs: &Array2<f64>, dz: Array2<f64>) -> Vec<LayerGradient> {
+        let pre = self.forward(xs);
+        self.backprop_from(xs, &pre, dz)
+    }
+
+    /// [`Mlp::backprop`] from the pre-activations `pre` of a forward pass.
+    fn backprop_from(
+        &self,
+        xs: &Array2<f64>,
+        pre: &[Array2<f64>],
+        mut dz: Array2<f64>,
+    ) -> Vec<LayerGradient> {
         let mut grads = vec![(Array2::zeros((0, 0)), Array1::zeros(0)); self.layers.len()];
         for l in (0..self.layers.len()).rev() {
             let input = if l == 0 {
@@ -214,7 +230,7 @@ impl Mlp {
                 dz = &da * &pre[l - 1].mapv(|v| if v > 0.0 { 1.0 } else { 0.0 });
             }
         }
-        (loss, grads)
+        grads
     }
 
     fn mean_loss(&self, xs: &Array2<f64>, y: &[f64]) -> f64 {

@@ -6,6 +6,7 @@ pub mod data;
 pub mod decision;
 pub mod decision_data;
 pub mod decision_fit;
+pub mod decision_model;
 pub mod exchange;
 pub mod forest;
 pub mod logistic;

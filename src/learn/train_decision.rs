@@ -1,20 +1,23 @@
-//! The decision-focused training pipeline: the BCE twin fitted on the dataset as
-//! [`super::train::train`] fits it (same split, same seed), then its weights trained by SPO+
+//! The decision-focused training pipeline: the BCE twin (logistic regression or the network)
+//! fitted on the dataset as [`super::train::train`] fits it (same split, same seed), then its
+//! parameters trained by SPO+
 //! or PFYL through the budget decision on a [`DecisionSet`] ([`super::decision_fit`]), and
 //! the result scored on the dataset's splits like every learner.
 
 use super::data::FeatureSet;
 use super::decision_data::DecisionSet;
-use super::decision_fit::{fit_logistic, DecisionFitParams};
+use super::decision_fit::{fit_decision, DecisionFitParams};
 use super::model_file::{Model, ModelFile};
 use super::train::{split_samples, split_scores, train, LearnerKind, LearnerParams, Metrics};
 use crate::error::{Error, Result};
 use crate::sim::dataset::Row;
 
-/// The logistic model trained for the decision: its BCE twin from `rows` (features `set`,
-/// split `seed`, `params.logistic`), then `fit` on `decisions`.
+/// The model of `kind` (logistic or MLP) trained for the decision: its BCE twin from `rows`
+/// (features `set`, split `seed`, `params`), then `fit` on `decisions`.
+#[allow(clippy::too_many_arguments)]
 pub fn train_decision_focused(
     rows: &[Row],
+    kind: LearnerKind,
     set: FeatureSet,
     seed: u64,
     params: &LearnerParams,
@@ -22,19 +25,23 @@ pub fn train_decision_focused(
     fit: &DecisionFitParams,
     progress: &mut dyn FnMut(usize, f64, f64),
 ) -> Result<(ModelFile, Metrics)> {
-    let (twin, twin_metrics) = train(
-        rows,
-        LearnerKind::Logistic,
-        set,
-        seed,
-        params,
-        &mut |_, _, _| {},
-    )?;
-    let Model::Logistic(start) = &twin.model else {
-        return Err(Error::Internal("the BCE twin is a logistic model".into()));
+    let (twin, twin_metrics) = train(rows, kind, set, seed, params, &mut |_, _, _| {})?;
+    let (model, history) = match &twin.model {
+        Model::Logistic(start) => {
+            let (m, h) = fit_decision(start, decisions, set, fit, progress)?;
+            (Model::Logistic(m), h)
+        }
+        Model::Mlp(start) => {
+            let (m, h) = fit_decision(start, decisions, set, fit, progress)?;
+            (Model::Mlp(m), h)
+        }
+        _ => {
+            return Err(Error::setting(
+                "model",
+                "decision-focused training takes logistic regression or the network (mlp)",
+            ))
+        }
     };
-    let (model, history) = fit_logistic(start, decisions, set, fit, progress)?;
-    let model = Model::Logistic(model);
     let [train_s, valid_s, test_s] = split_samples(rows, set, seed)?;
     let [train_scores, validation, test] = split_scores(&model, [&train_s, &valid_s, &test_s]);
     let mut record = twin.training.clone();
