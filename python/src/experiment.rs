@@ -126,13 +126,7 @@ pub fn experiment_world(
         ..defaults
     };
     let run = || -> agvplan::Result<PathBuf> {
-        let doc = agvplan::io::read_graph_document(&base.graph, None)?;
-        let config = WorldsConfig {
-            worlds,
-            per_group,
-            learners: Protocol::NewMap.config(&base, &models)?.learners,
-            loose_ground: agvplan::experiments::world::loose_ground_of(&doc)?,
-        };
+        let config = WorldsConfig::new_map(&base, &models, worlds, per_group)?;
         write_one_world(&config, world, &out_dir, force, &mut |_| {})
     };
     let path = interruptible::run(py, run)?.map_err(to_py)?;

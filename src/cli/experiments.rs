@@ -141,13 +141,7 @@ fn worlds(
 ) -> anyhow::Result<ExitCode> {
     use agvplan::experiments::world_shards::{write_one_world, write_worlds};
     use agvplan::experiments::worlds::WorldsConfig;
-    let doc = agvplan::io::read_graph_document(&base.graph, None)?;
-    let config = WorldsConfig {
-        worlds: k,
-        per_group,
-        learners: Protocol::NewMap.config(base, Path::new(RESULTS))?.learners,
-        loose_ground: agvplan::experiments::world::loose_ground_of(&doc)?,
-    };
+    let config = WorldsConfig::new_map(base, Path::new(RESULTS), k, per_group)?;
     let mut progress = |line: String| eprintln!("{line}");
     let out = match only {
         Some(i) => write_one_world(&config, i, &base.out_dir, base.force, &mut progress)?,

@@ -15,6 +15,7 @@ use super::ceilings::{PaperCeiling, NEIGHBOURS};
 use super::format::{percent, percent_interval};
 use super::runs::{Learner, Learners, Shard};
 use super::tradeoff::{self, TradeoffRow};
+use super::worlds::mean_sd;
 use crate::error::{Error, Result};
 use crate::graph::Graph;
 use crate::learn::data::FeatureSet;
@@ -25,8 +26,8 @@ use std::fmt::Write;
 /// The neighbour counts compared.
 pub const NEIGHBOUR_COUNTS: [usize; 3] = [16, NEIGHBOURS, 256];
 
-/// The budget the report reads (the README's figure).
-pub const BUDGET: f64 = 0.3;
+/// The budget the report reads (the README's figure, as `worlds.md` reads it).
+pub use super::worlds::BUDGET;
 
 /// How the error is measured. Defaults: 20 population resamples, seed 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,11 +78,21 @@ pub fn run_ceiling_error(
         let c = PaperCeiling::with_neighbours(teacher, loose, &population, k)?;
         variants.push((neighbours_name(k), c));
     }
-    let base = PaperCeiling::new(teacher, loose, &population)?;
-    for r in 0..settings.resamples {
-        let seed = settings.seed.wrapping_add(r as u64);
-        variants.push((resample_name(r + 1), base.resampled(seed)?));
-    }
+    // The resamples are of the default estimate, already among the neighbour counts.
+    let resampled = {
+        let base = &variants
+            .iter()
+            .find(|(_, c)| c.neighbours_used() == NEIGHBOURS)
+            .expect("NEIGHBOUR_COUNTS holds the default")
+            .1;
+        (0..settings.resamples)
+            .map(|r| {
+                let seed = settings.seed.wrapping_add(r as u64);
+                Ok((resample_name(r + 1), base.resampled(seed)?))
+            })
+            .collect::<Result<Vec<_>>>()?
+    };
+    variants.extend(resampled);
     let learners = Learners {
         list: variants
             .iter()
@@ -116,16 +127,6 @@ fn class_error(rows: &[TradeoffRow], class: &str, resamples: usize) -> ClassErro
     }
 }
 
-fn mean_sd(v: &[f64]) -> Option<(f64, f64)> {
-    if v.len() < 2 {
-        return None;
-    }
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    Some((mean, var.sqrt()))
-}
-
 /// `results/ceiling-error.md` from the rows of [`run_ceiling_error`].
 pub fn ceiling_error_md(rows: &[TradeoffRow], settings: &CeilingErrorSettings) -> String {
     let mut md = String::from("# The paper ceiling's own error\n\n");
@@ -154,9 +155,11 @@ pub fn ceiling_error_md(rows: &[TradeoffRow], settings: &CeilingErrorSettings) -
     for class in WeatherClass::ALL.map(|c| c.name()) {
         let e = class_error(rows, class, settings.resamples);
         let cells: Vec<String> = e.by_neighbours.iter().map(|c| percent(*c)).collect();
-        let (mean, sd) = match mean_sd(&e.resampled) {
-            Some((m, s)) => (percent(Some(m)), format!("{:.1} pts", 100.0 * s)),
-            None => ("-".into(), "-".into()),
+        let (mean, sd) = if e.resampled.len() >= 2 {
+            let (m, s) = mean_sd(&e.resampled);
+            (percent(Some(m)), format!("{:.1} pts", 100.0 * s))
+        } else {
+            ("-".into(), "-".into())
         };
         let range: Option<Interval> = percentile(&e.resampled, settings.resamples, 0.95);
         let _ = writeln!(

@@ -42,6 +42,28 @@ pub struct WorldsConfig {
     pub loose_ground: LooseGround,
 }
 
+impl WorldsConfig {
+    /// The new-map protocol's learners (their model files under `models`, as
+    /// [`super::protocol::Protocol::config`] names them) on `worlds` benchmark maps of the
+    /// world of `base.graph` (its loose-ground model), `per_group` instances a weather group.
+    pub fn new_map(
+        base: &super::pipeline::ExperimentConfig,
+        models: &std::path::Path,
+        worlds: usize,
+        per_group: usize,
+    ) -> Result<Self> {
+        let doc = crate::io::read_graph_document(&base.graph, None)?;
+        Ok(Self {
+            worlds,
+            per_group,
+            learners: super::protocol::Protocol::NewMap
+                .config(base, models)?
+                .learners,
+            loose_ground: super::world::loose_ground_of(&doc)?,
+        })
+    }
+}
+
 /// The `k`-th benchmark map: world 0 is the shipped one (the default window, seed 1); then the
 /// windows of [`WORLD_WINDOWS`] in turn, seeds 10, 11, ...
 pub fn world_map(k: usize, loose_ground: LooseGround) -> WorldMap {
@@ -123,7 +145,7 @@ pub fn run_some_worlds(
 }
 
 /// The mean and sample standard deviation of `v`.
-fn mean_sd(v: &[f64]) -> (f64, f64) {
+pub(crate) fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let mean = v.iter().sum::<f64>() / n;
     let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
