@@ -70,14 +70,9 @@ fn reading(point: f64, interval: Option<bootstrap::Interval>) -> &'static str {
     }
 }
 
-/// Points (hundredths of a share), signed, never `-0`.
+/// Points (hundredths of a share), signed, never `-0`: zero is `0`.
 fn points(x: f64) -> String {
-    let p = (100.0 * x).round();
-    if p == 0.0 {
-        "0".into()
-    } else {
-        format!("{p:+.0}")
-    }
+    super::format::whole_points(x, "0")
 }
 
 /// The Markdown table of `class`: every learner but the NN's own row against the NN, every

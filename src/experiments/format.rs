@@ -28,14 +28,20 @@ pub fn share_with(x: f64, i: Option<Interval>) -> String {
     }
 }
 
-/// A share's difference in signed whole points; one that rounds to zero is `+0`, never `-0`.
-fn signed_points(x: f64) -> String {
+/// A share's difference in signed whole points (`+6`, `-2`); one that rounds to zero is
+/// `zero`, never `-0`.
+pub fn whole_points(x: f64, zero: &str) -> String {
     let p = (100.0 * x).round();
     if p == 0.0 {
-        "+0".into()
+        zero.into()
     } else {
         format!("{p:+.0}")
     }
+}
+
+/// [`whole_points`] with `+0` for zero.
+fn signed_points(x: f64) -> String {
+    whole_points(x, "+0")
 }
 
 /// A difference of shares in signed points with its interval (`+6 (+1 .. +11)`).
