@@ -5,7 +5,7 @@ use agvplan::experiments::benchmark::generate;
 use agvplan::experiments::runs::{
     merge, methods, read_rows, run, write_rows, Learner, Learners, Shard,
 };
-use agvplan::experiments::tables::{table1_csv, table2};
+use agvplan::experiments::tables::{table1, table2};
 use agvplan::experiments::tradeoff;
 use agvplan::learn::data::FeatureSet;
 use agvplan::learn::logistic::LogisticParams;
@@ -138,7 +138,7 @@ fn tiny_benchmark_shards_merge_to_the_single_run() {
         .to_string()
         .contains("two shard files"));
 
-    let t1 = table1_csv(&merged, &Default::default());
+    let (_, t1) = table1(&merged, &Default::default());
     assert!(t1.starts_with("weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std"));
     assert_eq!(t1.lines().count(), 1 + 5 * methods.len());
     let (t2, _) = table2(&merged);

@@ -272,13 +272,14 @@ pub fn write_tables(
     bootstrap: &Bootstrap,
     force: bool,
 ) -> Result<Vec<PathBuf>> {
+    let (t1md, t1csv) = tables::table1(rows, bootstrap);
     let (t2md, t2csv) = tables::table2(rows);
     let (tmd, tcsv) = tradeoff::tables_with(curves, bootstrap, &|class| {
         super::differences::table(curves, class, bootstrap)
     });
     let files = [
-        ("table1.md", tables::table1_md(rows, bootstrap)),
-        ("table1.csv", tables::table1_csv(rows, bootstrap)),
+        ("table1.md", t1md),
+        ("table1.csv", t1csv),
         ("table2.md", t2md),
         ("table2.csv", t2csv),
         ("probes.md", tables::probes_md(rows, bootstrap)),

@@ -93,14 +93,19 @@ fn table1_rows(rows: &[RunRow], bootstrap: &Bootstrap) -> Vec<Table1Row> {
     out
 }
 
-/// Table 1 as CSV: one row per group and method, the intervals by `bootstrap` (empty cells
-/// where there are none).
-pub fn table1_csv(rows: &[RunRow], bootstrap: &Bootstrap) -> String {
+/// Table 1 as Markdown and CSV, the intervals by `bootstrap` (computed once for both).
+pub fn table1(rows: &[RunRow], bootstrap: &Bootstrap) -> (String, String) {
+    let table = table1_rows(rows, bootstrap);
+    (table1_md(&table, bootstrap), table1_csv(&table))
+}
+
+/// Table 1 as CSV: one row per group and method (empty cells where there is no interval).
+fn table1_csv(table: &[Table1Row]) -> String {
     let mut out = String::from(
         "weather,method,instances,distance_mean,distance_median,distance_std,interventions_mean,interventions_median,interventions_std,interventions_mean100_mean,interventions_expected_mean,interventions_expected_low,interventions_expected_high,oracle_cut_captured,oracle_cut_captured_low,oracle_cut_captured_high\n",
     );
     let cell = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
-    for r in table1_rows(rows, bootstrap) {
+    for r in table {
         let ((dm, dmed, dsd), (im, imed, isd)) = (r.distance, r.interventions);
         let i = r.intervals;
         let _ = writeln!(
@@ -121,9 +126,9 @@ pub fn table1_csv(rows: &[RunRow], bootstrap: &Bootstrap) -> String {
     out
 }
 
-/// Table 1 as Markdown, with the paper's figures where we have them and the intervals by
-/// `bootstrap`.
-pub fn table1_md(rows: &[RunRow], bootstrap: &Bootstrap) -> String {
+/// Table 1 as Markdown, with the paper's figures where we have them; `bootstrap` made the
+/// intervals.
+fn table1_md(table: &[Table1Row], bootstrap: &Bootstrap) -> String {
     let mut out = String::from("# Table 1: distance and interventions\n\n");
     out.push_str(
         "Per weather group and method over the benchmark instances: distance (m) and interventions \
@@ -145,7 +150,7 @@ pub fn table1_md(rows: &[RunRow], bootstrap: &Bootstrap) -> String {
     );
     out.push_str("| weather | method | n | distance mean | median | std | interventions mean | median | std | mean of 100 sims | expected | 95 % interval | oracle's cut captured | 95 % interval |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for r in table1_rows(rows, bootstrap) {
+    for r in table {
         let ((dm, dmed, dsd), (im, imed, isd)) = (r.distance, r.interventions);
         let i = r.intervals;
         let _ = writeln!(
