@@ -58,14 +58,16 @@ impl ParetoTrees {
         memory_limit: u64,
         cancel: Until,
     ) -> Result<ParetoTrees> {
-        let scope = SearchScope {
-            lex: None,
+        let no_deadline = cancel.with_at(None);
+        Self::compute_until(
+            graph,
+            mission,
             max_distance,
-            front: None,
-            until: cancel.with_at(None),
             memory_limit,
-        };
-        Self::build(graph, mission, scope, None).map_err(over_budget)
+            None,
+            no_deadline,
+        )?
+        .ok_or(Error::Interrupted)
     }
 
     /// As [`ParetoTrees::compute`] and [`ParetoTrees::cached`] (with `cache`), stopping at
@@ -132,14 +134,17 @@ impl ParetoTrees {
         memory_limit: u64,
         cancel: Until,
     ) -> Result<ParetoTrees> {
-        let scope = SearchScope {
-            lex: None,
-            max_distance: f64::INFINITY,
-            front: None,
-            until: cancel.with_at(None),
+        let no_deadline = cancel.with_at(None);
+        let unbounded = f64::INFINITY;
+        Self::compute_until(
+            graph,
+            mission,
+            unbounded,
             memory_limit,
-        };
-        Self::build(graph, mission, scope, Some(cache)).map_err(over_budget)
+            Some(cache),
+            no_deadline,
+        )?
+        .ok_or(Error::Interrupted)
     }
 
     /// The searches of `mission` within `scope`, through `cache` if there is one.
