@@ -3,17 +3,22 @@
 //!
 //! - [`subtour`]: subtour elimination (eq. R2), exact by minimum cuts;
 //! - [`fast_blossom`]: blossoms (eq. R4 with single-edge teeth) by Padberg and Hong's heuristic;
-//! - [`exact_blossom`]: the most violated blossom, exactly (Letchford, Reinelt and Theis).
+//! - [`exact_blossom`]: the most violated blossom, exactly (Letchford, Reinelt and Theis);
+//! - [`block_comb`]: combs with large teeth on the blocks of the fractional support
+//!   (Applegate, Bixby, Chvátal and Cook);
+//! - [`tighten`]: combs already in the LP moved node by node to violated ones (the same).
 //!
 //! A point is read through its [`support::Support`]; [`separate`] runs the families that
 //! [`CutFamilies`] turns on, the cheaper first. Every cut is valid for every tour and open
 //! walk of the model (`validity_tests.rs` checks each family against every tour of small
 //! instances).
 
+pub mod block_comb;
 pub mod exact_blossom;
 pub mod fast_blossom;
 pub mod subtour;
 pub mod support;
+pub mod tighten;
 #[cfg(test)]
 mod validity_tests;
 
@@ -55,7 +60,7 @@ impl Cut {
 /// Which cut families the branch and cut separates beyond subtour elimination (always on:
 /// without it the LP bounds nothing).
 ///
-/// Defaults: fast blossoms on, exact blossoms on (see `formulations/README.md`, "Cut
+/// Defaults: every family on (see `formulations/README.md`, "Cut
 /// families at the root", for what each closes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct CutFamilies {
@@ -64,6 +69,10 @@ pub struct CutFamilies {
     /// Exact blossom separation ([`exact_blossom`]), when the heuristic finds none; at the
     /// branch and cut's root only.
     pub exact_blossoms: bool,
+    /// Block combs ([`block_comb`]), with the fast blossoms (both cheap heuristics).
+    pub block_combs: bool,
+    /// Tightening of the LP's combs ([`tighten`]), when the heuristics find nothing.
+    pub tightening: bool,
 }
 
 impl Default for CutFamilies {
@@ -71,6 +80,8 @@ impl Default for CutFamilies {
         CutFamilies {
             fast_blossoms: true,
             exact_blossoms: true,
+            block_combs: true,
+            tightening: true,
         }
     }
 }
@@ -80,10 +91,12 @@ impl CutFamilies {
     pub const SUBTOURS: CutFamilies = CutFamilies {
         fast_blossoms: false,
         exact_blossoms: false,
+        block_combs: false,
+        tightening: false,
     };
 
     /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
-    /// `exact-blossoms` and `all` (subtours are always separated; `subtours` alone turns the
+    /// `exact-blossoms`, `block-combs`, `tightening` and `all` (subtours are always separated; `subtours` alone turns the
     /// others off).
     ///
     /// ```
@@ -99,12 +112,14 @@ impl CutFamilies {
                 "subtours" => {}
                 "fast-blossoms" => families.fast_blossoms = true,
                 "exact-blossoms" => families.exact_blossoms = true,
+                "block-combs" => families.block_combs = true,
+                "tightening" => families.tightening = true,
                 "all" => families = CutFamilies::default(),
                 other => {
                     return Err(Error::InvalidSetting {
                         setting: "cuts".into(),
                         message: format!(
-                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, all)"
+                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, block-combs, tightening, all)"
                         ),
                     })
                 }
@@ -122,26 +137,41 @@ impl CutFamilies {
         if self.exact_blossoms {
             names.push("exact-blossoms");
         }
+        if self.block_combs {
+            names.push("block-combs");
+        }
+        if self.tightening {
+            names.push("tightening");
+        }
         names.join(",")
     }
 }
 
 /// Cuts violated at a fractional point: subtours ([`subtour::subtour_cuts`]) first; when the
-/// point meets every one, the blossom families that `families` turns on, each only if the
-/// one before found none.
+/// point meets every one, the heuristic combs that `families` turns on (fast blossoms and
+/// block combs, together), and exact blossoms only if those found none.
 pub fn separate(tg: &TerminalGraph, values: &[f64], families: CutFamilies) -> Vec<Cut> {
     let subtours = subtour::subtour_cuts(tg, values);
     if !subtours.is_empty() {
         return subtours;
     }
+    let mut combs: Vec<Cut> = Vec::new();
     if families.fast_blossoms {
-        let fast: Vec<Cut> = fast_blossom::blossoms(tg, values)
-            .into_iter()
-            .map(fast_blossom::Blossom::into_cut)
-            .collect();
-        if !fast.is_empty() {
-            return fast;
+        combs.extend(
+            fast_blossom::blossoms(tg, values)
+                .into_iter()
+                .map(fast_blossom::Blossom::into_cut),
+        );
+    }
+    if families.block_combs {
+        for cut in block_comb::block_combs(tg, values) {
+            if !combs.contains(&cut) {
+                combs.push(cut);
+            }
         }
+    }
+    if !combs.is_empty() {
+        return combs;
     }
     if families.exact_blossoms {
         return exact_blossom::exact_blossoms(tg, values);

@@ -5,10 +5,12 @@
 //! 200 seeded instances the root bound with every family stays at or below the optimum that
 //! enumeration gives, which the branch and cut then proves.
 
+use super::block_comb::block_combs;
 use super::exact_blossom::exact_blossoms;
 use super::fast_blossom::blossoms;
 use super::subtour::subtour_cuts;
 use super::support::Support;
+use super::tighten::tightened;
 use super::*;
 use crate::planning::model::formulation::StageObjective;
 use crate::planning::model::tour::{compile, cut_terms};
@@ -209,7 +211,7 @@ fn most_violated_blossom(tg: &TerminalGraph, values: &[f64]) -> f64 {
 
 #[test]
 fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_violated() {
-    let mut separated = [0usize; 3];
+    let mut separated = [0usize; 5];
     let (mut exact_checked, mut violated) = (0, 0);
     for seed in 0..200u64 {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -230,6 +232,7 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
         assert!(subtour_cuts(&tg, &inside).is_empty(), "seed {seed}");
         assert!(blossoms(&tg, &inside).is_empty(), "seed {seed}");
         assert!(exact_blossoms(&tg, &inside).is_empty(), "seed {seed}");
+        assert!(block_combs(&tg, &inside).is_empty(), "seed {seed}");
         for _ in 0..5 {
             let x = random_point(&mut rng, &tg, &tours);
             let subtours = subtour_cuts(&tg, &x);
@@ -246,6 +249,24 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
                 assert_valid(&tg, &tours, cut, "exact blossom");
             }
             separated[2] += exact.len();
+            let block = block_combs(&tg, &x);
+            for cut in &block {
+                assert_valid(&tg, &tours, cut, "block comb");
+            }
+            separated[3] += block.len();
+            // This point's combs tightened at it moved toward a tour.
+            let w = rng.random_range(0.1..0.3);
+            let toward = piece_values(&tg, &tours[rng.random_range(0..tours.len())]);
+            let y: Vec<f64> = x
+                .iter()
+                .zip(&toward)
+                .map(|(a, b)| (1.0 - w) * a + w * b)
+                .collect();
+            let combs: Vec<&Cut> = exact.iter().chain(&block).collect();
+            for cut in tightened(&tg, &y, &combs) {
+                assert_valid(&tg, &tours, &cut, "tightened comb");
+                separated[4] += 1;
+            }
             if subtours.is_empty() {
                 let most = most_violated_blossom(&tg, &x);
                 let found = exact
@@ -324,4 +345,95 @@ fn the_root_bound_with_every_family_stays_below_the_optimum_on_200_instances() {
             );
         }
     }
+}
+
+/// A random point that violates a comb with a large tooth but with its terminals relabelled:
+/// handle `{h0, h1, h2}` at 1/2; tooth `{h0, a, b}` with `h0-a`, `h0-b`, `a-c`, `b-c` at 1/2 and
+/// `a-b` at 1 (so `h0` is a cut node of the fractional graph); teeth `{h1, t1}`, `{h2, t2}` at
+/// 1 (the second through an extra node when there are 9 terminals); `c-t1`, `c-t2`, `t1-t2` at
+/// 1/2. The edge from the start to the end of an open walk is the one at 1 from `a` to `b`.
+/// Mixed with a tour at weight `w` in [0, 0.3) half the time.
+fn comb_point(rng: &mut impl Rng, tg: &TerminalGraph, tours: &[Vec<usize>]) -> Vec<f64> {
+    let n = tg.nodes.len();
+    // Roles: a b h0 h1 h2 c t1 t2 [s]; `a` and `b` are the start and the end when open.
+    let mut rest: Vec<usize> = (1..n).filter(|&v| tg.is_closed() || v != tg.end).collect();
+    rest.shuffle(rng);
+    let (a, b) = if tg.is_closed() {
+        (0, rest.pop().unwrap())
+    } else {
+        (0, tg.end)
+    };
+    let role: Vec<usize> = [a, b].into_iter().chain(rest).collect();
+    let (h0, h1, h2, c, t1, t2) = (role[2], role[3], role[4], role[5], role[6], role[7]);
+    let mut support = std::collections::BTreeMap::<(usize, usize), f64>::new();
+    let mut put =
+        |u: usize, v: usize, x: f64| *support.entry((u.min(v), u.max(v))).or_default() += x;
+    for (u, v) in [
+        (h0, h1),
+        (h1, h2),
+        (h0, h2),
+        (h0, a),
+        (h0, b),
+        (a, c),
+        (b, c),
+    ] {
+        put(u, v, 0.5);
+    }
+    for (u, v) in [(c, t1), (c, t2), (t1, t2)] {
+        put(u, v, 0.5);
+    }
+    put(a, b, 1.0);
+    put(h1, t1, 1.0);
+    match role.get(8) {
+        Some(&s) => {
+            put(h2, s, 1.0);
+            put(s, t2, 1.0);
+        }
+        None => put(h2, t2, 1.0),
+    }
+    if rng.random_bool(0.5) {
+        let w = rng.random_range(0.0..0.3);
+        support.values_mut().for_each(|v| *v *= 1.0 - w);
+        for e in cycle_edges(&tours[rng.random_range(0..tours.len())]) {
+            *support.entry(e).or_default() += w;
+        }
+    }
+    if !tg.is_closed() {
+        *support.get_mut(&(0, tg.end)).unwrap() -= 1.0;
+    }
+    tg.pieces
+        .iter()
+        .map(|p| support.get(&(p.a, p.b)).copied().unwrap_or(0.0).max(0.0))
+        .collect()
+}
+
+#[test]
+fn block_combs_with_large_teeth_hold_for_every_tour() {
+    let (mut found, mut large) = (0, 0);
+    for seed in 0..200u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(500 + seed);
+        let closed = seed % 2 == 0;
+        let n = 8 + (seed as usize / 2 % 2);
+        let tg = random_tour(500 + seed, n, closed);
+        let tours = every_tour(&tg);
+        let x = comb_point(&mut rng, &tg, &tours);
+        assert!(
+            subtour_cuts(&tg, &x).is_empty(),
+            "seed {seed}: not a subtour point"
+        );
+        for cut in block_combs(&tg, &x) {
+            assert!(
+                block_comb::is_comb(n, &cut.sets[0], &cut.sets[1..]),
+                "{cut:?}"
+            );
+            assert_valid(&tg, &tours, &cut, "block comb");
+            found += 1;
+            large += usize::from(cut.sets[1..].iter().any(|t| t.len() >= 3));
+        }
+    }
+    eprintln!("{found} block combs, {large} with a large tooth");
+    assert!(
+        large >= 150,
+        "{large} of {found} block combs have a large tooth"
+    );
 }

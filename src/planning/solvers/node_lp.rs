@@ -12,6 +12,7 @@ use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::cuts::exact_blossom::exact_blossoms;
+use crate::planning::cuts::tighten::tightened;
 use crate::planning::cuts::{component_cuts, separate, Cut, CutFamilies, TerminalSet};
 use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
@@ -189,6 +190,23 @@ impl<'a> CutLp<'a> {
         }
     }
 
+    /// Cuts violated at a fractional point by the cheap families, or if they find none, the
+    /// LP's combs tightened (when the families ask for it).
+    fn separate_cheaply(&self, pieces: &[f64]) -> Vec<Cut> {
+        let found = separate(self.tg, pieces, self.cheap_families());
+        if !found.is_empty() || !self.families.tightening {
+            return found;
+        }
+        let in_lp: Vec<&Cut> = self
+            .cuts
+            .iter()
+            .zip(&self.in_lp)
+            .filter(|(_, &in_lp)| in_lp)
+            .map(|(c, _)| c)
+            .collect();
+        tightened(self.tg, pieces, &in_lp)
+    }
+
     /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the
     /// new rows have no dual yet; the bound is that of the solve they were found at).
     fn after_a_round(
@@ -295,7 +313,7 @@ impl<'a> CutLp<'a> {
         } else if integral {
             component_cuts(self.tg, &pieces)
         } else if *rounds < max_rounds {
-            separate(self.tg, &pieces, self.cheap_families())
+            self.separate_cheaply(&pieces)
         } else {
             Vec::new() // enough rounds here: branch on this point
         };
@@ -339,7 +357,7 @@ impl<'a> CutLp<'a> {
         if !integral && prunes(core_objective) {
             // Pruned on the core, not on the whole LP: separate this point after all.
             let found = if *rounds < max_rounds {
-                separate(self.tg, &pieces, self.cheap_families())
+                self.separate_cheaply(&pieces)
             } else {
                 Vec::new()
             };
