@@ -46,6 +46,19 @@ impl Support {
             .sum()
     }
 
+    /// Each terminal's neighbours with the pair's value, and each terminal's degree (the sum).
+    pub fn adjacency(&self) -> (Vec<Vec<(usize, f64)>>, Vec<f64>) {
+        let mut adjacency: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.n];
+        let mut degree = vec![0.0; self.n];
+        for (&(a, b), &x) in &self.pairs {
+            adjacency[a].push((b, x));
+            adjacency[b].push((a, x));
+            degree[a] += x;
+            degree[b] += x;
+        }
+        (adjacency, degree)
+    }
+
     /// How far the point falls short of `cut` (at most zero when it meets it).
     pub fn shortfall(&self, cut: &Cut) -> f64 {
         let mut inside = vec![false; self.n];
@@ -56,6 +69,44 @@ impl Support {
                 inside[v] = true;
             }
             lhs += self.crossing(&inside);
+        }
+        cut.rhs - lhs
+    }
+}
+
+/// The support read by neighbours, for cuts' left-hand sides in time proportional to their
+/// sets' degrees rather than to the support's size.
+pub struct Neighbours {
+    adjacency: Vec<Vec<(usize, f64)>>,
+    mark: Vec<bool>,
+}
+
+impl Neighbours {
+    /// The neighbours of `support`'s terminals.
+    pub fn new(support: &Support) -> Self {
+        Neighbours {
+            adjacency: support.adjacency().0,
+            mark: vec![false; support.n],
+        }
+    }
+
+    /// How far the point falls short of `cut`, as [`Support::shortfall`].
+    pub fn shortfall(&mut self, cut: &Cut) -> f64 {
+        let mut lhs = 0.0;
+        for set in &cut.sets {
+            for &v in set {
+                self.mark[v] = true;
+            }
+            for &v in set {
+                lhs += self.adjacency[v]
+                    .iter()
+                    .filter(|&&(w, _)| !self.mark[w])
+                    .map(|&(_, x)| x)
+                    .sum::<f64>();
+            }
+            for &v in set {
+                self.mark[v] = false;
+            }
         }
         cut.rhs - lhs
     }

@@ -8,7 +8,7 @@
 //! node `v` to a set `S` changes `x(δ(S))` by `x(δ(v)) - 2 x(v, S)`, taking it out by
 //! `2 x(v, S - v) - x(δ(v))`; only nodes on a set's boundary can lower it. From each comb
 //! of the LP that the point meets with slack below [`TIGHT`], the move that lowers the slack
-//! most is made while one does, and up to [`PLATEAU_MOVES`] moves that keep it are made
+//! most is made while one does, and up to five moves that keep it are made
 //! when none does (each node and set once, so this ends). A move is made only if the result
 //! is still a comb: teeth pairwise disjoint, each with a node in the handle and one outside,
 //! the same odd number of them; so every tightened comb is valid for every tour.
@@ -203,15 +203,7 @@ impl<'s> Moving<'s> {
 /// none repeated, none already in `cuts`.
 pub fn tightened(tg: &TerminalGraph, values: &[f64], cuts: &[&Cut]) -> Vec<Cut> {
     let support = Support::new(tg, values);
-    let n = support.n;
-    let mut adjacency: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    let mut degree = vec![0.0; n];
-    for (&(a, b), &x) in &support.pairs {
-        adjacency[a].push((b, x));
-        adjacency[b].push((a, x));
-        degree[a] += x;
-        degree[b] += x;
-    }
+    let (adjacency, degree) = support.adjacency();
     let mut found: Vec<(f64, Cut)> = Vec::new();
     for &cut in cuts {
         let k = cut.sets.len().saturating_sub(1);

@@ -263,6 +263,13 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
                 .map(|(a, b)| (1.0 - w) * a + w * b)
                 .collect();
             let combs: Vec<&Cut> = exact.iter().chain(&block).collect();
+            // The pool's reading of a cut's shortfall is the support's.
+            let support = Support::new(&tg, &y);
+            let mut neighbours = support::Neighbours::new(&support);
+            for cut in subtours.iter().chain(combs.iter().copied()) {
+                let (slow, fast) = (support.shortfall(cut), neighbours.shortfall(cut));
+                assert!((slow - fast).abs() < 1e-9, "{cut:?}: {slow} against {fast}");
+            }
             for cut in tightened(&tg, &y, &combs) {
                 assert_valid(&tg, &tours, &cut, "tightened comb");
                 separated[4] += 1;

@@ -12,6 +12,7 @@ use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::cuts::exact_blossom::exact_blossoms;
+use crate::planning::cuts::support::{Neighbours, Support};
 use crate::planning::cuts::tighten::tightened;
 use crate::planning::cuts::{component_cuts, separate, Cut, CutFamilies, TerminalSet};
 use crate::planning::model::tour::TourModel;
@@ -190,9 +191,29 @@ impl<'a> CutLp<'a> {
         }
     }
 
-    /// Cuts violated at a fractional point by the cheap families, or if they find none, the
-    /// LP's combs tightened (when the families ask for it).
+    /// The pool: cuts found before and purged from the LP that the point violates by more
+    /// than `1e-6`, searched before separation (as Concorde's cut pool).
+    fn pooled(&self, pieces: &[f64]) -> Vec<Cut> {
+        if self.in_lp.iter().all(|&in_lp| in_lp) {
+            return Vec::new();
+        }
+        let mut neighbours = Neighbours::new(&Support::new(self.tg, pieces));
+        self.cuts
+            .iter()
+            .zip(&self.in_lp)
+            .filter(|&(c, &in_lp)| !in_lp && neighbours.shortfall(c) > 1e-6)
+            .map(|(c, _)| c.clone())
+            .collect()
+    }
+
+    /// Cuts violated at a fractional point: the pool's ([`CutLp::pooled`]), or if none, those
+    /// the cheap families find, or if they find none, the LP's combs tightened (when the
+    /// families ask for it).
     fn separate_cheaply(&self, pieces: &[f64]) -> Vec<Cut> {
+        let pooled = self.pooled(pieces);
+        if !pooled.is_empty() {
+            return pooled;
+        }
         let found = separate(self.tg, pieces, self.cheap_families());
         if !found.is_empty() || !self.families.tightening {
             return found;
