@@ -16,9 +16,10 @@
 //! Complexity: `O(E k)` to start a comb of `k` teeth, then `O(B d)` a move for `B` boundary
 //! nodes of degree `d` in the support, at most `n` moves.
 
-use super::support::Support;
+use super::support::{Neighbours, Support};
 use super::Cut;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Combs of the LP whose slack at the point is below this are tightened.
 pub const TIGHT: f64 = 0.1;
@@ -27,74 +28,83 @@ const PLATEAU_MOVES: usize = 5;
 /// A tightened comb is returned only when the point violates it by more than this.
 const VIOLATION: f64 = 1e-6;
 
-/// A comb being tightened: its sets (0 the handle) by membership, their crossings, and for
-/// each tooth how many of its nodes are in the handle and outside it.
+/// A comb being tightened: its handle and teeth (each node in at most one tooth), their
+/// crossings (0 the handle's), and for each tooth how many of its nodes are in the handle
+/// and outside it. Sparse, so a comb costs what its sets and their neighbours hold.
 struct Moving<'s> {
     adjacency: &'s [Vec<(usize, f64)>],
     degree: &'s [f64],
-    member: Vec<Vec<bool>>,
+    handle: BTreeSet<usize>,
+    tooth_of: BTreeMap<usize, usize>,
     crossing: Vec<f64>,
-    tooth_of: Vec<Option<usize>>,
     in_handle: Vec<usize>,
     out_of_handle: Vec<usize>,
-    /// Whether each node is a candidate of each set (on its boundary once).
-    candidate: Vec<Vec<bool>>,
+    /// Each set's candidates (its boundary, as it grows), and which they are.
     candidates: Vec<Vec<usize>>,
-    /// Whether each node has been moved in or out of each set already.
-    moved: Vec<Vec<bool>>,
+    candidate: BTreeSet<(usize, usize)>,
+    /// The (set, node) moves made already.
+    moved: BTreeSet<(usize, usize)>,
 }
 
 impl<'s> Moving<'s> {
-    fn new(adjacency: &'s [Vec<(usize, f64)>], degree: &'s [f64], cut: &Cut) -> Moving<'s> {
-        let n = adjacency.len();
+    /// The comb `cut` to move; `None` if its teeth are not pairwise disjoint, each meeting the
+    /// handle and leaving it (a blossom in Padberg and Rao's form may have teeth that share
+    /// an end: valid, but not a comb to move).
+    fn new(adjacency: &'s [Vec<(usize, f64)>], degree: &'s [f64], cut: &Cut) -> Option<Moving<'s>> {
         let sets = cut.sets.len();
-        let mut member = vec![vec![false; n]; sets];
-        let mut tooth_of = vec![None; n];
-        for (s, set) in cut.sets.iter().enumerate() {
-            for &v in set {
-                member[s][v] = true;
-                if s > 0 {
-                    tooth_of[v] = Some(s);
-                }
-            }
-        }
         let mut moving = Moving {
             adjacency,
             degree,
+            handle: cut.sets[0].iter().copied().collect(),
+            tooth_of: BTreeMap::new(),
             crossing: vec![0.0; sets],
             in_handle: vec![0; sets],
             out_of_handle: vec![0; sets],
-            candidate: vec![vec![false; n]; sets],
             candidates: vec![Vec::new(); sets],
-            moved: vec![vec![false; n]; sets],
-            member,
-            tooth_of,
+            candidate: BTreeSet::new(),
+            moved: BTreeSet::new(),
         };
         for (s, set) in cut.sets.iter().enumerate().skip(1) {
             for &v in set {
-                if moving.member[0][v] {
+                if moving.tooth_of.insert(v, s).is_some() {
+                    return None;
+                }
+                if moving.handle.contains(&v) {
                     moving.in_handle[s] += 1;
                 } else {
                     moving.out_of_handle[s] += 1;
                 }
             }
+            if moving.in_handle[s] == 0 || moving.out_of_handle[s] == 0 {
+                return None;
+            }
         }
-        for (a, next) in adjacency.iter().enumerate() {
-            for &(b, x) in next {
-                for s in 0..sets {
-                    if moving.member[s][a] != moving.member[s][b] {
-                        moving.crossing[s] += x / 2.0; // each pair is seen from both ends
-                        moving.mark(s, a);
+        for (s, set) in cut.sets.iter().enumerate() {
+            for &v in set {
+                for &(w, x) in &adjacency[v] {
+                    if !moving.member(s, w) {
+                        moving.crossing[s] += x;
+                        moving.mark(s, v);
+                        moving.mark(s, w);
                     }
                 }
             }
         }
-        moving
+        Some(moving)
+    }
+
+    /// Whether `v` is in set `s`.
+    fn member(&self, s: usize, v: usize) -> bool {
+        if s == 0 {
+            self.handle.contains(&v)
+        } else {
+            self.tooth_of.get(&v) == Some(&s)
+        }
     }
 
     /// Makes `v` a candidate of set `s`.
     fn mark(&mut self, s: usize, v: usize) {
-        if !std::mem::replace(&mut self.candidate[s][v], true) {
+        if self.candidate.insert((s, v)) {
             self.candidates[s].push(v);
         }
     }
@@ -103,10 +113,10 @@ impl<'s> Moving<'s> {
     fn gain(&self, s: usize, v: usize) -> f64 {
         let link: f64 = self.adjacency[v]
             .iter()
-            .filter(|&&(w, _)| self.member[s][w])
+            .filter(|&&(w, _)| self.member(s, w))
             .map(|&(_, x)| x)
             .sum();
-        if self.member[s][v] {
+        if self.member(s, v) {
             2.0 * link - self.degree[v]
         } else {
             self.degree[v] - 2.0 * link
@@ -115,22 +125,22 @@ impl<'s> Moving<'s> {
 
     /// Whether moving `v` in or out of set `s` leaves a comb.
     fn allowed(&self, s: usize, v: usize) -> bool {
-        let inside = self.member[s][v];
-        match (s, self.tooth_of[v]) {
+        let inside = self.member(s, v);
+        match (s, self.tooth_of.get(&v).copied()) {
             // Into or out of the handle: the tooth holding `v` keeps a node on each side.
             (0, Some(t)) if inside => self.in_handle[t] >= 2,
             (0, Some(t)) => self.out_of_handle[t] >= 2,
             (0, None) => true,
             // Out of its tooth: the tooth keeps a node on each side of the handle.
-            (t, Some(u)) if inside && u == t => {
-                if self.member[0][v] {
+            (t, Some(u)) if u == t => {
+                if self.handle.contains(&v) {
                     self.in_handle[t] >= 2
                 } else {
                     self.out_of_handle[t] >= 2
                 }
             }
             // Into a tooth: only a node of no tooth.
-            (_, None) => !inside,
+            (_, None) => true,
             _ => false,
         }
     }
@@ -138,11 +148,15 @@ impl<'s> Moving<'s> {
     /// Moves `v` in or out of set `s`.
     fn apply(&mut self, s: usize, v: usize) {
         self.crossing[s] += self.gain(s, v);
-        let joins = !self.member[s][v];
-        self.member[s][v] = joins;
-        self.moved[s][v] = true;
+        let joins = !self.member(s, v);
+        self.moved.insert((s, v));
         if s == 0 {
-            if let Some(t) = self.tooth_of[v] {
+            if joins {
+                self.handle.insert(v);
+            } else {
+                self.handle.remove(&v);
+            }
+            if let Some(&t) = self.tooth_of.get(&v) {
                 let (from, to) = if joins {
                     (&mut self.out_of_handle[t], &mut self.in_handle[t])
                 } else {
@@ -152,8 +166,12 @@ impl<'s> Moving<'s> {
                 *to += 1;
             }
         } else {
-            self.tooth_of[v] = joins.then_some(s);
-            let count = if self.member[0][v] {
+            if joins {
+                self.tooth_of.insert(v, s);
+            } else {
+                self.tooth_of.remove(&v);
+            }
+            let count = if self.handle.contains(&v) {
                 &mut self.in_handle[s]
             } else {
                 &mut self.out_of_handle[s]
@@ -175,7 +193,7 @@ impl<'s> Moving<'s> {
         let mut best: Option<(f64, usize, usize)> = None;
         for (s, candidates) in self.candidates.iter().enumerate() {
             for &v in candidates {
-                if self.moved[s][v] || !self.allowed(s, v) {
+                if self.moved.contains(&(s, v)) || !self.allowed(s, v) {
                     continue;
                 }
                 let gain = self.gain(s, v);
@@ -189,32 +207,31 @@ impl<'s> Moving<'s> {
 
     /// The comb as a cut, its sets sorted.
     fn cut(&self, rhs: f64) -> Cut {
-        let sets = self
-            .member
-            .iter()
-            .map(|m| (0..m.len()).filter(|&v| m[v]).collect())
-            .collect();
+        let mut sets: Vec<Vec<usize>> = vec![Vec::new(); self.crossing.len()];
+        sets[0] = self.handle.iter().copied().collect();
+        for (&v, &t) in &self.tooth_of {
+            sets[t].push(v);
+        }
         Cut { sets, rhs }
     }
 }
 
-/// The combs of `cuts` (handle and at least 3 teeth) that the point `values` meets with slack
+/// The combs of `cuts` (handle and at least 3 disjoint teeth) that the point `values` meets with slack
 /// below [`TIGHT`], tightened into combs it violates by more than `1e-6`; most violated first,
 /// none repeated, none already in `cuts`.
 pub fn tightened(tg: &TerminalGraph, values: &[f64], cuts: &[&Cut]) -> Vec<Cut> {
     let support = Support::new(tg, values);
     let (adjacency, degree) = support.adjacency();
+    let mut neighbours = Neighbours::new(&support);
     let mut found: Vec<(f64, Cut)> = Vec::new();
     for &cut in cuts {
         let k = cut.sets.len().saturating_sub(1);
-        if k < 3 || cut.rhs != 3.0 * k as f64 + 1.0 {
+        if k < 3 || cut.rhs != 3.0 * k as f64 + 1.0 || -neighbours.shortfall(cut) >= TIGHT {
             continue;
         }
-        let mut moving = Moving::new(&adjacency, &degree, cut);
-        let slack = |m: &Moving| m.crossing.iter().sum::<f64>() - cut.rhs;
-        if slack(&moving) >= TIGHT {
+        let Some(mut moving) = Moving::new(&adjacency, &degree, cut) else {
             continue;
-        }
+        };
         let mut plateau = 0;
         while let Some((gain, s, v)) = moving.best_move() {
             if gain < -1e-9 {
@@ -227,7 +244,7 @@ pub fn tightened(tg: &TerminalGraph, values: &[f64], cuts: &[&Cut]) -> Vec<Cut> 
             }
         }
         let tight = moving.cut(cut.rhs);
-        let shortfall = support.shortfall(&tight);
+        let shortfall = neighbours.shortfall(&tight);
         if shortfall > VIOLATION
             && tight != *cut
             && !cuts.contains(&&tight)

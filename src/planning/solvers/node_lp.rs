@@ -192,7 +192,7 @@ impl<'a> CutLp<'a> {
     }
 
     /// The pool: cuts found before and purged from the LP that the point violates by more
-    /// than `1e-6`, searched before separation (as Concorde's cut pool).
+    /// than `1e-6` (as Concorde's cut pool).
     fn pooled(&self, pieces: &[f64]) -> Vec<Cut> {
         if self.in_lp.iter().all(|&in_lp| in_lp) {
             return Vec::new();
@@ -206,17 +206,18 @@ impl<'a> CutLp<'a> {
             .collect()
     }
 
-    /// Cuts violated at a fractional point: the pool's ([`CutLp::pooled`]), or if none, those
-    /// the cheap families find, or if they find none, the LP's combs tightened (when the
-    /// families ask for it).
+    /// Cuts violated at a fractional point: those the cheap families find, or if none, the
+    /// pool's ([`CutLp::pooled`]), or if none, the LP's combs tightened (when the families
+    /// ask for it). The pool comes after the heuristics: searched at every round, it cost
+    /// more than it saved.
     fn separate_cheaply(&self, pieces: &[f64]) -> Vec<Cut> {
-        let pooled = self.pooled(pieces);
-        if !pooled.is_empty() {
-            return pooled;
-        }
         let found = separate(self.tg, pieces, self.cheap_families());
-        if !found.is_empty() || !self.families.tightening {
+        if !found.is_empty() {
             return found;
+        }
+        let pooled = self.pooled(pieces);
+        if !pooled.is_empty() || !self.families.tightening {
+            return pooled;
         }
         let in_lp: Vec<&Cut> = self
             .cuts
