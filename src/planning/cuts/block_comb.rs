@@ -116,6 +116,7 @@ impl Level {
 /// Block combs violated at `values` by more than `1e-6`, most violated first, deduplicated.
 pub fn block_combs(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     let support = Support::new(tg, values);
+    let degree = support.degrees();
     let identity: Vec<usize> = (0..support.n).collect();
     let mut found: Vec<(f64, Cut)> = Vec::new();
     let levels = [
@@ -124,7 +125,7 @@ pub fn block_combs(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     ];
     for level in levels.iter().flatten() {
         for (handle, cut_nodes) in handles(level) {
-            if let Some(cut) = comb_on(level, &support, &handle, &cut_nodes) {
+            if let Some(cut) = comb_on(level, (&support, &degree), &handle, &cut_nodes) {
                 let shortfall = support.shortfall(&cut);
                 if shortfall > VIOLATION && !found.iter().any(|(_, c)| *c == cut) {
                     found.push((shortfall, cut));
@@ -191,8 +192,14 @@ fn handles(level: &Level) -> Vec<(Vec<usize>, Vec<usize>)> {
 }
 
 /// The best comb the heuristic builds on `handle` (groups of `level`) with large teeth grown
-/// from `cut_nodes`, in terminals; `None` when it has fewer than 3 teeth or the point meets it.
-fn comb_on(level: &Level, support: &Support, handle: &[usize], cut_nodes: &[usize]) -> Option<Cut> {
+/// from `cut_nodes`, in terminals (`degree`: the support's, [`Support::degrees`]); `None` when it
+/// has fewer than 3 teeth or the point meets it.
+fn comb_on(
+    level: &Level,
+    (support, degree): (&Support, &[f64]),
+    handle: &[usize],
+    cut_nodes: &[usize],
+) -> Option<Cut> {
     let n = support.n;
     let mut used = vec![false; level.members.len()];
     for &g in handle {
@@ -213,7 +220,7 @@ fn comb_on(level: &Level, support: &Support, handle: &[usize], cut_nodes: &[usiz
     for &v in &handle {
         inside[v] = true;
     }
-    let teeth = teething(support, &inside, large)?;
+    let teeth = teething(support, degree, &inside, large)?;
     let crossing = support.crossing(&inside);
     let slack = crossing - 1.0 + teeth.iter().map(|(c, _)| c).sum::<f64>();
     if slack >= -VIOLATION {
@@ -284,15 +291,11 @@ fn grow_tooth(level: &Level, v: usize, used: &mut [bool]) -> Vec<usize> {
 /// 3 remain.
 fn teething(
     support: &Support,
+    degree: &[f64],
     inside: &[bool],
     large: Vec<TerminalSet>,
 ) -> Option<Vec<(f64, TerminalSet)>> {
     let n = support.n;
-    let mut degree = vec![0.0; n];
-    for (&(a, b), &x) in &support.pairs {
-        degree[a] += x;
-        degree[b] += x;
-    }
     let mut in_large = vec![false; n];
     let mut candidates: Vec<(f64, TerminalSet)> = Vec::new();
     for tooth in large {
@@ -359,7 +362,7 @@ pub fn is_comb(n: usize, handle: &[usize], teeth: &[TerminalSet]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planning::solvers::test_tours::random_tour;
+    use crate::planning::solvers::test_tours::{pair_point, random_tour};
 
     #[test]
     fn a_comb_with_large_teeth_grows_from_the_cut_nodes_of_its_handle() {
@@ -381,16 +384,7 @@ mod tests {
             put(a, b, 1.0);
             put(c, o, 1.0);
         }
-        let values: Vec<f64> = tg
-            .pieces
-            .iter()
-            .map(|p| {
-                pairs
-                    .get(&(p.a.min(p.b), p.a.max(p.b)))
-                    .copied()
-                    .unwrap_or(0.0)
-            })
-            .collect();
+        let values = pair_point(&tg, &pairs);
         let support = Support::new(&tg, &values);
         for v in 0..15 {
             let degree: f64 = support

@@ -96,8 +96,8 @@ impl CutFamilies {
     };
 
     /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
-    /// `exact-blossoms`, `block-combs`, `tightening` and `all` (subtours are always separated; `subtours` alone turns the
-    /// others off).
+    /// `exact-blossoms`, `block-combs`, `tightening` and `all` (subtours are always
+    /// separated; `subtours` alone turns the others off).
     ///
     /// ```
     /// use agvplan::planning::cuts::CutFamilies;

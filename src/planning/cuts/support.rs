@@ -46,17 +46,14 @@ impl Support {
             .sum()
     }
 
-    /// Each terminal's neighbours with the pair's value, and each terminal's degree (the sum).
-    pub fn adjacency(&self) -> (Vec<Vec<(usize, f64)>>, Vec<f64>) {
-        let mut adjacency: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.n];
+    /// Each terminal's degree: the value of its pairs.
+    pub fn degrees(&self) -> Vec<f64> {
         let mut degree = vec![0.0; self.n];
         for (&(a, b), &x) in &self.pairs {
-            adjacency[a].push((b, x));
-            adjacency[b].push((a, x));
             degree[a] += x;
             degree[b] += x;
         }
-        (adjacency, degree)
+        degree
     }
 
     /// How far the point falls short of `cut` (at most zero when it meets it).
@@ -78,16 +75,33 @@ impl Support {
 /// sets' degrees rather than to the support's size.
 pub struct Neighbours {
     adjacency: Vec<Vec<(usize, f64)>>,
+    degree: Vec<f64>,
     mark: Vec<bool>,
 }
 
 impl Neighbours {
     /// The neighbours of `support`'s terminals.
     pub fn new(support: &Support) -> Self {
+        let mut adjacency: Vec<Vec<(usize, f64)>> = vec![Vec::new(); support.n];
+        for (&(a, b), &x) in &support.pairs {
+            adjacency[a].push((b, x));
+            adjacency[b].push((a, x));
+        }
         Neighbours {
-            adjacency: support.adjacency().0,
+            adjacency,
+            degree: support.degrees(),
             mark: vec![false; support.n],
         }
+    }
+
+    /// Each terminal's neighbours with the pair's value.
+    pub fn adjacency(&self) -> &[Vec<(usize, f64)>] {
+        &self.adjacency
+    }
+
+    /// Each terminal's degree ([`Support::degrees`]).
+    pub fn degree(&self) -> &[f64] {
+        &self.degree
     }
 
     /// How far the point falls short of `cut`, as [`Support::shortfall`].

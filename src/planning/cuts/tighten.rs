@@ -18,7 +18,6 @@
 
 use super::support::{Neighbours, Support};
 use super::Cut;
-use crate::planning::reduction::terminal_graph::TerminalGraph;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// Combs of the LP whose slack at the point is below this are tightened.
@@ -219,17 +218,15 @@ impl<'s> Moving<'s> {
 /// The combs of `cuts` (handle and at least 3 disjoint teeth) that the point `values` meets with slack
 /// below [`TIGHT`], tightened into combs it violates by more than `1e-6`; most violated first,
 /// none repeated, none already in `cuts`.
-pub fn tightened(tg: &TerminalGraph, values: &[f64], cuts: &[&Cut]) -> Vec<Cut> {
-    let support = Support::new(tg, values);
-    let (adjacency, degree) = support.adjacency();
-    let mut neighbours = Neighbours::new(&support);
+pub fn tightened(support: &Support, cuts: &[&Cut]) -> Vec<Cut> {
+    let mut neighbours = Neighbours::new(support);
     let mut found: Vec<(f64, Cut)> = Vec::new();
     for &cut in cuts {
         let k = cut.sets.len().saturating_sub(1);
         if k < 3 || cut.rhs != 3.0 * k as f64 + 1.0 || -neighbours.shortfall(cut) >= TIGHT {
             continue;
         }
-        let Some(mut moving) = Moving::new(&adjacency, &degree, cut) else {
+        let Some(mut moving) = Moving::new(neighbours.adjacency(), neighbours.degree(), cut) else {
             continue;
         };
         let mut plateau = 0;
@@ -261,7 +258,7 @@ pub fn tightened(tg: &TerminalGraph, values: &[f64], cuts: &[&Cut]) -> Vec<Cut> 
 mod tests {
     use super::*;
     use crate::planning::cuts::block_comb::is_comb;
-    use crate::planning::solvers::test_tours::random_tour;
+    use crate::planning::solvers::test_tours::{pair_point, random_tour};
     use std::collections::BTreeMap;
 
     #[test]
@@ -278,23 +275,14 @@ mod tests {
             .map(|&e| (e, 0.5))
             .chain(one.iter().map(|&e| (e, 1.0)))
             .collect();
-        let values: Vec<f64> = tg
-            .pieces
-            .iter()
-            .map(|p| {
-                pairs
-                    .get(&(p.a.min(p.b), p.a.max(p.b)))
-                    .copied()
-                    .unwrap_or(0.0)
-            })
-            .collect();
+        let values = pair_point(&tg, &pairs);
         let off = Cut::comb(
             vec![0, 1, 2],
             vec![vec![0, 3, 4, 6], vec![1, 7], vec![2, 8]],
         );
         let support = Support::new(&tg, &values);
         assert!(support.shortfall(&off).abs() < 1e-9, "off by one: slack 0");
-        let found = tightened(&tg, &values, &[&off]);
+        let found = tightened(&support, &[&off]);
         assert_eq!(found.len(), 1, "{found:?}");
         assert!(
             (support.shortfall(&found[0]) - 1.0).abs() < 1e-9,
@@ -307,6 +295,6 @@ mod tests {
             vec![vec![0, 6], vec![1, 7], vec![2, 8]],
         );
         assert!((support.shortfall(&slack) + 2.0).abs() < 1e-9);
-        assert!(tightened(&tg, &values, &[&Cut::subtour(vec![0, 1, 2]), &slack]).is_empty());
+        assert!(tightened(&support, &[&Cut::subtour(vec![0, 1, 2]), &slack]).is_empty());
     }
 }

@@ -159,13 +159,25 @@ fn half_integral(
 /// mixed with a tour.
 fn random_point(rng: &mut impl Rng, tg: &TerminalGraph, tours: &[Vec<usize>]) -> Vec<f64> {
     let n = tg.nodes.len();
-    let mut support = loop {
+    let support = loop {
         if let Some(s) = half_integral(rng, n, tg.end, tg.is_closed()) {
             break s;
         }
     };
+    mixed_into_pieces(rng, tg, tours, support, 0.1..0.5)
+}
+
+/// The piece values of a support with every degree 2 (the closing step of an open walk
+/// included), mixed half the time with a random tour at a weight drawn from `weights`.
+fn mixed_into_pieces(
+    rng: &mut impl Rng,
+    tg: &TerminalGraph,
+    tours: &[Vec<usize>],
+    mut support: std::collections::BTreeMap<(usize, usize), f64>,
+    weights: std::ops::Range<f64>,
+) -> Vec<f64> {
     if rng.random_bool(0.5) {
-        let w = rng.random_range(0.1..0.5);
+        let w = rng.random_range(weights);
         support.values_mut().for_each(|v| *v *= 1.0 - w);
         for e in cycle_edges(&tours[rng.random_range(0..tours.len())]) {
             *support.entry(e).or_default() += w;
@@ -270,7 +282,7 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
                 let (slow, fast) = (support.shortfall(cut), neighbours.shortfall(cut));
                 assert!((slow - fast).abs() < 1e-9, "{cut:?}: {slow} against {fast}");
             }
-            for cut in tightened(&tg, &y, &combs) {
+            for cut in tightened(&support, &combs) {
                 assert_valid(&tg, &tours, &cut, "tightened comb");
                 separated[4] += 1;
             }
@@ -398,20 +410,7 @@ fn comb_point(rng: &mut impl Rng, tg: &TerminalGraph, tours: &[Vec<usize>]) -> V
         }
         None => put(h2, t2, 1.0),
     }
-    if rng.random_bool(0.5) {
-        let w = rng.random_range(0.0..0.3);
-        support.values_mut().for_each(|v| *v *= 1.0 - w);
-        for e in cycle_edges(&tours[rng.random_range(0..tours.len())]) {
-            *support.entry(e).or_default() += w;
-        }
-    }
-    if !tg.is_closed() {
-        *support.get_mut(&(0, tg.end)).unwrap() -= 1.0;
-    }
-    tg.pieces
-        .iter()
-        .map(|p| support.get(&(p.a, p.b)).copied().unwrap_or(0.0).max(0.0))
-        .collect()
+    mixed_into_pieces(rng, tg, tours, support, 0.0..0.3)
 }
 
 #[test]

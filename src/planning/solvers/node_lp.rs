@@ -193,11 +193,11 @@ impl<'a> CutLp<'a> {
 
     /// The pool: cuts found before and purged from the LP that the point violates by more
     /// than `1e-6` (as Concorde's cut pool).
-    fn pooled(&self, pieces: &[f64]) -> Vec<Cut> {
+    fn pooled(&self, support: &Support) -> Vec<Cut> {
         if self.in_lp.iter().all(|&in_lp| in_lp) {
             return Vec::new();
         }
-        let mut neighbours = Neighbours::new(&Support::new(self.tg, pieces));
+        let mut neighbours = Neighbours::new(support);
         self.cuts
             .iter()
             .zip(&self.in_lp)
@@ -215,7 +215,8 @@ impl<'a> CutLp<'a> {
         if !found.is_empty() {
             return found;
         }
-        let pooled = self.pooled(pieces);
+        let support = Support::new(self.tg, pieces);
+        let pooled = self.pooled(&support);
         if !pooled.is_empty() || !self.families.tightening {
             return pooled;
         }
@@ -226,7 +227,7 @@ impl<'a> CutLp<'a> {
             .filter(|(_, &in_lp)| in_lp)
             .map(|(c, _)| c)
             .collect();
-        tightened(self.tg, pieces, &in_lp)
+        tightened(&support, &in_lp)
     }
 
     /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the

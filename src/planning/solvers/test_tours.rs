@@ -41,6 +41,23 @@ pub(crate) fn index_order_tour(tg: &TerminalGraph) -> Vec<f64> {
     x
 }
 
+/// The column values of a point given by its terminal pairs' values (`(a, b)`, `a < b`;
+/// pairs not given are 0).
+pub(crate) fn pair_point(
+    tg: &TerminalGraph,
+    pairs: &std::collections::BTreeMap<(usize, usize), f64>,
+) -> Vec<f64> {
+    tg.pieces
+        .iter()
+        .map(|p| {
+            pairs
+                .get(&(p.a.min(p.b), p.a.max(p.b)))
+                .copied()
+                .unwrap_or(0.0)
+        })
+        .collect()
+}
+
 /// Calls `visit` with every permutation of `items[k..]` (after `items[..k]`), in place.
 pub(crate) fn permute(items: &mut [usize], k: usize, visit: &mut dyn FnMut(&[usize])) {
     if k == items.len() {
