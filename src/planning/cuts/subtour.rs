@@ -55,11 +55,54 @@ fn support_components(support: &Support) -> Vec<TerminalSet> {
     groups.into_values().collect()
 }
 
+/// The terminals grouped by Padberg and Rinaldi's first shrinking rule, applied until it
+/// merges nothing more: two groups joined by a value of at least 1, neither of them violated
+/// itself, become one. First every pair of value 1 (the rule on single terminals); then in
+/// passes, each group merged at most once a pass, so that its crossing `x(δ(A))` is the one
+/// the pass measured. Each group `A` is spanned by merges of value 1 or more, so
+/// `x(E(A)) >= |A| - 1` and, every degree being 2, `x(δ(A)) <= 2`. A violated `S` that
+/// separates `A` (outside) from `B` (inside) with `x(A, B) >= 1` gives
+/// `x(δ(S ∪ A)) = x(δ(S)) + x(δ(A)) - 2 x(A, S) <= x(δ(S))`; `S ∪ A` is a proper set unless
+/// `S` is the complement of `A`, that is unless `A` is violated itself, which the rule
+/// excludes. So some violated set keeps the two together. Complexity `O(E log E)` a pass.
+fn shrunk(support: &Support) -> UnionFind<usize> {
+    let mut groups = UnionFind::<usize>::new(support.n);
+    for (&(a, b), &v) in &support.pairs {
+        if v >= 1.0 - 1e-9 {
+            groups.union(a, b);
+        }
+    }
+    loop {
+        let mut between: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+        let mut crossing = vec![0.0; support.n];
+        for (&(a, b), &v) in &support.pairs {
+            let (ga, gb) = (groups.find_mut(a), groups.find_mut(b));
+            if ga != gb {
+                *between.entry((ga.min(gb), ga.max(gb))).or_default() += v;
+                crossing[ga] += v;
+                crossing[gb] += v;
+            }
+        }
+        let mut merged = vec![false; support.n];
+        let mut any = false;
+        for (&(ga, gb), &v) in &between {
+            let unviolated = |g: usize| crossing[g] >= 2.0 - 1e-6;
+            if v >= 1.0 - 1e-9 && !merged[ga] && !merged[gb] && unviolated(ga) && unviolated(gb) {
+                groups.union(ga, gb);
+                merged[ga] = true;
+                merged[gb] = true;
+                any = true;
+            }
+        }
+        if !any {
+            return groups;
+        }
+    }
+}
+
 /// Eq. R2 violated at `values` by more than `1e-6`, on the support graph with the closing step
-/// as an edge of value 1. Pairs whose pieces sum to 1 are shrunk first (Padberg and Rinaldi
-/// 1990): with every degree 2, if `S` is violated and separates `u` from `v` with
-/// `x_uv >= 1`, then `x(δ(S ∪ {v})) = x(δ(S)) + 2 - 2 x(v, S) <= x(δ(S))`, so some violated
-/// set (or its complement) keeps them together. A support that is not connected gives its
+/// as an edge of value 1. The support is shrunk first ([`shrunk`]: Padberg and Rinaldi 1990),
+/// so that the flows run on the groups. A support that is not connected gives its
 /// components without the start, with no flow (crossed 0 times); a connected one, one maximum
 /// flow from the start's group to each other group not yet in a found set.
 pub fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
@@ -69,12 +112,7 @@ pub fn subtour_cuts(tg: &TerminalGraph, values: &[f64]) -> Vec<Cut> {
     if !components.is_empty() {
         return components.into_iter().map(Cut::subtour).collect();
     }
-    let mut groups = UnionFind::<usize>::new(n);
-    for (&(a, b), &v) in &support.pairs {
-        if v >= 1.0 - 1e-9 {
-            groups.union(a, b);
-        }
-    }
+    let mut groups = shrunk(&support);
     // Dense group numbers, the start's group first.
     let mut index = vec![usize::MAX; n];
     let mut members: Vec<Vec<usize>> = Vec::new();

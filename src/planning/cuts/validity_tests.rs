@@ -443,3 +443,94 @@ fn block_combs_with_large_teeth_hold_for_every_tour() {
         "{large} of {found} block combs have a large tooth"
     );
 }
+
+/// A random 2-factor of `n` terminals as support values: disjoint cycles of 3 or more
+/// terminals covering them all, the start's cycle holding the end next to it when the walk is
+/// open (`end`, their step the closing one).
+fn two_factor(
+    rng: &mut impl Rng,
+    n: usize,
+    end: usize,
+    closed: bool,
+) -> std::collections::BTreeMap<(usize, usize), f64> {
+    let mut others: Vec<usize> = (1..n).filter(|&v| closed || v != end).collect();
+    others.shuffle(rng);
+    let mut first = vec![0];
+    // The start's cycle: with the end, at least one more terminal; without, at least two;
+    // at least 3 terminals are left for the other cycles.
+    let own = if closed { 2 } else { 1 } + rng.random_range(0..=others.len().saturating_sub(5));
+    first.extend(others.drain(..own.min(others.len())));
+    if !closed {
+        first.push(end);
+    }
+    let mut cycles = vec![first];
+    while !others.is_empty() {
+        // Cycles of 3 or more; the last takes what is left.
+        let take = if others.len() < 6 { others.len() } else { 3 };
+        cycles.push(others.drain(..take).collect());
+    }
+    let mut support = std::collections::BTreeMap::new();
+    for cycle in &cycles {
+        for e in cycle_edges(cycle) {
+            *support.entry(e).or_default() += 1.0;
+        }
+    }
+    support
+}
+
+#[test]
+fn subtour_separation_with_shrinking_is_exact_on_mixtures_of_two_factors() {
+    let (mut violated, mut met) = (0, 0);
+    for seed in 0..200u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1000 + seed);
+        let closed = seed % 2 == 0;
+        let n = 8 + (seed as usize % 3);
+        let tg = random_tour(seed, n, closed);
+        let tours = every_tour(&tg);
+        // Two to four 2-factors mixed: every degree 2; some subtours violated, some not.
+        let parts = rng.random_range(2..=4);
+        let weights: Vec<f64> = (0..parts).map(|_| rng.random_range(0.1..1.0)).collect();
+        let total: f64 = weights.iter().sum();
+        let mut support = std::collections::BTreeMap::<(usize, usize), f64>::new();
+        for w in &weights {
+            for (e, v) in two_factor(&mut rng, n, tg.end, closed) {
+                *support.entry(e).or_default() += v * w / total;
+            }
+        }
+        let x = mixed_into_pieces(&mut rng, &tg, &tours, support, 0.1..0.6);
+        // The least crossing of a set without the start, by enumeration.
+        let whole = Support::new(&tg, &x);
+        let least = (1..(1u32 << (n - 1)))
+            .map(|mask| {
+                let inside: Vec<bool> = (0..n).map(|v| v > 0 && mask >> (v - 1) & 1 == 1).collect();
+                whole.crossing(&inside)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let found = subtour_cuts(&tg, &x);
+        for cut in &found {
+            assert_valid(&tg, &tours, cut, "subtour");
+            assert!(
+                whole.shortfall(cut) > 1e-6,
+                "seed {seed}: {cut:?} not violated"
+            );
+        }
+        if least < 2.0 - 1e-5 {
+            assert!(
+                !found.is_empty(),
+                "seed {seed}: a set crosses {least}, none found"
+            );
+            violated += 1;
+        } else if least >= 2.0 - 1e-7 {
+            assert!(
+                found.is_empty(),
+                "seed {seed}: found {found:?} at least {least}"
+            );
+            met += 1;
+        }
+    }
+    // The mixtures hold both kinds of points.
+    assert!(
+        violated >= 50 && met >= 20,
+        "{violated} violated, {met} met"
+    );
+}

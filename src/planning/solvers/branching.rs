@@ -14,8 +14,13 @@
 //! distances to the two integers, so the first nodes strong-branch on the most fractional
 //! columns, as plain strong branching does.
 //!
-//! Pseudocosts only steer the choice: a child's bound is a solved LP's (or its parent's),
-//! never an estimate.
+//! Each strong-branched child's LP gets at most [`STRONG_ITERATIONS`] dual simplex
+//! iterations from the parent's basis (Concorde bounds its strong branching the same way):
+//! where the limit leaves the dual simplex estimates the child's bound for the choice.
+//!
+//! Pseudocosts and those estimates only steer the choice: a child's bound is a solved LP's,
+//! a safe bound of a stopped LP's duals (the chosen column's children only), or its
+//! parent's, never an estimate.
 
 use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::error::Result;
@@ -24,6 +29,12 @@ use crate::error::Result;
 pub(super) const STRONG_CANDIDATES: usize = 10;
 /// Observations each way after which a column's pseudocost replaces its strong branching.
 pub(super) const RELIABLE: u32 = 4;
+/// Dual simplex iterations a strong-branching child's LP gets at most: where the limit leaves
+/// it steers the choice, and bounds the child only through its duals' safe bound. Concorde
+/// takes 100 a candidate, then 500 more for the best (`TSP_BRANCH_STRONG_ITERATIONS`,
+/// `..._EXTRA_ITERATIONS`); one pass of 500 proved pr299, gil262 and rd400 faster than 100
+/// or no limit did (measured in one run of each, issue 38's notes).
+pub(super) const STRONG_ITERATIONS: u32 = 500;
 /// Strong-branched candidates in a row without a better score after which the search stops.
 pub(super) const LOOKAHEAD: usize = 4;
 
@@ -136,11 +147,15 @@ pub(super) fn choose(
         let is_strong = !pseudocosts.reliable(j) && strong < STRONG_CANDIDATES;
         let (candidate_score, child_bounds, certificates) = if is_strong {
             strong += 1;
-            let (bounds, certificates) = child_bounds(lp, fixes, j, v, objective)?;
-            pseudocosts.record(j, true, bounds[0] - objective, v.ceil() - v);
-            pseudocosts.record(j, false, bounds[1] - objective, v - v.floor());
-            let gains = [bounds[0] - objective, bounds[1] - objective];
-            (score(objective, gains), bounds, certificates)
+            let children = child_bounds(lp, fixes, j, v, objective)?;
+            let gains = children.estimates.map(|e| e - objective);
+            pseudocosts.record(j, true, gains[0], v.ceil() - v);
+            pseudocosts.record(j, false, gains[1], v - v.floor());
+            (
+                score(objective, gains),
+                children.bounds,
+                children.certificates,
+            )
         } else if pseudocosts.reliable(j) {
             let none = [ChildCertificate::None, ChildCertificate::None];
             (estimate, [objective; 2], none)
@@ -166,6 +181,10 @@ pub(super) fn choose(
     // The first candidate is always scored: strong-branched, or reliable.
     let (_, mut branch, certificates) = chosen.expect("a fractional point has a fractional column");
     branch.child_safe = children_safe(lp, fixes, &branch, &certificates);
+    // A safe bound is a bound: a child its iteration limit stopped gets one here.
+    for side in 0..2 {
+        branch.child_bounds[side] = branch.child_bounds[side].max(branch.child_safe[side]);
+    }
     Ok(branch)
 }
 
@@ -182,31 +201,46 @@ pub(super) enum ChildCertificate {
     Ray(Vec<f64>),
 }
 
-/// The two children's LP bounds of branching on column `j` at value `v` (up child first):
-/// `INFINITY` for an infeasible child, the parent's `objective` when the LP cannot tell; and
-/// what certifies each ([`ChildCertificate`]).
+/// What strong branching learned of one candidate's two children (up child first).
+struct Children {
+    /// Each child's LP bound: `INFINITY` for an infeasible child, the parent's objective
+    /// when its LP did not tell (out of time, or stopped by the iteration limit).
+    bounds: [f64; 2],
+    /// Each child's estimated bound, for the choice only: its bound, or where the iteration
+    /// limit left its dual simplex.
+    estimates: [f64; 2],
+    /// What certifies each ([`ChildCertificate`]).
+    certificates: [ChildCertificate; 2],
+}
+
+/// Strong branching on column `j` at value `v`: each child's LP solved within
+/// [`STRONG_ITERATIONS`] from the parent's basis.
 fn child_bounds(
     lp: &mut Lp,
     fixes: &[(usize, f64, f64)],
     j: usize,
     v: f64,
     objective: f64,
-) -> Result<([f64; 2], [ChildCertificate; 2])> {
+) -> Result<Children> {
     let (lo, hi) = lp.bounds_under(fixes, j);
-    let mut bounds = [objective; 2];
-    let mut certificates = [ChildCertificate::None, ChildCertificate::None];
+    let mut children = Children {
+        bounds: [objective; 2],
+        estimates: [objective; 2],
+        certificates: [ChildCertificate::None, ChildCertificate::None],
+    };
     for (side, (clo, chi)) in [(v.ceil(), hi), (lo, v.floor())].into_iter().enumerate() {
         let mut child = fixes.to_vec();
         child.push((j, clo, chi));
         lp.set_bounds(&child);
-        bounds[side] = match lp.solve()? {
+        let solved = lp.solve_bounded(STRONG_ITERATIONS)?;
+        let (bound, estimate) = match solved {
             // Infeasible on the core only: the columns outside might make it feasible.
-            LpResult::Infeasible { .. } if lp.has_outside() => objective,
+            LpResult::Infeasible { .. } if lp.has_outside() => (objective, objective),
             LpResult::Infeasible { ray } => {
                 if let Some(r) = ray {
-                    certificates[side] = ChildCertificate::Ray(r);
+                    children.certificates[side] = ChildCertificate::Ray(r);
                 }
-                f64::INFINITY
+                (f64::INFINITY, f64::INFINITY)
             }
             LpResult::Optimal {
                 objective: o,
@@ -214,14 +248,22 @@ fn child_bounds(
                 ..
             } => {
                 let bound = lp.corrected_bound(o, &duals).max(objective);
-                certificates[side] = ChildCertificate::Duals(duals);
-                bound
+                children.certificates[side] = ChildCertificate::Duals(duals);
+                (bound, bound)
             }
-            // Out of time: the parent's bound, still valid.
-            LpResult::TimedOut => objective,
+            // Stopped by the iteration limit: no bound until its duals' safe bound is
+            // computed, for the chosen branching only ([`children_safe`]).
+            LpResult::Stopped(Some(partial)) => {
+                children.certificates[side] = ChildCertificate::Duals(partial.duals);
+                (objective, partial.estimate.max(objective))
+            }
+            // Out of time, or stopped without duals: the parent's bound, still valid.
+            LpResult::TimedOut | LpResult::Stopped(None) => (objective, objective),
         };
+        children.bounds[side] = bound;
+        children.estimates[side] = estimate;
     }
-    Ok((bounds, certificates))
+    Ok(children)
 }
 
 /// The safe bounds of the chosen branching's children (`NEG_INFINITY` where none): computed

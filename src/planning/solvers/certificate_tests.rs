@@ -162,3 +162,58 @@ fn the_branch_and_cut_certifies_the_optima_it_proves() {
         "{certified} of {total} certified"
     );
 }
+
+#[test]
+fn a_bounded_solve_stops_at_its_limit_and_its_duals_bound_the_child_below_its_optimum() {
+    let mut stopped = 0;
+    for seed in 0..40 {
+        let n = 10 + (seed as usize % 4);
+        let tg = random_tour(seed, n, seed % 2 == 0);
+        let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+        let mut cuts = Vec::new();
+        let root = SearchLimits {
+            node_limit: Some(1),
+            ..SearchLimits::default()
+        };
+        branch_and_cut(&tg, &tour, &mut cuts, None, &root).unwrap();
+        let (mut lp, _, _) = solved_lp(&tg, &cuts);
+        let Ok(LpResult::Optimal { x, reduced, .. }) = lp.solve() else {
+            panic!("seed {seed}: solved once, solved again")
+        };
+        // A child far from the parent: the unused column of least reduced cost forced in.
+        let j = (0..x.len())
+            .filter(|&j| x[j] < 1e-9)
+            .min_by(|&a, &b| reduced[a].total_cmp(&reduced[b]))
+            .expect("a tour leaves columns unused");
+        let child = [(j, 1.0, 1.0)];
+        lp.set_bounds(&child);
+        let bounded = lp.solve_bounded(1).unwrap();
+        let iterations = super::super::highs_rows::iterations(lp.model()).unwrap();
+        assert!(iterations <= 1, "seed {seed}: {iterations} iterations");
+        let optimum = match lp.solve().unwrap() {
+            LpResult::Optimal { objective, .. } => objective,
+            LpResult::Infeasible { .. } => f64::INFINITY,
+            _ => panic!("seed {seed}: the child's LP ends optimal or infeasible"),
+        };
+        if let LpResult::Stopped(Some(partial)) = bounded {
+            stopped += 1;
+            let safe = lp
+                .safe_bound(&partial.duals, &child)
+                .expect("finite bounds");
+            let slack = 1e-9 * optimum.abs().max(1.0);
+            let safe = safe.value;
+            assert!(
+                safe <= optimum + slack,
+                "seed {seed}: {safe} above {optimum}"
+            );
+            assert!(
+                partial.estimate <= optimum + 1e-6 * optimum.abs().max(1.0),
+                "seed {seed}"
+            );
+        }
+    }
+    assert!(
+        stopped >= 20,
+        "only {stopped} of 40 bounded solves stopped at one iteration"
+    );
+}

@@ -126,6 +126,30 @@ pub(super) fn delete_rows(model: &mut highs::Model, rows: &[usize]) -> Result<()
     check(status, "deleting rows of the LP")
 }
 
+/// Lets HiGHS's next run take at most `iterations` simplex iterations (none: no limit).
+pub(super) fn limit_iterations(model: &mut highs::Model, iterations: Option<u32>) -> Result<()> {
+    let limit = iterations.map_or(HighsInt::MAX, |i| {
+        HighsInt::try_from(i).unwrap_or(HighsInt::MAX)
+    });
+    let key = c"simplex_iteration_limit";
+    // SAFETY: the pointer is the live HiGHS instance of `model`; the option name is a
+    // NUL-terminated C string that outlives the call.
+    let status =
+        unsafe { highs_sys::Highs_setIntOptionValue(model.as_mut_ptr(), key.as_ptr(), limit) };
+    check(status, "setting its iteration limit")
+}
+
+/// The simplex iterations of HiGHS's last run.
+#[cfg(test)]
+pub(super) fn iterations(model: &highs::Model) -> Option<u64> {
+    let key = c"simplex_iteration_count";
+    let mut count: HighsInt = 0;
+    // SAFETY: the pointer is the live HiGHS instance of `model`; the name is NUL-terminated.
+    let status =
+        unsafe { highs_sys::Highs_getIntInfoValue(model.as_ptr(), key.as_ptr(), &mut count) };
+    (status == 0).then(|| count.max(0) as u64)
+}
+
 /// Lets HiGHS's next run take at most `seconds` (none: no limit). HiGHS's clock adds up over
 /// the runs of one instance, so it is zeroed first (HiGHS's C API documents this work-around).
 pub(super) fn limit_next_run(model: &mut highs::Model, seconds: Option<f64>) -> Result<()> {

@@ -301,8 +301,8 @@ impl<'a> CutLp<'a> {
                     let safe = ray.and_then(|r| self.lp.safe_ray_bound(&r, &node.fixes));
                     return Ok(infeasible(proven, safe));
                 }
-                // The search's deadline check keeps the node open.
-                LpResult::TimedOut => return Ok(infeasible(proven, None)),
+                // A limit ended the solve: the search's deadline check keeps the node open.
+                LpResult::TimedOut | LpResult::Stopped(_) => return Ok(infeasible(proven, None)),
             };
             match self.look_at(node, search, point, (&mut rounds, max_rounds), &mut proven)? {
                 Step::Again => continue,

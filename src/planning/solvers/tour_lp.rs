@@ -83,6 +83,9 @@ pub(super) enum LpResult {
     Infeasible { ray: Option<Vec<f64>> },
     /// The time limit ended the solve first.
     TimedOut,
+    /// A bounded solve ([`Lp::solve_bounded`]) ended before an answer: where its iteration
+    /// limit left it, if it did (not at an answer HiGHS could not reach).
+    Stopped(Option<Partial>),
     /// The optimum, its point and its reduced costs (zero for columns left out).
     Optimal {
         objective: f64,
@@ -91,6 +94,17 @@ pub(super) enum LpResult {
         /// Row duals, in the order of [`Lp::rows`].
         duals: Vec<f64>,
     },
+}
+
+/// Where a bounded solve's iteration limit left the dual simplex.
+#[derive(Debug, Clone)]
+pub(super) struct Partial {
+    /// The objective of its last basis's point (the dual simplex's bound so far, in floating
+    /// point and before the columns outside the core are priced): an estimate, not a bound.
+    pub(super) estimate: f64,
+    /// The row duals of that basis: any duals bound the LP from below through
+    /// [`Lp::safe_bound`], and these near `estimate`.
+    pub(super) duals: Vec<f64>,
 }
 
 /// The columns the LP starts with on a large model: each terminal's `per_terminal` cheapest
@@ -454,6 +468,20 @@ impl Lp {
         }
     }
 
+    /// [`Lp::solve`] within `iterations` simplex iterations: a solve the limit stops (or that
+    /// ends neither optimal nor infeasible) is [`LpResult::Stopped`], not repeated.
+    pub(super) fn solve_bounded(&mut self, iterations: u32) -> Result<LpResult> {
+        if self.deadline.passed() {
+            return Ok(LpResult::TimedOut);
+        }
+        highs_rows::limit_iterations(self.model(), Some(iterations))?;
+        let solved = self.solve_once()?;
+        highs_rows::limit_iterations(self.model(), None)?;
+        Ok(solved.unwrap_or(LpResult::Stopped(None)))
+    }
+
+    /// One HiGHS run on the LP as it stands; `None` when it ends neither optimal, infeasible,
+    /// nor at a limit.
     pub(super) fn solve_once(&mut self) -> Result<Option<LpResult>> {
         if self.active.is_empty() {
             // HiGHS calls a model without columns empty; the zero point decides it.
@@ -508,6 +536,19 @@ impl Lp {
                 ray: dual_ray(&solved, self.rows.len()),
             },
             HighsModelStatus::ReachedTimeLimit => LpResult::TimedOut,
+            HighsModelStatus::ReachedIterationLimit => {
+                let solution = solved.get_solution();
+                let estimate = self
+                    .active
+                    .iter()
+                    .zip(solution.columns())
+                    .map(|(&j, v)| self.costs[j] * v)
+                    .sum();
+                LpResult::Stopped(Some(Partial {
+                    estimate,
+                    duals: solution.dual_rows().to_vec(),
+                }))
+            }
             _ => {
                 self.model = Some(highs::Model::from(solved));
                 return Ok(None);
