@@ -101,7 +101,7 @@ fn shrunk(support: &Support) -> UnionFind<usize> {
 }
 
 /// Eq. R2 violated at `values` by more than `1e-6`, on the support graph with the closing step
-/// as an edge of value 1. The support is shrunk first ([`shrunk`]: Padberg and Rinaldi 1990),
+/// as an edge of value 1. The support is shrunk first (Padberg and Rinaldi 1990, in passes),
 /// so that the flows run on the groups. A support that is not connected gives its
 /// components without the start, with no flow (crossed 0 times); a connected one, one maximum
 /// flow from the start's group to each other group not yet in a found set.
