@@ -199,9 +199,9 @@ fn a_bounded_solve_stops_at_its_limit_and_its_duals_bound_the_child_below_its_op
             stopped += 1;
             let safe = lp
                 .safe_bound(&partial.duals, &child)
-                .expect("finite bounds");
+                .expect("finite bounds")
+                .value;
             let slack = 1e-9 * optimum.abs().max(1.0);
-            let safe = safe.value;
             assert!(
                 safe <= optimum + slack,
                 "seed {seed}: {safe} above {optimum}"
