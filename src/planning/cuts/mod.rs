@@ -6,7 +6,9 @@
 //! - [`exact_blossom`]: the most violated blossom, exactly (Letchford, Reinelt and Theis);
 //! - [`block_comb`]: combs with large teeth on the blocks of the fractional support
 //!   (Applegate, Bixby, Chvátal and Cook);
-//! - [`tighten`]: combs already in the LP moved node by node to violated ones (the same).
+//! - [`tighten`]: combs already in the LP moved node by node to violated ones (the same);
+//! - [`local_cut`]: local cuts on chunks of a few groups, by an LP over the closed walks of
+//!   the shrunk graph (the same, 2001).
 //!
 //! A point is read through its [`support::Support`]; [`separate`] runs the families that
 //! [`CutFamilies`] turns on, the cheaper first. Every cut is valid for every tour and open
@@ -16,6 +18,8 @@
 pub mod block_comb;
 pub mod exact_blossom;
 pub mod fast_blossom;
+pub mod local_cut;
+pub mod shrunk_separation;
 pub mod subtour;
 pub mod support;
 pub mod tighten;
@@ -30,13 +34,17 @@ use crate::planning::reduction::terminal_graph::TerminalGraph;
 /// A set of terminal indices, sorted.
 pub type TerminalSet = Vec<usize>;
 
-/// A valid inequality for tours in cut form: the crossings of the sets sum to at least `rhs`
-/// (counting the implicit end-start step of an open walk as a used edge).
+/// A valid inequality for tours in cut form: the crossings of the sets, each times its
+/// weight, sum to at least `rhs` (counting the implicit end-start step of an open walk as a
+/// used edge).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cut {
-    /// The sets whose crossings are summed: a subtour's set, or a comb's handle then teeth.
+    /// The sets whose crossings are summed: a subtour's set, a comb's handle then teeth, or a
+    /// local cut's groups and unions of two groups.
     pub sets: Vec<TerminalSet>,
-    /// The least sum of crossings.
+    /// Each set's weight: 1 for subtours and combs; a local cut's may be any integer.
+    pub weights: Vec<i32>,
+    /// The least weighted sum of crossings.
     pub rhs: f64,
 }
 
@@ -45,6 +53,7 @@ impl Cut {
     pub fn subtour(set: TerminalSet) -> Cut {
         Cut {
             sets: vec![set],
+            weights: vec![1],
             rhs: 2.0,
         }
     }
@@ -53,7 +62,22 @@ impl Cut {
         let rhs = 3.0 * teeth.len() as f64 + 1.0;
         let mut sets = vec![handle];
         sets.extend(teeth);
-        Cut { sets, rhs }
+        let weights = vec![1; sets.len()];
+        Cut { sets, weights, rhs }
+    }
+    /// Whether every set has weight 1 (a subtour or a comb, not a local cut).
+    pub fn is_unweighted(&self) -> bool {
+        self.weights.iter().all(|&w| w == 1)
+    }
+    /// The sets with their weights as `f64`.
+    pub fn weighted_sets(&self) -> impl Iterator<Item = (&TerminalSet, f64)> {
+        self.sets
+            .iter()
+            .zip(self.weights.iter().map(|&w| f64::from(w)))
+    }
+    /// What tells two cuts apart, whatever their right-hand sides: sets and weights.
+    pub fn key(&self) -> (Vec<TerminalSet>, Vec<i32>) {
+        (self.sets.clone(), self.weights.clone())
     }
 }
 
@@ -73,6 +97,9 @@ pub struct CutFamilies {
     pub block_combs: bool,
     /// Tightening of the LP's combs ([`tighten`]), when the heuristics find nothing.
     pub tightening: bool,
+    /// Local cuts ([`local_cut`]), when every other family finds nothing; at the branch and
+    /// cut's root only.
+    pub local_cuts: bool,
 }
 
 impl Default for CutFamilies {
@@ -82,6 +109,7 @@ impl Default for CutFamilies {
             exact_blossoms: true,
             block_combs: true,
             tightening: true,
+            local_cuts: true,
         }
     }
 }
@@ -93,10 +121,11 @@ impl CutFamilies {
         exact_blossoms: false,
         block_combs: false,
         tightening: false,
+        local_cuts: false,
     };
 
     /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
-    /// `exact-blossoms`, `block-combs`, `tightening` and `all` (subtours are always
+    /// `exact-blossoms`, `block-combs`, `tightening`, `local-cuts` and `all` (subtours are always
     /// separated; `subtours` alone turns the others off).
     ///
     /// ```
@@ -114,12 +143,13 @@ impl CutFamilies {
                 "exact-blossoms" => families.exact_blossoms = true,
                 "block-combs" => families.block_combs = true,
                 "tightening" => families.tightening = true,
+                "local-cuts" => families.local_cuts = true,
                 "all" => families = CutFamilies::default(),
                 other => {
                     return Err(Error::InvalidSetting {
                         setting: "cuts".into(),
                         message: format!(
-                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, block-combs, tightening, all)"
+                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts, all)"
                         ),
                     })
                 }
@@ -142,6 +172,9 @@ impl CutFamilies {
         }
         if self.tightening {
             names.push("tightening");
+        }
+        if self.local_cuts {
+            names.push("local-cuts");
         }
         names.join(",")
     }

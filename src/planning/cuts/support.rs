@@ -60,12 +60,12 @@ impl Support {
     pub fn shortfall(&self, cut: &Cut) -> f64 {
         let mut inside = vec![false; self.n];
         let mut lhs = 0.0;
-        for set in &cut.sets {
+        for (set, weight) in cut.weighted_sets() {
             inside.iter_mut().for_each(|b| *b = false);
             for &v in set {
                 inside[v] = true;
             }
-            lhs += self.crossing(&inside);
+            lhs += weight * self.crossing(&inside);
         }
         cut.rhs - lhs
     }
@@ -107,16 +107,17 @@ impl Neighbours {
     /// How far the point falls short of `cut`, as [`Support::shortfall`].
     pub fn shortfall(&mut self, cut: &Cut) -> f64 {
         let mut lhs = 0.0;
-        for set in &cut.sets {
+        for (set, weight) in cut.weighted_sets() {
             for &v in set {
                 self.mark[v] = true;
             }
             for &v in set {
-                lhs += self.adjacency[v]
-                    .iter()
-                    .filter(|&&(w, _)| !self.mark[w])
-                    .map(|&(_, x)| x)
-                    .sum::<f64>();
+                lhs += weight
+                    * self.adjacency[v]
+                        .iter()
+                        .filter(|&&(w, _)| !self.mark[w])
+                        .map(|&(_, x)| x)
+                        .sum::<f64>();
             }
             for &v in set {
                 self.mark[v] = false;

@@ -211,7 +211,8 @@ impl<'s> Moving<'s> {
         for (&v, &t) in &self.tooth_of {
             sets[t].push(v);
         }
-        Cut { sets, rhs }
+        let weights = vec![1; sets.len()];
+        Cut { sets, weights, rhs }
     }
 }
 
@@ -223,7 +224,11 @@ pub fn tightened(support: &Support, cuts: &[&Cut]) -> Vec<Cut> {
     let mut found: Vec<(f64, Cut)> = Vec::new();
     for &cut in cuts {
         let k = cut.sets.len().saturating_sub(1);
-        if k < 3 || cut.rhs != 3.0 * k as f64 + 1.0 || -neighbours.shortfall(cut) >= TIGHT {
+        if k < 3
+            || !cut.is_unweighted()
+            || cut.rhs != 3.0 * k as f64 + 1.0
+            || -neighbours.shortfall(cut) >= TIGHT
+        {
             continue;
         }
         let Some(mut moving) = Moving::new(neighbours.adjacency(), neighbours.degree(), cut) else {

@@ -1,5 +1,5 @@
 //! Every cut family checked valid (issue 38): on small instances each cut a separator returns
-//! is met by every tour (closed) or every Hamiltonian path from the start to the end (open),
+//! (local cuts included) is met by every tour (closed) or every Hamiltonian path from the start to the end (open),
 //! enumerated; nothing is separated from a point inside the tour polytope; the exact blossom
 //! separation finds the most violated blossom that enumerating every handle finds; and on
 //! 200 seeded instances the root bound with every family stays at or below the optimum that
@@ -8,10 +8,12 @@
 use super::block_comb::block_combs;
 use super::exact_blossom::exact_blossoms;
 use super::fast_blossom::blossoms;
+use super::local_cut::local_cuts;
 use super::subtour::subtour_cuts;
 use super::support::Support;
 use super::tighten::tightened;
 use super::*;
+use crate::cancel::Until;
 use crate::planning::model::formulation::StageObjective;
 use crate::planning::model::tour::{compile, cut_terms};
 use crate::planning::solvers::branch_cut::{branch_and_cut, SearchLimits};
@@ -73,20 +75,17 @@ fn assert_valid(tg: &TerminalGraph, tours: &[Vec<usize>], cut: &Cut, what: &str)
     let (terms, rhs) = cut_terms(tg, &pieces, cut);
     for cycle in tours {
         let edges = cycle_edges(cycle);
-        let lhs: usize = cut
-            .sets
-            .iter()
-            .map(|s| {
-                edges
+        let lhs: f64 = cut
+            .weighted_sets()
+            .map(|(s, w)| {
+                let crossed = edges
                     .iter()
                     .filter(|e| s.contains(&e.0) != s.contains(&e.1))
-                    .count()
+                    .count();
+                w * crossed as f64
             })
             .sum();
-        assert!(
-            lhs as f64 >= cut.rhs - 1e-9,
-            "{what}: {cut:?} cuts off {cycle:?}"
-        );
+        assert!(lhs >= cut.rhs - 1e-9, "{what}: {cut:?} cuts off {cycle:?}");
         let x = piece_values(tg, cycle);
         let row: f64 = terms.iter().map(|&(j, c)| c * x[j]).sum();
         assert!(
@@ -223,7 +222,7 @@ fn most_violated_blossom(tg: &TerminalGraph, values: &[f64]) -> f64 {
 
 #[test]
 fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_violated() {
-    let mut separated = [0usize; 5];
+    let mut separated = [0usize; 6];
     let (mut exact_checked, mut violated) = (0, 0);
     for seed in 0..200u64 {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -245,6 +244,11 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
         assert!(blossoms(&tg, &inside).is_empty(), "seed {seed}");
         assert!(exact_blossoms(&tg, &inside).is_empty(), "seed {seed}");
         assert!(block_combs(&tg, &inside).is_empty(), "seed {seed}");
+        let never = Until::never();
+        assert!(
+            local_cuts(&tg, &inside, &never).unwrap().is_empty(),
+            "seed {seed}"
+        );
         for _ in 0..5 {
             let x = random_point(&mut rng, &tg, &tours);
             let subtours = subtour_cuts(&tg, &x);
@@ -266,6 +270,12 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
                 assert_valid(&tg, &tours, cut, "block comb");
             }
             separated[3] += block.len();
+            let local = local_cuts(&tg, &x, &never).unwrap();
+            for cut in &local {
+                assert_valid(&tg, &tours, cut, "local cut");
+                assert!(Support::new(&tg, &x).shortfall(cut) > 1e-6, "{cut:?}");
+            }
+            separated[5] += local.len();
             // This point's combs tightened at it moved toward a tour.
             let w = rng.random_range(0.1..0.3);
             let toward = piece_values(&tg, &tours[rng.random_range(0..tours.len())]);
@@ -278,7 +288,7 @@ fn every_family_s_cuts_hold_for_every_tour_and_exact_blossoms_find_the_most_viol
             // The pool's reading of a cut's shortfall is the support's.
             let support = Support::new(&tg, &y);
             let mut neighbours = support::Neighbours::new(&support);
-            for cut in subtours.iter().chain(combs.iter().copied()) {
+            for cut in subtours.iter().chain(combs.iter().copied()).chain(&local) {
                 let (slow, fast) = (support.shortfall(cut), neighbours.shortfall(cut));
                 assert!((slow - fast).abs() < 1e-9, "{cut:?}: {slow} against {fast}");
             }

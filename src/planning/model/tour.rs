@@ -83,12 +83,12 @@ fn closing_step_crosses(tg: &TerminalGraph, set: &[usize]) -> bool {
 
 /// A cut's right-hand side on the pieces: `rhs` less the crossings of the closing step.
 pub fn cut_rhs(tg: &TerminalGraph, cut: &Cut) -> f64 {
-    let fixed = cut
-        .sets
-        .iter()
-        .filter(|s| closing_step_crosses(tg, s))
-        .count();
-    cut.rhs - fixed as f64
+    let fixed: f64 = cut
+        .weighted_sets()
+        .filter(|(s, _)| closing_step_crosses(tg, s))
+        .map(|(_, w)| w)
+        .sum();
+    cut.rhs - fixed
 }
 
 /// A cut as a row on the piece columns: crossings `>=` the returned right-hand side.
@@ -116,14 +116,14 @@ pub fn cut_terms(
 ) -> (Vec<(usize, f64)>, f64) {
     let n = tg.nodes.len();
     let mut coefficient = vec![0.0; pieces.len()];
-    for set in &cut.sets {
+    for (set, weight) in cut.weighted_sets() {
         let mut inside = vec![false; n];
         for &v in set {
             inside[v] = true;
         }
         for (k, &(a, b, _)) in pieces.iter().enumerate() {
             if inside[a] != inside[b] {
-                coefficient[k] += 1.0;
+                coefficient[k] += weight;
             }
         }
     }
@@ -152,14 +152,14 @@ pub fn cut_shortfall(tg: &TerminalGraph, used: &[(usize, f64)], cut: &Cut) -> f6
     let n = tg.nodes.len();
     let mut crossing = 0.0;
     let mut inside = vec![false; n];
-    for set in &cut.sets {
+    for (set, weight) in cut.weighted_sets() {
         inside.iter_mut().for_each(|b| *b = false);
         for &v in set {
             inside[v] = true;
         }
         for &(p, v) in used {
             if inside[tg.pieces[p].a] != inside[tg.pieces[p].b] {
-                crossing += v;
+                crossing += weight * v;
             }
         }
     }
@@ -212,10 +212,10 @@ pub fn compile(
     }
     for (i, cut) in cuts.iter().enumerate() {
         let (crossing, rhs) = cut_row(tg, &piece_cols, cut);
-        let name = if cut.sets.len() == 1 {
-            "subtour"
-        } else {
-            "comb"
+        let name = match (cut.sets.len(), cut.is_unweighted()) {
+            (1, true) => "subtour",
+            (_, true) => "comb",
+            (_, false) => "local",
         };
         model.row(format!("{name}_{i}"), crossing, Sense::Ge, rhs); // eq. R2 and R4
     }

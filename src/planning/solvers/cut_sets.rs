@@ -17,6 +17,8 @@ pub(super) struct CutSets {
     sides: Vec<Vec<usize>>,
     /// Whether each side is the set itself (not its complement).
     side_is_set: Vec<bool>,
+    /// Each set's weight.
+    weights: Vec<f64>,
 }
 
 impl CutSets {
@@ -48,6 +50,7 @@ impl CutSets {
             bits,
             sides,
             side_is_set,
+            weights: cut.weighted_sets().map(|(_, w)| w).collect(),
         }
     }
 
@@ -56,6 +59,7 @@ impl CutSets {
         8 * self.bits.len()
             + self.sides.iter().map(|s| 24 + 8 * s.len()).sum::<usize>()
             + self.side_is_set.len()
+            + 8 * self.weights.len()
             + std::mem::size_of::<Self>()
     }
 
@@ -76,7 +80,7 @@ impl CutSets {
         want: impl Fn(usize) -> bool,
     ) -> Vec<(usize, f64)> {
         let mut found: Vec<(usize, f64)> = Vec::new();
-        self.for_each_crossing(incident, ends, want, |j| found.push((j, 1.0)));
+        self.for_each_crossing(incident, ends, want, |j, w| found.push((j, w)));
         found.sort_unstable_by_key(|t| t.0);
         // A column crossing several sets (a comb's handle and a tooth) adds up.
         found.dedup_by(|later, kept| {
@@ -86,18 +90,20 @@ impl CutSets {
             }
             same
         });
+        // A local cut's weights of both signs may cancel.
+        found.retain(|t| t.1 != 0.0);
         found
     }
 
-    /// Calls `crossing(j)` once for each set that column `j` crosses, over the columns `want`
-    /// accepts (as [`CutSets::terms`], unsorted and without a list: for reduced costs of
+    /// Calls `crossing(j, weight)` once for each set that column `j` crosses, with the set's
+    /// weight, over the columns `want` accepts (as [`CutSets::terms`], unsorted and without a list: for reduced costs of
     /// every column, where sorting millions of terms a row would dominate).
     pub(super) fn for_each_crossing(
         &self,
         incident: &[Vec<usize>],
         ends: &[(usize, usize)],
         want: impl Fn(usize) -> bool,
-        mut crossing: impl FnMut(usize),
+        mut crossing: impl FnMut(usize, f64),
     ) {
         for (s, side) in self.sides.iter().enumerate() {
             for &v in side {
@@ -105,24 +111,24 @@ impl CutSets {
                     let (a, b) = ends[j];
                     let other = if a == v { b } else { a };
                     if !self.in_side(s, other) && want(j) {
-                        crossing(j);
+                        crossing(j, self.weights[s]);
                     }
                 }
             }
         }
     }
 
-    /// The coefficient of a piece between terminals `a` and `b` in the cut's row: how many of
-    /// the sets it crosses.
+    /// The coefficient of a piece between terminals `a` and `b` in the cut's row: the weights
+    /// of the sets it crosses, summed.
     pub(super) fn coefficient(&self, a: usize, b: usize) -> f64 {
         let (wa, ma) = (a / 64, 1u64 << (a % 64));
         let (wb, mb) = (b / 64, 1u64 << (b % 64));
-        let crossed = self
-            .bits
+        self.bits
             .chunks_exact(self.words)
-            .filter(|set| (set[wa] & ma != 0) != (set[wb] & mb != 0))
-            .count();
-        crossed as f64
+            .zip(&self.weights)
+            .filter(|(set, _)| (set[wa] & ma != 0) != (set[wb] & mb != 0))
+            .map(|(_, w)| w)
+            .sum()
     }
 }
 
@@ -174,5 +180,28 @@ mod tests {
             .map(|j| (j, 1.0))
             .collect();
         assert_eq!(big_sets.terms(&incident, &ends, |_| true), expected);
+        // A local cut's weights, of both signs: each piece's weights summed, zeros left out.
+        let local = Cut {
+            sets: vec![vec![0, 1], (2..90).collect(), vec![1, 2]],
+            weights: vec![-2, 3, 2],
+            rhs: 1.0,
+        };
+        let local_sets = CutSets::new(&local, 130);
+        let weighted = |a: usize, b: usize| -> f64 {
+            local
+                .weighted_sets()
+                .filter(|(s, _)| s.contains(&a) != s.contains(&b))
+                .map(|(_, w)| w)
+                .sum()
+        };
+        let expected: Vec<(usize, f64)> = (0..ends.len())
+            .map(|j| (j, weighted(ends[j].0, ends[j].1)))
+            .filter(|&(_, c)| c != 0.0)
+            .collect();
+        assert!(expected.iter().any(|t| t.1 < 0.0));
+        assert_eq!(local_sets.terms(&incident, &ends, |_| true), expected);
+        for &(j, c) in &expected {
+            assert_eq!(local_sets.coefficient(ends[j].0, ends[j].1), c);
+        }
     }
 }

@@ -12,6 +12,7 @@ use super::tour_lp::{Lp, LpResult, INTEGRALITY};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::cuts::exact_blossom::exact_blossoms;
+use crate::planning::cuts::local_cut::local_cuts;
 use crate::planning::cuts::support::{Neighbours, Support};
 use crate::planning::cuts::tighten::tightened;
 use crate::planning::cuts::{component_cuts, separate, Cut, CutFamilies, TerminalSet};
@@ -46,7 +47,7 @@ pub(super) struct CutLp<'a> {
     /// Whether each cut is in the LP (purged ones are not, until violated again).
     pub(super) in_lp: Vec<bool>,
     /// Each cut's index by its sets (they determine its right-hand side).
-    index_of: HashMap<Vec<TerminalSet>, usize>,
+    index_of: HashMap<(Vec<TerminalSet>, Vec<i32>), usize>,
     /// No LP solve starts after it.
     deadline: Until,
     /// Bytes the search may hold at most ([`CutLp::bytes`] with its open nodes).
@@ -119,11 +120,7 @@ impl<'a> CutLp<'a> {
         (deadline, memory_limit): (Until, Option<u64>),
         families: CutFamilies,
     ) -> Self {
-        let index_of = cuts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.sets.clone(), i))
-            .collect();
+        let index_of = cuts.iter().enumerate().map(|(i, c)| (c.key(), i)).collect();
         CutLp {
             in_lp: vec![true; cuts.len()],
             tg,
@@ -146,7 +143,8 @@ impl<'a> CutLp<'a> {
             .cuts
             .iter()
             .map(|c| {
-                let sets: usize = c.sets.iter().map(|s| 24 + 8 * s.len()).sum();
+                let sets: usize =
+                    c.sets.iter().map(|s| 24 + 8 * s.len()).sum::<usize>() + 4 * c.weights.len();
                 // The sets twice: in the list and as the key of the index by sets.
                 std::mem::size_of::<Cut>() + 2 * sets + 48
             })
@@ -164,11 +162,11 @@ impl<'a> CutLp<'a> {
     fn add_cuts(&mut self, found: Vec<Cut>) -> usize {
         let mut added = 0;
         for cut in found {
-            let index = match self.index_of.get(&cut.sets) {
+            let index = match self.index_of.get(&cut.key()) {
                 Some(&i) if self.in_lp[i] => continue,
                 Some(&i) => i,
                 None => {
-                    self.index_of.insert(cut.sets.clone(), self.cuts.len());
+                    self.index_of.insert(cut.key(), self.cuts.len());
                     self.cuts.push(cut);
                     self.in_lp.push(false);
                     self.cuts.len() - 1
@@ -187,6 +185,7 @@ impl<'a> CutLp<'a> {
     fn cheap_families(&self) -> CutFamilies {
         CutFamilies {
             exact_blossoms: false,
+            local_cuts: false,
             ..self.families
         }
     }
@@ -228,6 +227,21 @@ impl<'a> CutLp<'a> {
             .map(|(c, _)| c)
             .collect();
         tightened(&support, &in_lp)
+    }
+
+    /// Cuts violated at a root point that the cheap families meet: exact blossoms, or if none,
+    /// local cuts (each when the families ask for it).
+    fn separate_at_root(&self, pieces: &[f64]) -> Result<Vec<Cut>> {
+        if self.families.exact_blossoms {
+            let found = exact_blossoms(self.tg, pieces);
+            if !found.is_empty() {
+                return Ok(found);
+            }
+        }
+        if self.families.local_cuts {
+            return local_cuts(self.tg, pieces, &self.deadline);
+        }
+        Ok(Vec::new())
     }
 
     /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the
@@ -349,11 +363,10 @@ impl<'a> CutLp<'a> {
         if priced.entered > 0 {
             return Ok(Step::Again);
         }
-        // Exact blossoms only at a point priced over every column, when the cheaper families
-        // find nothing more: before that, pricing and those families still move the point.
-        let exact = self.families.exact_blossoms && node.depth == 0;
-        if exact && !integral && !prunes(core_objective) && *rounds < max_rounds {
-            let found = exact_blossoms(self.tg, &pieces);
+        // The root's families only at a point priced over every column, when the cheaper
+        // families find nothing more: before that, pricing and those families still move it.
+        if node.depth == 0 && !integral && !prunes(core_objective) && *rounds < max_rounds {
+            let found = self.separate_at_root(&pieces)?;
             if self.add_cuts(found) > 0 {
                 *rounds += 1;
                 return Ok(self.after_a_round(search, core_objective, &duals, proven));

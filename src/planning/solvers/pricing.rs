@@ -38,7 +38,7 @@ impl Lp {
             // A cut row's terms are on the core: the columns outside from its sets.
             if let Some(CutRow { sets, .. }) = cut {
                 let outside = |j: usize| !self.in_core[j] && !self.fixed_at_zero(j);
-                sets.for_each_crossing(&self.incident, &self.ends, outside, |j| rc[j] -= y);
+                sets.for_each_crossing(&self.incident, &self.ends, outside, |j, w| rc[j] -= w * y);
             }
         }
         rc

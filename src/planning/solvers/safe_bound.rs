@@ -67,7 +67,7 @@ impl Lp {
             // set crossed (as in `Lp::reduced_costs`).
             if let Some(CutRow { sets, .. }) = cut {
                 let outside = |j: usize| !self.in_core[j] && !self.fixed_at_zero(j);
-                sets.for_each_crossing(&self.incident, &self.ends, outside, |j| subtract(j, 1.0));
+                sets.for_each_crossing(&self.incident, &self.ends, outside, &mut subtract);
             }
         }
         let mut value = rows_part;
