@@ -69,7 +69,8 @@ fn cheapest_walk(a: &[Vec<f64>]) -> Option<f64> {
 /// be as large as its shortest path on the support costs without changing `a x` or the
 /// cheapest walk, and the cut is lifted so (on the full graph the LP would spend its rounds
 /// putting weight on edges that `x` does not use). A walk cheaper than 1 is looked for first
-/// by 2-opt from the orders found before, then by the exact programme.
+/// by 2-opt from the last three orders found (on ts225, starting from the three cheapest under
+/// `a` instead left the gap at 60 s at 1.15 % against 0.66 %), then by the exact programme.
 pub(super) fn separate_shrunk(x: &[Vec<f64>], until: &Until) -> Result<Option<(f64, ShrunkCut)>> {
     let m = x.len();
     if is_closed_walk(x) {

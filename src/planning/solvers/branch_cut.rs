@@ -210,6 +210,7 @@ impl<'a> Search<'a> {
             let (best, integral) = (&self.best, self.integral_costs);
             let context = NodeContext {
                 prunes: &|bound| prunes(best, integral, bound),
+                incumbent: best.as_ref().map(|b| b.0),
                 open_bytes: self.heap.bytes(),
             };
             let ended = self.cut.solve_node(&node, &context)?;

@@ -58,12 +58,25 @@ pub(super) struct CutLp<'a> {
     pub(super) root: Option<RootLp>,
     /// Whether the memory limit stopped a node's cut rounds.
     pub(super) memory_stopped: bool,
+    /// Whether the root separates local cuts: decided when they are first asked for.
+    local_cuts_on: Option<bool>,
+    /// The root LP value at which local cuts last found nothing (not tried again there).
+    local_cuts_dry_at: Option<f64>,
 }
+
+/// The least relative gap between the incumbent and the root LP, when the other families
+/// first find nothing there, at which the root separates local cuts. Measured with every terminal a chunk seed (TSPLIB, 60 s): on ts225 (root gap
+/// 3.45 % after the other families) they took the gap at 60 s from 2.75 % to 0.55 %; on pr76
+/// (0.83 %) they closed 16 % of the root's gap in 15 s and the proof took 18.6 s against
+/// 3.6 s without them.
+pub const LOCAL_CUTS_GAP: f64 = 0.01;
 
 /// What a node's LPs are told of the search: whether a bound prunes (against its incumbent),
 /// and the bytes its open nodes hold.
 pub(super) struct NodeContext<'p> {
     pub(super) prunes: &'p dyn Fn(f64) -> bool,
+    /// The incumbent's value, if there is one.
+    pub(super) incumbent: Option<f64>,
     pub(super) open_bytes: u64,
 }
 
@@ -133,6 +146,8 @@ impl<'a> CutLp<'a> {
             families,
             root: None,
             memory_stopped: false,
+            local_cuts_on: None,
+            local_cuts_dry_at: None,
         }
     }
 
@@ -229,19 +244,37 @@ impl<'a> CutLp<'a> {
         tightened(&support, &in_lp)
     }
 
-    /// Cuts violated at a root point that the cheap families meet: exact blossoms, or if none,
-    /// local cuts (each when the families ask for it).
-    fn separate_at_root(&self, pieces: &[f64]) -> Result<Vec<Cut>> {
+    /// Cuts violated at a root point of LP value `objective` that the cheap families meet:
+    /// exact blossoms, or if none, local cuts (each when the families ask for it). Local cuts
+    /// only if the gap to the `incumbent` is at least [`LOCAL_CUTS_GAP`] when they are first
+    /// asked for (then until the root ends), and not again at a value where they found
+    /// nothing.
+    fn separate_at_root(
+        &mut self,
+        pieces: &[f64],
+        incumbent: Option<f64>,
+        objective: f64,
+    ) -> Result<Vec<Cut>> {
         if self.families.exact_blossoms {
             let found = exact_blossoms(self.tg, pieces);
             if !found.is_empty() {
                 return Ok(found);
             }
         }
-        if self.families.local_cuts {
-            return local_cuts(self.tg, pieces, &self.deadline);
+        let wide = *self.local_cuts_on.get_or_insert_with(|| {
+            incumbent.is_none_or(|ub| ub - objective >= LOCAL_CUTS_GAP * ub.abs())
+        });
+        let dry_here = self
+            .local_cuts_dry_at
+            .is_some_and(|at| (objective - at).abs() <= 1e-9 * objective.abs().max(1.0));
+        if !self.families.local_cuts || !wide || dry_here {
+            return Ok(Vec::new());
         }
-        Ok(Vec::new())
+        let found = local_cuts(self.tg, pieces, &self.deadline)?;
+        if found.is_empty() {
+            self.local_cuts_dry_at = Some(objective);
+        }
+        Ok(found)
     }
 
     /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the
@@ -366,7 +399,7 @@ impl<'a> CutLp<'a> {
         // The root's families only at a point priced over every column, when the cheaper
         // families find nothing more: before that, pricing and those families still move it.
         if node.depth == 0 && !integral && !prunes(core_objective) && *rounds < max_rounds {
-            let found = self.separate_at_root(&pieces)?;
+            let found = self.separate_at_root(&pieces, search.incumbent, core_objective)?;
             if self.add_cuts(found) > 0 {
                 *rounds += 1;
                 return Ok(self.after_a_round(search, core_objective, &duals, proven));
