@@ -31,7 +31,7 @@ pub const CHUNK: usize = 16;
 /// Chunks tried a call.
 pub const MAX_CHUNKS: usize = 96;
 /// Cuts returned a call, at most.
-const MAX_FOUND: usize = 24;
+pub const MAX_FOUND: usize = 24;
 
 /// Local cuts violated at `values`, most violated first, at most one a chunk; the chunks are
 /// grown from each terminal in turn until [`MAX_CHUNKS`] were tried, [`MAX_FOUND`] cuts found
