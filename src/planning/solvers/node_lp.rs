@@ -46,7 +46,7 @@ pub(super) struct CutLp<'a> {
     pub(super) lp: Lp,
     /// Whether each cut is in the LP (purged ones are not, until violated again).
     pub(super) in_lp: Vec<bool>,
-    /// Each cut's index by its sets (they determine its right-hand side).
+    /// Each cut's index by its sets and weights (they determine its right-hand side).
     index_of: HashMap<(Vec<TerminalSet>, Vec<i32>), usize>,
     /// No LP solve starts after it.
     deadline: Until,
@@ -65,10 +65,10 @@ pub(super) struct CutLp<'a> {
 }
 
 /// The least relative gap between the incumbent and the root LP, when the other families
-/// first find nothing there, at which the root separates local cuts. Measured with every terminal a chunk seed (TSPLIB, 60 s): on ts225 (root gap
-/// 3.45 % after the other families) they took the gap at 60 s from 2.75 % to 0.55 %; on pr76
-/// (0.83 %) they closed 16 % of the root's gap in 15 s and the proof took 18.6 s against
-/// 3.6 s without them.
+/// first find nothing there, at which the root separates local cuts. On pr76 (0.83 % there)
+/// local cuts closed 16 % of the root's gap in 15 s and the proof took 18.6 s against 3.6 s
+/// without them; on ts225 (3.45 %) they took the gap at 60 s from 2.75 % to 1.09 %
+/// (`results/bench-tsplib.md`).
 pub const LOCAL_CUTS_GAP: f64 = 0.01;
 
 /// What a node's LPs are told of the search: whether a bound prunes (against its incumbent),
