@@ -17,7 +17,7 @@
 //! terminals in the chunk.
 
 use super::shrunk_separation::{separate_shrunk, ShrunkCut};
-use super::support::Support;
+use super::support::{Neighbours, Support};
 use super::{Cut, TerminalSet};
 use crate::cancel::Until;
 use crate::error::Result;
@@ -57,20 +57,18 @@ pub fn local_cuts(tg: &TerminalGraph, values: &[f64], until: &Until) -> Result<V
     Ok(found.into_iter().map(|(_, c)| c).collect())
 }
 
-/// The support read for chunks: each terminal's neighbours with the pair's value.
+/// The support read for chunks, with each terminal's neighbours.
 struct Chunks<'s> {
     support: &'s Support,
-    adjacency: Vec<Vec<(usize, f64)>>,
+    neighbours: Neighbours,
 }
 
 impl<'s> Chunks<'s> {
     fn of(support: &'s Support) -> Chunks<'s> {
-        let mut adjacency = vec![Vec::new(); support.n];
-        for (&(a, b), &v) in &support.pairs {
-            adjacency[a].push((b, v));
-            adjacency[b].push((a, v));
+        Chunks {
+            support,
+            neighbours: Neighbours::new(support),
         }
-        Chunks { support, adjacency }
     }
 
     /// A chunk grown from `seed`, sorted: the terminal most joined to it added until it
@@ -81,7 +79,7 @@ impl<'s> Chunks<'s> {
         let mut joined: BTreeMap<usize, f64> = BTreeMap::new();
         let mut last = seed;
         while chunk.len() < size {
-            for &(h, v) in &self.adjacency[last] {
+            for &(h, v) in &self.neighbours.adjacency()[last] {
                 if !chunk.contains(&h) {
                     *joined.entry(h).or_default() += v;
                 }

@@ -29,9 +29,13 @@ pub(super) struct ShrunkCut {
     pub rhs: i64,
 }
 
+/// A metric closure: each pair's least cost, and the first hop of a least path.
+type Closure = (Vec<Vec<f64>>, Vec<Vec<usize>>);
+
 /// The metric closure of the costs `a` (square, symmetric; `INFINITY` where there is no
-/// edge) with each pair's first hop, by Floyd and Warshall.
-fn closure(a: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<usize>>) {
+/// edge) with each pair's first hop, by Floyd and Warshall; `None` if the edges do not
+/// connect the nodes.
+fn closure(a: &[Vec<f64>]) -> Option<Closure> {
     let m = a.len();
     let mut dist = a.to_vec();
     let mut next: Vec<Vec<usize>> = (0..m).map(|_| (0..m).collect()).collect();
@@ -45,19 +49,10 @@ fn closure(a: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<usize>>) {
             }
         }
     }
-    (dist, next)
-}
-
-/// The cost of the cheapest connected closed walk through every node under the nonnegative
-/// costs `a` (square, symmetric, `INFINITY` where there is no edge); `None` if the edges do
-/// not connect the nodes. Held and Karp's programme on the metric closure; integer costs give
-/// the exact minimum (sums far below 2^53).
-fn cheapest_walk(a: &[Vec<f64>]) -> Option<f64> {
-    let (dist, _) = closure(a);
-    if dist.iter().flatten().any(|d| !d.is_finite()) {
-        return None;
-    }
-    Some(cheapest_order(&dist).0)
+    dist.iter()
+        .flatten()
+        .all(|d| d.is_finite())
+        .then_some((dist, next))
 }
 
 /// A local cut that the shrunk point `x` (square, symmetric, the rest last) violates, with its
@@ -80,7 +75,7 @@ pub(super) fn separate_shrunk(x: &[Vec<f64>], until: &Until) -> Result<Option<(f
         .flat_map(|i| (i + 1..m).map(move |j| (i, j)))
         .filter(|&(i, j)| x[i][j] > 1e-9)
         .collect();
-    let mut lp = SeparationLp::new(&edges, x);
+    let mut lp = SeparationLp::new(&edges, x)?;
     let mut orders: Vec<Vec<usize>> = vec![(0..m).collect()];
     let mut separating: Option<Vec<f64>> = None;
     for _ in 0..MAX_WALKS {
@@ -92,11 +87,9 @@ pub(super) fn separate_shrunk(x: &[Vec<f64>], until: &Until) -> Result<Option<(f
         if value >= 1.0 - 1e-6 {
             return Ok(None);
         }
-        let costs = square(m, &edges, &a);
-        let (dist, next) = closure(&costs);
-        if dist.iter().flatten().any(|d| !d.is_finite()) {
+        let Some((dist, next)) = closure(&square(m, &edges, &a)) else {
             return Ok(None);
-        }
+        };
         let cheap = orders
             .iter()
             .rev()
@@ -128,17 +121,25 @@ struct SeparationLp {
 }
 
 impl SeparationLp {
-    fn new(edges: &[(usize, usize)], x: &[Vec<f64>]) -> SeparationLp {
+    fn new(edges: &[(usize, usize)], x: &[Vec<f64>]) -> Result<SeparationLp> {
         let mut problem = highs::RowProblem::default();
         let cols = edges
             .iter()
             .map(|&(i, j)| problem.add_column(x[i][j], 0.0..))
             .collect();
-        SeparationLp {
-            model: Some(problem.optimise(highs::Sense::Minimise)),
+        let mut model = problem
+            .try_optimise(highs::Sense::Minimise)
+            .map_err(|e| Error::Solver(format!("building a local cut's LP: {e:?}")))?;
+        model
+            .try_set_option("output_flag", false)
+            .and_then(|_| model.try_set_option("presolve", "off"))
+            .and_then(|_| model.try_set_option("random_seed", 0))
+            .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
+        Ok(SeparationLp {
+            model: Some(model),
             cols,
             rows: 0,
-        }
+        })
     }
 
     fn add_walk(&mut self, uses: impl Iterator<Item = f64>) -> Result<()> {
@@ -165,15 +166,10 @@ impl SeparationLp {
         if self.rows == 0 {
             return Ok(vec![0.0; self.cols.len()]);
         }
-        let mut model = self
+        let model = self
             .model
             .take()
             .expect("the model is back after each solve");
-        model
-            .try_set_option("output_flag", false)
-            .and_then(|_| model.try_set_option("presolve", "off"))
-            .and_then(|_| model.try_set_option("random_seed", 0))
-            .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
         let solved = model
             .try_solve()
             .map_err(|e| Error::Solver(format!("solving a local cut's LP: {e:?}")))?;
@@ -292,10 +288,11 @@ fn rounded(edges: &[(usize, usize)], x: &[Vec<f64>], a: &[f64]) -> Option<(f64, 
     }
     let value: f64 = edges.iter().zip(a).map(|(&(i, j), w)| w * x[i][j]).sum();
     let wanted = (0.5 * (1.0 - value)).max(MIN_RELATIVE_VIOLATION);
-    let mut scale = 1.0;
-    while scale <= LARGEST_COEFFICIENT {
+    let scales = std::iter::successors(Some(1.0_f64), |s| Some((s * 1.5).ceil()))
+        .take_while(|&s| s <= LARGEST_COEFFICIENT);
+    for scale in scales {
         let integer: Vec<f64> = a.iter().map(|w| (w / largest * scale).round()).collect();
-        let (lifted, _) = closure(&square(m, edges, &integer));
+        let (lifted, _) = closure(&square(m, edges, &integer))?;
         let lhs: f64 = (0..m)
             .flat_map(|i| (i + 1..m).map(move |j| (i, j)))
             .map(|(i, j)| lifted[i][j] * x[i][j])
@@ -304,10 +301,10 @@ fn rounded(edges: &[(usize, usize)], x: &[Vec<f64>], a: &[f64]) -> Option<(f64, 
         // that leaves the violation wanted.
         let (above, _) = two_opt(&lifted, (0..m).collect());
         if above <= 0.0 || (above - lhs) / above < wanted {
-            scale = (scale * 1.5).ceil();
             continue;
         }
-        let rhs = cheapest_walk(&lifted)?;
+        // Held and Karp on integer costs: the exact minimum (sums far below 2^53).
+        let (rhs, _) = cheapest_order(&lifted);
         if rhs > 0.0 && (rhs - lhs) / rhs >= wanted {
             let a = lifted
                 .iter()
@@ -316,7 +313,6 @@ fn rounded(edges: &[(usize, usize)], x: &[Vec<f64>], a: &[f64]) -> Option<(f64, 
             let cut = ShrunkCut { a, rhs: rhs as i64 };
             return Some(((rhs - lhs) / rhs, cut));
         }
-        scale = (scale * 1.5).ceil();
     }
     None
 }
