@@ -33,10 +33,6 @@ use crate::planning::reduction::terminal_graph::TerminalGraph;
 
 /// Columns of each terminal in the LP's first core (see [`super::tour_lp`]).
 const CORE_PER_TERMINAL: usize = 10;
-/// Optimal solves a cut's dual must stay zero for before it is purged from the LP.
-const PURGE_AGE: u32 = 200;
-/// Cuts purged at once at least (a rebuild costs the warm basis).
-const PURGE_AT_LEAST: usize = 100;
 
 /// What bounds one branch and cut.
 #[derive(Debug, Clone, Copy, Default)]
@@ -294,16 +290,9 @@ impl<'a> Search<'a> {
         true
     }
 
-    /// Purges long-slack cuts and sets the LP to `node`'s bounds.
+    /// Sets the LP to `node`'s bounds.
     fn prepare_lp(&mut self, node: &Node) -> Result<()> {
-        // Cuts slack for long are purged once they are a quarter of the rows: each LP solve
-        // costs HiGHS a pass over the whole matrix.
         let cut = &mut self.cut;
-        if cut.lp.aged_cuts(PURGE_AGE) >= (cut.lp.rows.len() / 4).max(PURGE_AT_LEAST) {
-            for c in cut.lp.purge(PURGE_AGE)? {
-                cut.in_lp[c] = false;
-            }
-        }
         cut.lp.set_strict(false)?;
         cut.lp.set_bounds(&node.fixes);
         Ok(())

@@ -23,8 +23,10 @@ use std::collections::HashMap;
 /// Separation rounds per node at most (the root's are not limited but by `MAX_ROOT_ROUNDS`).
 const MAX_NODE_ROUNDS: usize = 30;
 const MAX_ROOT_ROUNDS: usize = 2000;
-/// Optimal solves a cut row's dual must stay zero for before the root's loop deletes it.
-const ROOT_DROP_AGE: u32 = 10;
+/// Optimal solves a cut row's dual must stay zero for before it is deleted from the LP (at
+/// every node: kept for 200 solves in the tree, cut rows doubled the LP of pr439 and tripled
+/// that of rat195, whose proof took 26.6 s against 12.3 s with them deleted after 10).
+const DROP_AGE: u32 = 10;
 
 /// An optimal LP point of the root and its reduced costs, by column: a tour using column `j`
 /// (at zero in `x`) costs at least `objective + reduced[j]` (LP duality).
@@ -37,14 +39,14 @@ pub struct RootLp {
     pub safe: Option<SafeBound>,
 }
 
-/// The branch and cut's LP with its cuts: the rows found so far (in the LP or purged), and
+/// The branch and cut's LP with its cuts: the rows found so far (in the LP or deleted), and
 /// what a node's LPs need to know of the search (its deadline and memory limit).
 pub(super) struct CutLp<'a> {
     pub(super) tg: &'a TerminalGraph,
     pub(super) tour: &'a TourModel,
     pub(super) cuts: &'a mut Vec<Cut>,
     pub(super) lp: Lp,
-    /// Whether each cut is in the LP (purged ones are not, until violated again).
+    /// Whether each cut is in the LP (deleted ones are not, until violated again).
     pub(super) in_lp: Vec<bool>,
     /// Each cut's index by its sets and weights (they determine its right-hand side).
     index_of: HashMap<(Vec<TerminalSet>, Vec<i32>), usize>,
@@ -172,7 +174,7 @@ impl<'a> CutLp<'a> {
         self.memory_limit.is_some_and(|l| self.bytes(open) > l)
     }
 
-    /// Adds the cuts of `found` not in the LP yet (new ones to the search's list, purged ones
+    /// Adds the cuts of `found` not in the LP yet (new ones to the search's list, deleted ones
     /// back); returns how many rows were added.
     fn add_cuts(&mut self, found: Vec<Cut>) -> usize {
         let mut added = 0;
@@ -205,7 +207,7 @@ impl<'a> CutLp<'a> {
         }
     }
 
-    /// The pool: cuts found before and purged from the LP that the point violates by more
+    /// The pool: cuts found before and deleted from the LP that the point violates by more
     /// than `1e-6` (as Concorde's cut pool).
     fn pooled(&self, support: &Support) -> Vec<Cut> {
         if self.in_lp.iter().all(|&in_lp| in_lp) {
@@ -295,12 +297,14 @@ impl<'a> CutLp<'a> {
         Step::Again
     }
 
-    /// At the root, where the cutting loop solves the LP hundreds of times (HiGHS passes over
-    /// the whole matrix at each solve): deletes the cut rows slack for `ROOT_DROP_AGE` solves in
-    /// a row once they are a quarter of the rows, in place (the basis kept).
+    /// Before each solve, as the LP is solved thousands of times (HiGHS passes over the whole
+    /// matrix at each solve, and strong branching solves it twice a candidate): deletes the
+    /// cut rows slack for `DROP_AGE` solves in a row once they are a quarter of the rows, in
+    /// place (the basis kept). A deleted cut comes back when separation or the pool finds it
+    /// violated again.
     fn drop_slack_cuts(&mut self) -> Result<()> {
-        if self.lp.aged_cuts(ROOT_DROP_AGE) >= (self.lp.rows.len() / 4).max(100) {
-            for c in self.lp.drop_aged(ROOT_DROP_AGE)? {
+        if self.lp.aged_cuts(DROP_AGE) >= (self.lp.rows.len() / 4).max(100) {
+            for c in self.lp.drop_aged(DROP_AGE)? {
                 self.in_lp[c] = false;
             }
         }
@@ -319,9 +323,7 @@ impl<'a> CutLp<'a> {
         // it keeps if a limit stops it before its cuts are done.
         let mut proven = node.bound;
         loop {
-            if node.depth == 0 {
-                self.drop_slack_cuts()?;
-            }
+            self.drop_slack_cuts()?;
             let point = match self.lp.solve()? {
                 LpResult::Optimal {
                     objective,
