@@ -58,8 +58,8 @@ pub(super) struct Lp {
     /// How many of `rows` HiGHS holds (the first ones, in order: a row's HiGHS index is its
     /// position); the others are added at the next solve, all in one call.
     pub(super) in_highs: usize,
-    /// The cut each row is, if it is one: only those are purged. A cut row's terms are on
-    /// the core's columns only; its sets give the others' coefficients.
+    /// The cut each row is, if it is one: only those are deleted when slack. A cut row's terms
+    /// are on the core's columns only; its sets give the others' coefficients.
     pub(super) cut_of: Vec<Option<CutRow>>,
     /// Consecutive optimal solves in which each row's dual was zero.
     pub(super) age: Vec<u32>,
@@ -403,7 +403,7 @@ impl Lp {
         self.push_cut_row(tg, cut, index);
     }
 
-    /// Adds the row `lo <= terms <= hi` (not a cut: never purged); HiGHS gets it at the
+    /// Adds the row `lo <= terms <= hi` (not a cut: never deleted); HiGHS gets it at the
     /// next solve.
     pub(super) fn add_ranged_row(&mut self, terms: Vec<(usize, f64)>, lo: f64, hi: f64) {
         self.rows.push((terms, lo, hi));
