@@ -16,6 +16,7 @@
 pub mod cuts;
 pub(crate) mod engines;
 pub mod front;
+mod highs_lp;
 pub mod model;
 pub(crate) mod reduction;
 pub mod replan;

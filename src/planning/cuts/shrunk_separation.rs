@@ -11,6 +11,7 @@
 use crate::algo::held_karp::held_karp;
 use crate::cancel::Until;
 use crate::error::{Error, Result};
+use crate::planning::highs_lp::quiet_lp;
 
 /// Closed walks generated a chunk before it is given up.
 pub const MAX_WALKS: usize = 400;
@@ -127,16 +128,8 @@ impl SeparationLp {
             .iter()
             .map(|&(i, j)| problem.add_column(x[i][j], 0.0..))
             .collect();
-        let mut model = problem
-            .try_optimise(highs::Sense::Minimise)
-            .map_err(|e| Error::Solver(format!("building a local cut's LP: {e:?}")))?;
-        model
-            .try_set_option("output_flag", false)
-            .and_then(|_| model.try_set_option("presolve", "off"))
-            .and_then(|_| model.try_set_option("random_seed", 0))
-            .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
         Ok(SeparationLp {
-            model: Some(model),
+            model: Some(quiet_lp(problem, "a local cut's LP")?),
             cols,
             rows: 0,
         })

@@ -15,6 +15,7 @@ use super::highs_rows::{self, LocalRow};
 use crate::cancel::Until;
 use crate::error::{Error, Result};
 use crate::planning::cuts::Cut;
+use crate::planning::highs_lp::quiet_lp;
 use crate::planning::model::linear::Sense;
 use crate::planning::model::tour::{cut_rhs, TourModel};
 use crate::planning::reduction::terminal_graph::TerminalGraph;
@@ -273,14 +274,7 @@ impl Lp {
         for (terms, _, _) in &mut self.rows {
             terms.retain(|&(c, _)| !(lower[c] == 0.0 && upper[c] == 0.0));
         }
-        let mut model = problem
-            .try_optimise(highs::Sense::Minimise)
-            .map_err(|e| Error::Solver(format!("building the HiGHS LP: {e:?}")))?;
-        model
-            .try_set_option("output_flag", false)
-            .and_then(|_| model.try_set_option("presolve", "off"))
-            .and_then(|_| model.try_set_option("random_seed", 0))
-            .map_err(|e| Error::Solver(format!("setting HiGHS options: {e:?}")))?;
+        let mut model = quiet_lp(problem, "the HiGHS LP")?;
         if let Some(t) = self.threads {
             model
                 .try_set_option("threads", t as i32)
