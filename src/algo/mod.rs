@@ -13,6 +13,7 @@ pub mod max_flow;
 pub mod neighbour_ils;
 pub mod one_tree;
 pub mod pareto_dijkstra;
+pub mod stoer_wagner;
 pub mod target_bounds;
 
 pub use cost::{Lex, PathCost};
