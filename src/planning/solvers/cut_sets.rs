@@ -118,6 +118,20 @@ impl CutSets {
         }
     }
 
+    /// Adds `scale` times each set's weight to the terminals of its smaller side, for the sets
+    /// whose weight times `scale` is positive: then `potential[a] + potential[b]` is at least
+    /// `scale` times the coefficient of a piece between `a` and `b` (a piece crosses a set
+    /// only with one end on its smaller side).
+    pub(super) fn add_potential(&self, scale: f64, potential: &mut [f64]) {
+        for (side, &w) in self.sides.iter().zip(&self.weights) {
+            if w * scale > 0.0 {
+                for &v in side {
+                    potential[v] += w * scale;
+                }
+            }
+        }
+    }
+
     /// The coefficient of a piece between terminals `a` and `b` in the cut's row: the weights
     /// of the sets it crosses, summed.
     pub(super) fn coefficient(&self, a: usize, b: usize) -> f64 {

@@ -102,7 +102,8 @@ pub(super) struct SolvedNode {
     pub(super) objective: f64,
     pub(super) x: Vec<f64>,
     pub(super) integral: bool,
-    /// Reduced cost of every column.
+    /// Reduced cost of every column: at the root exact, below it for a column outside the
+    /// core possibly a lower bound above zero ([`Lp::screened_reduced_costs`]).
     pub(super) reduced: Vec<f64>,
     /// Its safe bound under the node's column bounds.
     pub(super) safe: Option<SafeBound>,
@@ -408,7 +409,11 @@ impl<'a> CutLp<'a> {
             }
         }
         let objective = priced.bound.min(core_objective);
-        let reduced = priced.reduced;
+        let mut reduced = priced.reduced;
+        if node.depth == 0 {
+            // Fixing and restriction read the root's reduced costs: exact ones.
+            self.lp.exact_outside(&duals, &mut reduced);
+        }
         let safe = self.lp.safe_bound(&duals, &node.fixes);
         if node.depth == 0 {
             self.root = Some(RootLp {
