@@ -3,6 +3,7 @@
 //! columns of negative reduced cost into the core (Applegate, Bixby, Chvátal and Cook, "The
 //! Traveling Salesman Problem: A Computational Study", 2006, ch. 12).
 
+use super::cut_sets::CutSets;
 use super::tour_lp::{CutRow, Lp};
 use crate::error::Result;
 
@@ -33,20 +34,33 @@ impl Lp {
     /// at zero, `c_j` less the rows that still have terms on them).
     pub(super) fn reduced_costs(&self, duals: &[f64]) -> Vec<f64> {
         let mut rc = self.costs.clone();
-        for (((terms, _, _), cut), &y) in self.rows.iter().zip(&self.cut_of).zip(duals) {
-            if y == 0.0 {
-                continue;
-            }
+        for (terms, cut, y) in self.dual_rows(duals) {
             for &(j, a) in terms {
                 rc[j] -= a * y;
             }
             // A cut row's terms are on the core: the columns outside from its sets.
-            if let Some(CutRow { sets, .. }) = cut {
+            if let Some(sets) = cut {
                 let outside = |j: usize| !self.in_core[j] && !self.fixed_at_zero(j);
                 sets.for_each_crossing(&self.incident, &self.ends, outside, |j, w| rc[j] -= w * y);
             }
         }
         rc
+    }
+
+    /// Each row whose dual in `duals` is not zero, in order: its terms, its sets if it is a
+    /// cut, and its dual.
+    fn dual_rows<'s>(
+        &'s self,
+        duals: &'s [f64],
+    ) -> impl Iterator<Item = (&'s [(usize, f64)], Option<&'s CutSets>, f64)> + 's {
+        self.rows
+            .iter()
+            .zip(&self.cut_of)
+            .zip(duals)
+            .filter(|(_, &y)| y != 0.0)
+            .map(|(((terms, _, _), cut), &y)| {
+                (terms.as_slice(), cut.as_ref().map(|c: &CutRow| &c.sets), y)
+            })
     }
 
     /// [`Lp::reduced_costs`] where it matters for pricing, in a fraction of the time: exact
@@ -56,23 +70,19 @@ impl Lp {
     /// smaller side, so with `p_v` the duals times the positive weights of the cut sets whose
     /// smaller side holds `v`, `c_j - (model rows) - p_a - p_b` bounds its reduced cost from
     /// below, in `O(1)` a column; only the columns it does not show to be above zero are
-    /// summed over the cut rows (Applegate, Bixby, Chvátal and Cook price by node potentials
-    /// the same way, 2006, sec. 12.2). Work `O(nonzeros of the model rows + cut sides *
-    /// columns kept at each terminal)`, where the exact sums cost `O(cut sides * degree)`.
+    /// summed over the cut rows. Work `O(nonzeros of the model rows + cut sides * columns kept
+    /// at each terminal)`, where the exact sums cost `O(cut sides * degree)`.
     pub(super) fn screened_reduced_costs(&self, duals: &[f64]) -> Vec<f64> {
         let n = self.costs.len();
         let mut base = self.costs.clone();
         let mut size: Vec<f64> = self.costs.iter().map(|c| c.abs()).collect();
         let mut potential = vec![0.0; self.incident.len()];
-        for (((terms, _, _), cut), &y) in self.rows.iter().zip(&self.cut_of).zip(duals) {
-            if y == 0.0 {
-                continue;
-            }
+        for (terms, cut, y) in self.dual_rows(duals) {
             for &(j, a) in terms {
                 base[j] -= a * y;
                 size[j] += (a * y).abs();
             }
-            if let Some(CutRow { sets, .. }) = cut {
+            if let Some(sets) = cut {
                 sets.add_potential(y, &mut potential);
             }
         }
@@ -98,14 +108,11 @@ impl Lp {
         for j in (0..n).filter(|&j| exact[j]) {
             rc[j] = self.costs[j];
         }
-        for (((terms, _, _), cut), &y) in self.rows.iter().zip(&self.cut_of).zip(duals) {
-            if y == 0.0 {
-                continue;
-            }
+        for (terms, cut, y) in self.dual_rows(duals) {
             for &(j, a) in terms.iter().filter(|t| exact[t.0]) {
                 rc[j] -= a * y;
             }
-            if let Some(CutRow { sets, .. }) = cut {
+            if let Some(sets) = cut {
                 sets.for_each_crossing(
                     &exact_incident,
                     &self.ends,
