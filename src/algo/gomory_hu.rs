@@ -147,11 +147,12 @@ impl CutTree {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    fn cut_value(edges: &[(usize, usize, f64)], side: &[bool]) -> f64 {
+    /// The capacity of the `edges` crossing `side` (the networks' tests share it).
+    pub(in crate::algo) fn cut_value(edges: &[(usize, usize, f64)], side: &[bool]) -> f64 {
         edges
             .iter()
             .filter(|e| side[e.0] != side[e.1])

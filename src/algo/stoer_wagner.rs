@@ -104,15 +104,8 @@ fn phase(alive: &[usize], adjacency: &[Vec<(usize, f64)>], owner: &[usize]) -> (
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algo::gomory_hu::tests::cut_value;
     use rand::{Rng, SeedableRng};
-
-    fn cut_value(edges: &[(usize, usize, f64)], side: &[bool]) -> f64 {
-        edges
-            .iter()
-            .filter(|e| side[e.0] != side[e.1])
-            .map(|e| e.2)
-            .sum()
-    }
 
     #[test]
     fn the_minimum_is_every_proper_subset_s_least_cut() {
