@@ -60,6 +60,12 @@ pub fn branch_and_cut_restricted(
         // Decided at the root (or out of time): nothing to restrict.
         return Ok(at_root);
     };
+    if limits.deadline.passed() {
+        // The root ended at the deadline: a restricted search would build its LP, every cut a
+        // row (seconds on 1,000 cities), only to stop before its first node.
+        let nodes = at_root.nodes;
+        return Ok(whole(at_root, nodes, root));
+    }
     let mut nodes = at_root.nodes;
     let costs = tour.model.dense_objective();
     let value = |x: &[f64]| -> f64 { costs.iter().zip(x).map(|(c, v)| c * v).sum() };
@@ -104,6 +110,14 @@ pub fn branch_and_cut_restricted(
                 if v <= root.objective + tau - margin || tau >= largest {
                     let excluded = open.iter().copied().filter(|&j| reduced(j) > tau);
                     run.certification = extend_certificate(&run, &root, excluded, &costs);
+                    return Ok(whole(run, nodes, root));
+                }
+                if limits.deadline.passed() {
+                    // No time for the search over all columns: tours outside the restriction
+                    // cost more than z + tau, those inside at least v.
+                    run.status = MilpStatus::TimeLimit;
+                    run.certification = None;
+                    run.dual_bound = Some(v.min(root.objective + tau));
                     return Ok(whole(run, nodes, root));
                 }
                 best = run.values.take();
