@@ -59,13 +59,13 @@ impl CutsBench {
                 CutFamilies {
                     tightening: false,
                     local_cuts: false,
-                    ..CutFamilies::default()
+                    ..CutFamilies::ALL
                 },
                 CutFamilies {
                     local_cuts: false,
-                    ..CutFamilies::default()
+                    ..CutFamilies::ALL
                 },
-                CutFamilies::default(),
+                CutFamilies::ALL,
             ],
             time_limit,
             memory_limit: crate::memory::limit(),

@@ -222,8 +222,9 @@ pub struct PlanArgs {
     #[arg(long, conflicts_with = "lp_bound")]
     pub no_lp_bound: bool,
     /// Cut families of the reduced engine's branch and cut, comma-separated: subtours (always
-    /// separated), fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts, or all.
-    #[arg(long, default_value = "all", value_parser = parse_cuts)]
+    /// separated), fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts; default
+    /// (all but exact blossoms) or all.
+    #[arg(long, default_value = "default", value_parser = parse_cuts)]
     pub cuts: CutFamilies,
     /// Print one JSON object instead of the summary.
     #[arg(long)]

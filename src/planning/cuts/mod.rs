@@ -84,8 +84,10 @@ impl Cut {
 /// Which cut families the branch and cut separates beyond subtour elimination (always on:
 /// without it the LP bounds nothing).
 ///
-/// Defaults: every family on (see `formulations/README.md`, "Cut
-/// families at the root", for what each closes).
+/// Defaults: every family on but exact blossoms (see `formulations/README.md`, "Cut
+/// families at the root", for what each closes and costs): at the root they close a little
+/// more of the gap in far more time, and every node's LP then carries their rows (pr1002
+/// proven in 70 s without them, not in 600 s with them; rat195 in 2.8 s against 11.6 s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct CutFamilies {
     /// Padberg and Hong's blossom heuristic ([`fast_blossom`]).
@@ -105,16 +107,22 @@ pub struct CutFamilies {
 impl Default for CutFamilies {
     fn default() -> Self {
         CutFamilies {
-            fast_blossoms: true,
-            exact_blossoms: true,
-            block_combs: true,
-            tightening: true,
-            local_cuts: true,
+            exact_blossoms: false,
+            ..CutFamilies::ALL
         }
     }
 }
 
 impl CutFamilies {
+    /// Every family.
+    pub const ALL: CutFamilies = CutFamilies {
+        fast_blossoms: true,
+        exact_blossoms: true,
+        block_combs: true,
+        tightening: true,
+        local_cuts: true,
+    };
+
     /// Subtour elimination alone.
     pub const SUBTOURS: CutFamilies = CutFamilies {
         fast_blossoms: false,
@@ -125,13 +133,16 @@ impl CutFamilies {
     };
 
     /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
-    /// `exact-blossoms`, `block-combs`, `tightening`, `local-cuts` and `all` (subtours are always
-    /// separated; `subtours` alone turns the others off).
+    /// `exact-blossoms`, `block-combs`, `tightening`, `local-cuts`, `default` (all but exact
+    /// blossoms) and `all` (subtours are always separated; `subtours` alone turns the others
+    /// off).
     ///
     /// ```
     /// use agvplan::planning::cuts::CutFamilies;
     /// let only_fast = CutFamilies::parse("subtours,fast-blossoms").unwrap();
     /// assert!(only_fast.fast_blossoms && !only_fast.exact_blossoms);
+    /// assert_eq!(CutFamilies::parse("default").unwrap(), CutFamilies::default());
+    /// assert!(CutFamilies::parse("default,exact-blossoms").unwrap() == CutFamilies::ALL);
     /// assert!(CutFamilies::parse("odd-cycles").is_err());
     /// ```
     pub fn parse(text: &str) -> Result<CutFamilies> {
@@ -144,12 +155,13 @@ impl CutFamilies {
                 "block-combs" => families.block_combs = true,
                 "tightening" => families.tightening = true,
                 "local-cuts" => families.local_cuts = true,
-                "all" => families = CutFamilies::default(),
+                "default" => families = CutFamilies::default(),
+                "all" => families = CutFamilies::ALL,
                 other => {
                     return Err(Error::InvalidSetting {
                         setting: "cuts".into(),
                         message: format!(
-                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts, all)"
+                            "unknown cut family {other:?} (known: subtours, fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts, default, all)"
                         ),
                     })
                 }

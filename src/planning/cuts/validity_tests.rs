@@ -346,7 +346,7 @@ fn the_root_bound_with_every_family_stays_below_the_optimum_on_200_instances() {
         let tours = every_tour(&tg);
         let best = optimum(&tg, &tours);
         let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-        for families in [CutFamilies::SUBTOURS, CutFamilies::default()] {
+        for families in [CutFamilies::SUBTOURS, CutFamilies::ALL] {
             let root_only = SearchLimits {
                 node_limit: Some(1),
                 families,

@@ -275,7 +275,7 @@ mod tests {
         }
         assert_eq!(component_cuts(&tg, &x), vec![Cut::subtour(vec![3, 4, 5])]);
         assert_eq!(
-            separate(&tg, &x, CutFamilies::default()),
+            separate(&tg, &x, CutFamilies::ALL),
             vec![Cut::subtour(vec![3, 4, 5])]
         );
         // A tour has neither.
@@ -284,7 +284,7 @@ mod tests {
             tour[tri(u, v)] = 1.0;
         }
         assert!(component_cuts(&tg, &tour).is_empty());
-        assert!(separate(&tg, &tour, CutFamilies::default()).is_empty());
+        assert!(separate(&tg, &tour, CutFamilies::ALL).is_empty());
         // Half a tour on each of two 6-cycles passes eq. R2 with equality.
         let mut half = vec![0.0; tg.pieces.len()];
         for (u, v) in [(0, 1), (1, 2), (2, 3), (3, 4), (4, 5), (5, 0)] {
@@ -293,7 +293,7 @@ mod tests {
         for (u, v) in [(0, 2), (2, 1), (1, 3), (3, 5), (5, 4), (4, 0)] {
             half[tri(u, v)] += 0.5;
         }
-        assert!(separate(&tg, &half, CutFamilies::default()).is_empty());
+        assert!(separate(&tg, &half, CutFamilies::ALL).is_empty());
         assert_eq!(model.model.rows.len(), 6);
     }
 }

@@ -82,6 +82,26 @@ pub fn branch_and_cut(
     search(tg, tour, cuts, incumbent, limits, Some(CORE_PER_TERMINAL))
 }
 
+/// [`branch_and_cut`] with only the cuts listed in `in_lp` (indices in `cuts`) as rows of its
+/// first LP, the others in its pool: a search after a root starts from the root's binding cuts
+/// ([`RootLp::binding`]) and has the root's bound, where every cut found there made its LP
+/// (and each node's solve) several times larger.
+pub fn branch_and_cut_from(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    cuts: &mut Vec<Cut>,
+    in_lp: &[usize],
+    incumbent: Option<Vec<f64>>,
+    limits: &SearchLimits,
+) -> Result<BranchCutOutcome> {
+    let mut flags = vec![false; cuts.len()];
+    for &c in in_lp {
+        flags[c] = true;
+    }
+    let core = Some(CORE_PER_TERMINAL);
+    Search::new(tg, tour, cuts, flags, incumbent, limits, core)?.run()
+}
+
 /// [`branch_and_cut`] with the LP's first core of `core_per_terminal` columns a terminal
 /// (`None`: every column in the LP from the start).
 fn search(
@@ -92,7 +112,17 @@ fn search(
     limits: &SearchLimits,
     core_per_terminal: Option<usize>,
 ) -> Result<BranchCutOutcome> {
-    Search::new(tg, tour, cuts, incumbent, limits, core_per_terminal)?.run()
+    let every_cut = vec![true; cuts.len()];
+    Search::new(
+        tg,
+        tour,
+        cuts,
+        every_cut,
+        incumbent,
+        limits,
+        core_per_terminal,
+    )?
+    .run()
 }
 
 /// Why a search stopped before it was done.
@@ -144,6 +174,7 @@ impl<'a> Search<'a> {
         tg: &'a TerminalGraph,
         tour: &'a TourModel,
         cuts: &'a mut Vec<Cut>,
+        in_lp: Vec<bool>,
         incumbent: Option<Vec<f64>>,
         limits: &SearchLimits,
         core_per_terminal: Option<usize>,
@@ -152,11 +183,20 @@ impl<'a> Search<'a> {
         let integral_costs = costs.iter().all(|c| (c - c.round()).abs() <= 1e-9);
         let exactly_integral = super::safe_bound::exactly_integral(&costs);
         let core = core_columns(tg, tour, &costs, incumbent.as_deref(), core_per_terminal);
-        let lp = Lp::new(tg, tour, cuts, limits.threads, limits.deadline, core)?;
+        let lp = Lp::new(
+            tg,
+            tour,
+            cuts,
+            &in_lp,
+            limits.threads,
+            limits.deadline,
+            core,
+        )?;
         let cut = CutLp::new(
             tg,
             tour,
             cuts,
+            in_lp,
             lp,
             (limits.deadline, limits.memory_limit),
             limits.families,

@@ -23,7 +23,16 @@ fn without_limits(tg: &TerminalGraph, tour: &TourModel) -> BranchCutOutcome {
 fn pricing_reduced_costs_are_highs_reduced_costs() {
     let tg = random_tour(3, 25, true);
     let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-    let mut lp = Lp::new(&tg, &tour, &[], None, crate::cancel::Until::never(), None).unwrap();
+    let mut lp = Lp::new(
+        &tg,
+        &tour,
+        &[],
+        &[],
+        None,
+        crate::cancel::Until::never(),
+        None,
+    )
+    .unwrap();
     let LpResult::Optimal {
         objective,
         reduced,
@@ -107,7 +116,16 @@ fn a_root_stopped_before_its_cuts_are_done_keeps_the_bound_its_lp_proved() {
         // the root stops after one solve, with columns outside the core unpriced.
         let coefs = tour.model.dense_objective();
         let core = core_columns(&tg, &tour, &coefs, None, Some(2));
-        let lp = Lp::new(&tg, &tour, &[], None, crate::cancel::Until::never(), core).unwrap();
+        let lp = Lp::new(
+            &tg,
+            &tour,
+            &[],
+            &[],
+            None,
+            crate::cancel::Until::never(),
+            core,
+        )
+        .unwrap();
         let room = lp.bytes() + 4 * std::mem::size_of::<Node>() as u64;
         let limits = SearchLimits {
             memory_limit: Some(room),
@@ -157,4 +175,42 @@ fn a_memory_limit_stops_the_search_with_its_tour_and_bound() {
     let run = search(&tg, &tour, &mut Vec::new(), None, &ample, None).unwrap();
     assert_eq!(run.status, MilpStatus::Optimal);
     assert_eq!(run.objective, free.objective);
+}
+
+#[test]
+fn the_root_binding_cuts_alone_give_the_root_bound() {
+    let (mut dropped, mut needed) = (0, 0);
+    for seed in 0..10 {
+        let tg = random_tour(seed, 30, seed % 2 == 0);
+        let tour = compile(&tg, StageObjective::Distance, &[], &[]);
+        let root_only = SearchLimits {
+            node_limit: Some(1),
+            ..SearchLimits::default()
+        };
+        let mut cuts = Vec::new();
+        let run = search(&tg, &tour, &mut cuts, None, &root_only, None).unwrap();
+        let root = run.root.expect("a root LP");
+        let lp_value = |flags: &[bool]| {
+            let never = crate::cancel::Until::never();
+            let mut lp = Lp::new(&tg, &tour, &cuts, flags, None, never, None).unwrap();
+            match lp.solve().unwrap() {
+                LpResult::Optimal { objective, .. } => objective,
+                _ => panic!("seed {seed}: the LP of a complete graph is feasible"),
+            }
+        };
+        let mut binding = vec![false; cuts.len()];
+        for &c in &root.binding {
+            binding[c] = true;
+        }
+        let all = lp_value(&vec![true; cuts.len()]);
+        let tolerance = 1e-6 * all.abs().max(1.0);
+        assert!((all - root.objective).abs() <= tolerance, "seed {seed}");
+        assert!((lp_value(&binding) - all).abs() <= tolerance, "seed {seed}");
+        dropped += cuts.len() - root.binding.len();
+        if lp_value(&vec![false; cuts.len()]) < all - tolerance {
+            needed += 1;
+        }
+    }
+    assert!(dropped > 0, "every cut was binding");
+    assert!(needed > 0, "no root needed its cuts");
 }

@@ -42,7 +42,16 @@ fn dp_optimum(tg: &TerminalGraph) -> f64 {
 /// The LP of `tg`'s distance stage with `cuts`, solved: its value and duals.
 fn solved_lp(tg: &TerminalGraph, cuts: &[Cut]) -> (Lp, f64, Vec<f64>) {
     let tour = compile(tg, StageObjective::Distance, &[], &[]);
-    let mut lp = Lp::new(tg, &tour, cuts, None, crate::cancel::Until::never(), None).unwrap();
+    let mut lp = Lp::new(
+        tg,
+        &tour,
+        cuts,
+        &[],
+        None,
+        crate::cancel::Until::never(),
+        None,
+    )
+    .unwrap();
     let LpResult::Optimal {
         objective, duals, ..
     } = lp.solve().unwrap()

@@ -14,6 +14,17 @@ impl Lp {
             .count()
     }
 
+    /// The cuts whose rows have a nonzero dual in `duals` (the last solve's): the LP without
+    /// the other cut rows has the same optimum, as these duals stay feasible for its dual.
+    pub(super) fn binding_cuts(&self, duals: &[f64]) -> Vec<usize> {
+        self.cut_of
+            .iter()
+            .zip(duals)
+            .filter(|&(_, &y)| y != 0.0)
+            .filter_map(|(cut, _)| cut.as_ref().map(|c| c.cut))
+            .collect()
+    }
+
     /// Deletes the cut rows counted by [`Lp::aged_cuts`] from HiGHS's LP in place (its basis
     /// kept) and returns their cuts.
     pub(super) fn drop_aged(&mut self, age: u32) -> Result<Vec<usize>> {

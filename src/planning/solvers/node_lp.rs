@@ -37,6 +37,9 @@ pub struct RootLp {
     pub reduced: Vec<f64>,
     /// The same LP's safe bound ([`super::safe_bound`]), if it has one.
     pub safe: Option<SafeBound>,
+    /// The cuts (indices in the search's list) whose rows have a nonzero dual in this LP: with
+    /// them alone the LP has the same bound.
+    pub binding: Vec<usize>,
 }
 
 /// The branch and cut's LP with its cuts: the rows found so far (in the LP or deleted), and
@@ -126,19 +129,21 @@ enum Step {
 }
 
 impl<'a> CutLp<'a> {
-    /// The LP of `tour` with the rows of `cuts`, under `deadline` and `memory_limit`,
-    /// separating `families`.
+    /// The LP `lp` of `tour` with the rows of the `cuts` marked `in_lp` (the others in the
+    /// pool), under `deadline` and `memory_limit`, separating `families`.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         tg: &'a TerminalGraph,
         tour: &'a TourModel,
         cuts: &'a mut Vec<Cut>,
+        in_lp: Vec<bool>,
         lp: Lp,
         (deadline, memory_limit): (Until, Option<u64>),
         families: CutFamilies,
     ) -> Self {
         let index_of = cuts.iter().enumerate().map(|(i, c)| (c.key(), i)).collect();
         CutLp {
-            in_lp: vec![true; cuts.len()],
+            in_lp,
             tg,
             tour,
             cuts,
@@ -421,6 +426,7 @@ impl<'a> CutLp<'a> {
                 x: x.clone(),
                 reduced: reduced.clone(),
                 safe: safe.clone(),
+                binding: self.lp.binding_cuts(&duals),
             });
         }
         if prunes(objective) {

@@ -274,7 +274,7 @@ mod tests {
             let first = index_order_tour(&tg);
             let core = core_columns(&tg, &tour, &costs, Some(&first), Some(2));
             let never = crate::cancel::Until::never();
-            let mut lp = Lp::new(&tg, &tour, &cuts, None, never, core).unwrap();
+            let mut lp = Lp::new(&tg, &tour, &cuts, &[], None, never, core).unwrap();
             let Ok(LpResult::Optimal { duals, .. }) = lp.solve() else {
                 panic!("seed {seed}: the core LP with the index-order tour is feasible");
             };

@@ -11,7 +11,9 @@
 //! incumbent is good: with many Pareto pieces per pair, a search started from a poor tour
 //! solves most of its LPs over columns that a good tour would have fixed at zero.
 
-use super::branch_cut::{branch_and_cut, BranchCutOutcome, RootLp, SearchLimits};
+use super::branch_cut::{
+    branch_and_cut, branch_and_cut_from, BranchCutOutcome, RootLp, SearchLimits,
+};
 use super::certificate::Certification;
 use super::directed::add_down;
 use super::highs::MilpStatus;
@@ -32,7 +34,8 @@ const GROWTH: usize = 4;
 /// [`branch_and_cut`] over the columns of small root reduced cost first (see the module
 /// documentation), the `first` of least reduced cost to begin with (none with at most twice
 /// that many columns); the outcome is that of the whole model, with its root LP. `tour` is the
-/// model without cuts; each search starts with every cut in `cuts` and adds the ones it finds.
+/// model without cuts; the root's search starts with every cut in `cuts`, the searches after
+/// it with the root's binding cuts (the others in their pool), and each adds the ones it finds.
 /// `polish`, given the root LP, may return a feasible tour (column values): the better of it
 /// and the root's incumbent goes on.
 #[allow(clippy::too_many_arguments)]
@@ -101,7 +104,7 @@ pub fn branch_and_cut_restricted(
                 .zip(&restricted.model.columns)
                 .all(|(v, c)| *v <= c.upper)
         });
-        let mut run = branch_and_cut(tg, &restricted, cuts, start, limits)?;
+        let mut run = branch_and_cut_from(tg, &restricted, cuts, &root.binding, start, limits)?;
         nodes += run.nodes;
         match (run.status, run.objective) {
             (MilpStatus::Optimal, Some(v)) => {
@@ -140,7 +143,7 @@ pub fn branch_and_cut_restricted(
             _ => return Ok(whole(run, nodes, root)),
         }
     }
-    let full = branch_and_cut(tg, tour, cuts, best, limits)?;
+    let full = branch_and_cut_from(tg, tour, cuts, &root.binding, best, limits)?;
     let root = full.root.clone().unwrap_or(root);
     let nodes = nodes + full.nodes;
     Ok(whole(full, nodes, root))

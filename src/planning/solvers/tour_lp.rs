@@ -148,11 +148,14 @@ pub(super) fn core_columns(
 }
 
 impl Lp {
-    /// The LP of `tour`, holding the columns of `core` (every column without one).
+    /// The LP of `tour` with a row for each of the `cuts` marked `in_lp` (a cut without a
+    /// flag, past its end, has one), holding the columns of `core` (every column without one).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         tg: &TerminalGraph,
         tour: &TourModel,
         cuts: &[Cut],
+        in_lp: &[bool],
         threads: Option<u32>,
         deadline: Until,
         core: Option<Vec<bool>>,
@@ -210,9 +213,7 @@ impl Lp {
             .unwrap_or(m.rows.len());
         for (i, row) in m.rows.iter().enumerate() {
             if i == caps_from {
-                for (k, cut) in cuts.iter().enumerate() {
-                    lp.push_cut_row(tg, cut, k);
-                }
+                lp.push_cut_rows(tg, cuts, in_lp);
             }
             let terms = row.terms.iter().map(|&(c, a)| (c.0, a)).collect();
             let (lo, hi) = match row.sense {
@@ -225,12 +226,19 @@ impl Lp {
             lp.age.push(0);
         }
         if caps_from == m.rows.len() {
-            for (k, cut) in cuts.iter().enumerate() {
-                lp.push_cut_row(tg, cut, k);
-            }
+            lp.push_cut_rows(tg, cuts, in_lp);
         }
         lp.rebuild()?;
         Ok(lp)
+    }
+
+    /// Appends the rows of the `cuts` marked `in_lp` (or past its end) to `rows`.
+    fn push_cut_rows(&mut self, tg: &TerminalGraph, cuts: &[Cut], in_lp: &[bool]) {
+        for (k, cut) in cuts.iter().enumerate() {
+            if in_lp.get(k).copied().unwrap_or(true) {
+                self.push_cut_row(tg, cut, k);
+            }
+        }
     }
 
     /// Appends cut `index`'s row to `rows` (not to HiGHS), with terms on the core's columns.
