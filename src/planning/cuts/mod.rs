@@ -107,8 +107,11 @@ pub struct CutFamilies {
 impl Default for CutFamilies {
     fn default() -> Self {
         CutFamilies {
+            fast_blossoms: true,
             exact_blossoms: false,
-            ..CutFamilies::ALL
+            block_combs: true,
+            tightening: true,
+            local_cuts: true,
         }
     }
 }
