@@ -131,7 +131,6 @@ enum Step {
 impl<'a> CutLp<'a> {
     /// The LP `lp` of `tour` with the rows of the `cuts` marked `in_lp` (the others in the
     /// pool), under `deadline` and `memory_limit`, separating `families`.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         tg: &'a TerminalGraph,
         tour: &'a TourModel,

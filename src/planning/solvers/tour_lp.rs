@@ -150,7 +150,6 @@ pub(super) fn core_columns(
 impl Lp {
     /// The LP of `tour` with a row for each of the `cuts` marked `in_lp` (a cut without a
     /// flag, past its end, has one), holding the columns of `core` (every column without one).
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn new(
         tg: &TerminalGraph,
         tour: &TourModel,
