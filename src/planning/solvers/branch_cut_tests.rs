@@ -19,20 +19,23 @@ fn without_limits(tg: &TerminalGraph, tour: &TourModel) -> BranchCutOutcome {
     .unwrap()
 }
 
+/// The LP of `tour` with the rows of the `cuts` marked `in_lp`, on `core`, without a deadline.
+fn lp_with(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    cuts: &[Cut],
+    in_lp: &[bool],
+    core: Option<Vec<bool>>,
+) -> Lp {
+    let never = crate::cancel::Until::never();
+    Lp::new(tg, tour, cuts, in_lp, None, never, core).unwrap()
+}
+
 #[test]
 fn pricing_reduced_costs_are_highs_reduced_costs() {
     let tg = random_tour(3, 25, true);
     let tour = compile(&tg, StageObjective::Distance, &[], &[]);
-    let mut lp = Lp::new(
-        &tg,
-        &tour,
-        &[],
-        &[],
-        None,
-        crate::cancel::Until::never(),
-        None,
-    )
-    .unwrap();
+    let mut lp = lp_with(&tg, &tour, &[], &[], None);
     let LpResult::Optimal {
         objective,
         reduced,
@@ -116,16 +119,7 @@ fn a_root_stopped_before_its_cuts_are_done_keeps_the_bound_its_lp_proved() {
         // the root stops after one solve, with columns outside the core unpriced.
         let coefs = tour.model.dense_objective();
         let core = core_columns(&tg, &tour, &coefs, None, Some(2));
-        let lp = Lp::new(
-            &tg,
-            &tour,
-            &[],
-            &[],
-            None,
-            crate::cancel::Until::never(),
-            core,
-        )
-        .unwrap();
+        let lp = lp_with(&tg, &tour, &[], &[], core);
         let room = lp.bytes() + 4 * std::mem::size_of::<Node>() as u64;
         let limits = SearchLimits {
             memory_limit: Some(room),
@@ -191,8 +185,7 @@ fn the_root_binding_cuts_alone_give_the_root_bound() {
         let run = search(&tg, &tour, &mut cuts, None, &root_only, None).unwrap();
         let root = run.root.expect("a root LP");
         let lp_value = |flags: &[bool]| {
-            let never = crate::cancel::Until::never();
-            let mut lp = Lp::new(&tg, &tour, &cuts, flags, None, never, None).unwrap();
+            let mut lp = lp_with(&tg, &tour, &cuts, flags, None);
             match lp.solve().unwrap() {
                 LpResult::Optimal { objective, .. } => objective,
                 _ => panic!("seed {seed}: the LP of a complete graph is feasible"),
