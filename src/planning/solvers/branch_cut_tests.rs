@@ -3,7 +3,7 @@
 use super::*;
 use crate::planning::model::formulation::{Cap, Criterion, StageObjective};
 use crate::planning::model::tour::compile;
-use crate::planning::solvers::test_tours::{index_order_tour, random_tour};
+use crate::planning::solvers::test_tours::{index_order_tour, lp_with, random_tour};
 use crate::planning::solvers::tour_lp::LpResult;
 
 /// The search over every column from the start, without a limit or a first tour.
@@ -17,18 +17,6 @@ fn without_limits(tg: &TerminalGraph, tour: &TourModel) -> BranchCutOutcome {
         None,
     )
     .unwrap()
-}
-
-/// The LP of `tour` with the rows of the `cuts` marked `in_lp`, on `core`, without a deadline.
-fn lp_with(
-    tg: &TerminalGraph,
-    tour: &TourModel,
-    cuts: &[Cut],
-    in_lp: &[bool],
-    core: Option<Vec<bool>>,
-) -> Lp {
-    let never = crate::cancel::Until::never();
-    Lp::new(tg, tour, cuts, in_lp, None, never, core).unwrap()
 }
 
 #[test]

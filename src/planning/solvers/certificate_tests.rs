@@ -6,7 +6,7 @@
 use super::super::branch_cut::{branch_and_cut, SearchLimits};
 use super::super::highs::MilpStatus;
 use super::super::safe_bound::certifies;
-use super::super::test_tours::random_tour;
+use super::super::test_tours::{lp_with, random_tour};
 use super::super::tour_lp::{Lp, LpResult};
 use crate::algo::held_karp::held_karp;
 use crate::planning::cuts::Cut;
@@ -42,16 +42,7 @@ fn dp_optimum(tg: &TerminalGraph) -> f64 {
 /// The LP of `tg`'s distance stage with `cuts`, solved: its value and duals.
 fn solved_lp(tg: &TerminalGraph, cuts: &[Cut]) -> (Lp, f64, Vec<f64>) {
     let tour = compile(tg, StageObjective::Distance, &[], &[]);
-    let mut lp = Lp::new(
-        tg,
-        &tour,
-        cuts,
-        &[],
-        None,
-        crate::cancel::Until::never(),
-        None,
-    )
-    .unwrap();
+    let mut lp = lp_with(tg, &tour, cuts, &vec![true; cuts.len()], None);
     let LpResult::Optimal {
         objective, duals, ..
     } = lp.solve().unwrap()

@@ -251,8 +251,8 @@ impl Lp {
 #[cfg(test)]
 mod tests {
     use super::super::branch_cut::{branch_and_cut, SearchLimits};
-    use super::super::test_tours::{index_order_tour, random_tour};
-    use super::super::tour_lp::{core_columns, Lp, LpResult};
+    use super::super::test_tours::{index_order_tour, lp_with, random_tour};
+    use super::super::tour_lp::{core_columns, LpResult};
     use crate::planning::model::formulation::StageObjective;
     use crate::planning::model::tour::compile;
     use rand::{Rng, SeedableRng};
@@ -273,8 +273,7 @@ mod tests {
             let costs = tour.model.dense_objective();
             let first = index_order_tour(&tg);
             let core = core_columns(&tg, &tour, &costs, Some(&first), Some(2));
-            let never = crate::cancel::Until::never();
-            let mut lp = Lp::new(&tg, &tour, &cuts, &[], None, never, core).unwrap();
+            let mut lp = lp_with(&tg, &tour, &cuts, &vec![true; cuts.len()], core);
             let Ok(LpResult::Optimal { duals, .. }) = lp.solve() else {
                 panic!("seed {seed}: the core LP with the index-order tour is feasible");
             };

@@ -1,7 +1,10 @@
 //! Random tour instances for the solvers' tests.
 
+use super::tour_lp::Lp;
 use crate::algo::Lex;
 use crate::mission::Mission;
+use crate::planning::cuts::Cut;
+use crate::planning::model::tour::TourModel;
 use crate::planning::reduction::terminal_graph::TerminalGraph;
 use rand::{Rng, SeedableRng};
 
@@ -25,6 +28,19 @@ pub(crate) fn random_tour(seed: u64, n: usize, closed: bool) -> TerminalGraph {
     let end = if closed { all[0] } else { all[n - 1] };
     let m = Mission::new(all[0], end, all.clone());
     TerminalGraph::cheapest(&g, &m, |e| Lex(g.distance(e), g.preference(e)))
+}
+
+/// The LP of `tour` with the rows of the `cuts` marked `in_lp`, on `core` (every column
+/// without one), without a deadline.
+pub(super) fn lp_with(
+    tg: &TerminalGraph,
+    tour: &TourModel,
+    cuts: &[Cut],
+    in_lp: &[bool],
+    core: Option<Vec<bool>>,
+) -> Lp {
+    let never = crate::cancel::Until::never();
+    Lp::new(tg, tour, cuts, in_lp, None, never, core).unwrap()
 }
 
 /// The column values of the tour through the terminals in index order: a poor tour, on

@@ -148,8 +148,8 @@ pub(super) fn core_columns(
 }
 
 impl Lp {
-    /// The LP of `tour` with a row for each of the `cuts` marked `in_lp` (a cut without a
-    /// flag, past its end, has one), holding the columns of `core` (every column without one).
+    /// The LP of `tour` with a row for each of the `cuts` marked `in_lp` (one flag a cut),
+    /// holding the columns of `core` (every column without one).
     pub(super) fn new(
         tg: &TerminalGraph,
         tour: &TourModel,
@@ -231,12 +231,11 @@ impl Lp {
         Ok(lp)
     }
 
-    /// Appends the rows of the `cuts` marked `in_lp` (or past its end) to `rows`.
+    /// Appends the rows of the `cuts` marked `in_lp` to `rows`.
     fn push_cut_rows(&mut self, tg: &TerminalGraph, cuts: &[Cut], in_lp: &[bool]) {
-        for (k, cut) in cuts.iter().enumerate() {
-            if in_lp.get(k).copied().unwrap_or(true) {
-                self.push_cut_row(tg, cut, k);
-            }
+        assert_eq!(cuts.len(), in_lp.len(), "one flag a cut");
+        for (k, (cut, _)) in cuts.iter().zip(in_lp).enumerate().filter(|(_, c)| *c.1) {
+            self.push_cut_row(tg, cut, k);
         }
     }
 
