@@ -1,13 +1,15 @@
-//! A good tour fast, for an upper bound: nearest neighbour, then 2-opt and Or-opt moves to a
-//! local optimum, then iterated local search with local double-bridge kicks and
-//! Lin-Kernighan and Or-opt moves on neighbour lists ([`super::neighbour_ils`]), then the full
-//! moves once more. A heuristic: no
-//! optimality claim. Costs are a symmetric closure; the order starts at node 0 and, for a
-//! path, ends at a fixed node.
+//! A good tour fast, for an upper bound: nearest neighbour and full 2-opt and Or-opt passes
+//! (above [`FULL_PASSES_UP_TO`] nodes the greedy-edge tour, [`super::greedy_tour`], instead),
+//! then iterated local search with double-bridge kicks and Lin-Kernighan and Or-opt moves on
+//! neighbour lists ([`super::neighbour_ils`]), then the full passes again. A heuristic: no
+//! optimality claim.
+//! Costs are a symmetric closure; the order starts at node 0 and, for a path, ends at a fixed
+//! node.
 //!
-//! Complexity: `O(n^2)` per improving full pass; `kicks` kicks of a few local moves each.
-//! Deterministic for a given `seed`.
+//! Complexity: `O(n^2)` for the lists and for each improving full pass; `kicks` kicks of a few
+//! local moves each. Deterministic for a given `seed`.
 
+use super::greedy_tour::greedy_order;
 use super::neighbour_ils::{improve_cycle, nearest_lists};
 
 /// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
@@ -36,9 +38,21 @@ pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f
 /// to 2 % (fl417, pr439), the best of several much less.
 pub const SEARCHES: usize = 8;
 
-/// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): nearest
-/// neighbour, 2-opt and Or-opt, then `kicks` local double-bridge kicks, shared by
-/// [`SEARCHES`] searches in parallel, stopping early at `until` (deterministic without it).
+/// Nodes up to which the search starts from nearest neighbour and full 2-opt and Or-opt
+/// passes and ends with the passes on each search's tour. The passes cost `O(n^2)` each and
+/// `O(n)` of them from nearest neighbour (under a second on 1,002 cities, 18 s on 2,392);
+/// above this the search starts from the greedy-edge tour and passes once on the best.
+/// Measured (40 kicks a node, three seeds each): on d1291, rl1304, fl1577 and d1655 the greedy
+/// start left 0.33 % above the optimum on average, nearest neighbour with the passes 0.80 %;
+/// on pr1002 the passes' start reached the optimum on all three seeds, the greedy one 0.22 %
+/// above. Three times the kicks did not close those gaps (d1291, u1817, rl1889: under 0.01 %
+/// of the length gained).
+pub const FULL_PASSES_UP_TO: usize = 1200;
+
+/// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): the start
+/// of [`FULL_PASSES_UP_TO`], then `kicks` double-bridge kicks shared by [`SEARCHES`]
+/// searches in parallel, stopping early at `until` (deterministic without it), then full
+/// 2-opt and Or-opt.
 pub fn good_order(
     n: usize,
     ends: Ends,
@@ -50,9 +64,19 @@ pub fn good_order(
     if n <= 3 {
         return trivial(n, ends);
     }
-    let mut order = nearest_neighbour(n, ends, &cost);
-    improve(&mut order, ends, &cost, until);
-    let lists = nearest_lists(&order, &cost);
+    let all: Vec<usize> = (0..n).collect();
+    let lists = nearest_lists(&all, &cost);
+    let order = if n <= FULL_PASSES_UP_TO {
+        let mut order = nearest_neighbour(n, ends, &cost);
+        improve(&mut order, ends, &cost, until);
+        order
+    } else {
+        let end = match ends {
+            Ends::Cycle => None,
+            Ends::Path { end } => Some(end),
+        };
+        greedy_order(&lists, &cost, end)
+    };
     improve_order(&order, ends, &cost, &lists, kicks, seed, until)
 }
 
@@ -76,6 +100,8 @@ pub fn improve_order(
         Ends::Path { end } => Some((end, 0)),
     };
     let per_search = kicks.div_ceil(SEARCHES);
+    // The full passes on each search's tour, or on the best only (see FULL_PASSES_UP_TO).
+    let each_passes = order.len() <= FULL_PASSES_UP_TO;
     let searched: Vec<(f64, Vec<usize>)> = (0..SEARCHES as u64)
         .into_par_iter()
         .map(|i| {
@@ -86,17 +112,23 @@ pub fn improve_order(
                     found[1..].reverse(); // 0, end, ..., x -> 0, x, ..., end
                 }
             }
-            improve(&mut found, ends, cost, until);
+            if each_passes {
+                improve(&mut found, ends, cost, until);
+            }
             (order_cost(&found, ends, cost), found)
         })
         .collect();
     // The first of the least cost: the same whatever order the threads finish in.
     let given = (order_cost(order, ends, cost), order.to_vec());
-    std::iter::once(given)
+    let mut best = std::iter::once(given)
         .chain(searched)
         .reduce(|best, next| if next.0 < best.0 { next } else { best })
         .map(|(_, o)| o)
-        .expect("at least the given order")
+        .expect("at least the given order");
+    if !each_passes {
+        improve(&mut best, ends, cost, until);
+    }
+    best
 }
 
 fn trivial(n: usize, ends: Ends) -> Vec<usize> {

@@ -4,6 +4,7 @@ pub mod blocks;
 pub mod cost;
 pub mod dijkstra;
 pub mod gomory_hu;
+pub mod greedy_tour;
 pub mod held_karp;
 pub mod indexed_heap;
 pub mod label_budget;
