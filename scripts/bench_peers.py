@@ -290,7 +290,8 @@ def with_tsplib(text, section):
 def lkh_main(args):
     """`--only lkh [--min-nodes N] [--max-nodes N] [--from-log LOG[,LOG]]`: the LKH-3 section
     alone, solved (its rows logged to target/peers/lkh-log-MIN-MAX.jsonl) or rewritten from
-    the logs of runs."""
+    the logs of runs. A solved size range replaces the section's rows in that range and keeps
+    the others, each with the build that measured it."""
     import peer_lkh
     value = lambda flag, default: args[args.index(flag) + 1] if flag in args else default
     min_nodes, max_nodes = int(value("--min-nodes", 0)), int(value("--max-nodes", 2392))
@@ -303,6 +304,9 @@ def lkh_main(args):
             rows = peer_lkh.run(AGV, TSPLIB_DIR, min_nodes, max_nodes, log)
     out = "results/bench-peers.md"
     old = open(out).read()
+    if "--from-log" not in args:
+        kept = [r for r in peer_lkh.rows_from_section(old) if not min_nodes <= r["nodes"] <= max_nodes]
+        rows = sorted(kept + rows, key=lambda r: (r["nodes"], r["name"]))
     open(out, "w").write(with_section(old, peer_lkh.section(rows, written_by("python3 scripts/bench_peers.py --only lkh"))))
     print("wrote " + out)
 

@@ -19,6 +19,7 @@ solve the same problem. LKH runs in this process on one core; agvplan uses both.
 """
 import json
 import os
+import re
 import subprocess
 import time
 
@@ -156,11 +157,15 @@ def section(rows, written_by):
                      f"{fmt(r['agv_first'])} | {excess(r['agv_first'], opt)} | {secs(r['agv_first_secs'])} | "
                      f"{r['agv_status']} | {r['lkh_one']} | {excess(r['lkh_one'], opt)} | {secs(r['lkh_one_secs'])} | "
                      f"{r['lkh_best']} | {r['lkh_runs']} | {'yes' if r['lkh_best'] <= opt else 'no'} | {secs(r['lkh_best_secs'])} |")
-    # The binaries that measured the rows (a row of a run before this field: commit 7fa0571).
-    builds = {}
+    # The binaries that measured the rows, one entry a run of consecutive rows (a row of a run
+    # before this field: commit 7fa0571); rows_from_section reads them back.
+    builds = []
     for r in rows:
-        builds.setdefault(r.get("agvplan", "agvplan 0.2.0 (commit 7fa0571895fe)"), []).append(r["name"])
-    lines[2] += " Measured with " + "; ".join(f"{b}: {len(n)} instances ({n[0]} to {n[-1]})" for b, n in builds.items()) + "."
+        build = r.get("agvplan", "agvplan 0.2.0 (commit 7fa0571895fe)")
+        if not builds or builds[-1][0] != build:
+            builds.append((build, []))
+        builds[-1][1].append(r["name"])
+    lines[2] += " Measured with " + "; ".join(f"{b}: {len(n)} instances ({n[0]} to {n[-1]})" for b, n in builds) + "."
     firsts = [r for r in rows if r["agv_first"] is not None]
     mean = lambda xs: sum(xs) / max(len(xs), 1)
     lines += ["", f"Mean excess over {len(firsts)} instances: agvplan's first tour "
@@ -170,6 +175,34 @@ def section(rows, written_by):
               f"within {TIME_LIMIT} s; agvplan's first tour is optimal on "
               f"{sum(r['agv_first'] is not None and r['agv_first'] <= r['optimum'] for r in rows)}."]
     return "\n".join(lines) + "\n"
+
+
+def rows_from_section(text):
+    """The rows of the section in `text` (results/bench-peers.md), each with the build that
+    measured it, as `section` wrote them: a run of a size range keeps the rows outside it."""
+    start = text.find("## TSPLIB tours: LKH-3")
+    if start < 0:
+        return []
+    body = text[start:].split("\n## ")[0]
+    measured = re.search(r"Measured with (.*)\.\n", body)
+    builds = []
+    for build, count in re.findall(r"(.+?): (\d+) instances \(\S+ to \S+\)(?:; |$)", measured.group(1) if measured else ""):
+        builds += [build] * int(count)
+    number = lambda v, kind: None if v == "-" else kind(v)
+    rows = []
+    for line in body.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 16 or not cells[1].isdigit():
+            continue
+        rows.append({"name": cells[0], "nodes": int(cells[1]), "closure": cells[2] == "yes",
+                     "optimum": int(cells[3]), "optimum_from": cells[4], "agv_first": number(cells[5], int),
+                     "agv_first_secs": number(cells[7], float), "agv_status": cells[8],
+                     "lkh_one": int(cells[9]), "lkh_one_secs": float(cells[11]), "lkh_best": int(cells[12]),
+                     "lkh_runs": int(cells[13]), "lkh_best_secs": float(cells[15])})
+    if len(builds) != len(rows):
+        raise SystemExit(f"results/bench-peers.md: the LKH-3 section names builds for {len(builds)} rows, "
+                         f"its table has {len(rows)}")
+    return [{**r, "agvplan": b} for r, b in zip(rows, builds)]
 
 
 def run(agv, tsplib_dir, min_nodes, max_nodes, log):
