@@ -319,16 +319,25 @@ impl<C: Fn(usize, usize) -> f64> Cycle<'_, C> {
     }
 }
 
-/// Each node's `NEIGHBOURS` cheapest other nodes of `order`, cheapest first (indexed by
-/// node; empty for nodes not in `order`). `O(n^2 log n)`.
+/// Each node's `NEIGHBOURS` cheapest other nodes of `order`, cheapest first, ties by index
+/// (indexed by node; empty for nodes not in `order`). `O(n^2)`: each node's costs are
+/// computed once and only the `NEIGHBOURS` cheapest sorted.
 pub fn nearest_lists(order: &[usize], cost: &impl Fn(usize, usize) -> f64) -> Vec<Vec<usize>> {
     let size = order.iter().max().map_or(0, |&m| m + 1);
     let mut lists: Vec<Vec<usize>> = vec![Vec::new(); size];
+    let by_cost = |x: &(f64, usize), y: &(f64, usize)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
     for &v in order {
-        let mut others: Vec<usize> = order.iter().copied().filter(|&u| u != v).collect();
-        others.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)).then(a.cmp(&b)));
-        others.truncate(NEIGHBOURS);
-        lists[v] = others;
+        let mut others: Vec<(f64, usize)> = order
+            .iter()
+            .filter(|&&u| u != v)
+            .map(|&u| (cost(v, u), u))
+            .collect();
+        if others.len() > NEIGHBOURS {
+            others.select_nth_unstable_by(NEIGHBOURS - 1, by_cost);
+            others.truncate(NEIGHBOURS);
+        }
+        others.sort_unstable_by(by_cost);
+        lists[v] = others.into_iter().map(|(_, u)| u).collect();
     }
     lists
 }
@@ -431,6 +440,23 @@ mod tests {
         (0..n)
             .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
             .collect()
+    }
+
+    #[test]
+    fn nearest_lists_are_the_cheapest_sorted_with_ties_by_index() {
+        let pts = random_points(60, 3);
+        // Rounded to whole units: many ties, broken by index.
+        let cost = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1).round();
+        let order: Vec<usize> = (0..60).rev().collect();
+        let lists = nearest_lists(&order, &cost);
+        for v in 0..60 {
+            let mut all: Vec<usize> = (0..60).filter(|&u| u != v).collect();
+            all.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)).then(a.cmp(&b)));
+            all.truncate(NEIGHBOURS);
+            assert_eq!(lists[v], all, "node {v}");
+        }
+        // Fewer nodes than a list holds: every other node.
+        assert_eq!(nearest_lists(&[4, 2, 9], &cost)[2].len(), 2);
     }
 
     #[test]
