@@ -449,12 +449,13 @@ mod tests {
         let cost = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1).round();
         let order: Vec<usize> = (0..60).rev().collect();
         let lists = nearest_lists(&order, &cost);
-        for v in 0..60 {
+        for (v, list) in lists.iter().enumerate() {
             let mut all: Vec<usize> = (0..60).filter(|&u| u != v).collect();
             all.sort_by(|&a, &b| cost(v, a).total_cmp(&cost(v, b)).then(a.cmp(&b)));
             all.truncate(NEIGHBOURS);
-            assert_eq!(lists[v], all, "node {v}");
+            assert_eq!(list, &all, "node {v}");
         }
+        assert_eq!(lists.len(), 60);
         // Fewer nodes than a list holds: every other node.
         assert_eq!(nearest_lists(&[4, 2, 9], &cost)[2].len(), 2);
     }
