@@ -7,6 +7,8 @@
 //!
 //! Complexity: `O(m log m)` for the `m` candidate edges, then `O(n)` a join.
 
+use petgraph::unionfind::UnionFind;
+
 /// A cycle through every node of `lists` (indexed by node, each a node's candidate
 /// neighbours), node 0 first; with `end`, the edge `(0, end)` is taken first and the order
 /// ends at `end` (a path from 0). Ties are broken by node index: deterministic.
@@ -59,12 +61,12 @@ pub fn greedy_order(
     order
 }
 
-/// Paths under construction: each node's (at most two) neighbours and its fragment's
-/// representative (union-find with path halving).
+/// Paths under construction: each node's (at most two) neighbours and its fragment (a
+/// union-find).
 struct Fragments {
     neighbours: Vec<[usize; 2]>,
     degree: Vec<usize>,
-    root: Vec<usize>,
+    sets: UnionFind<usize>,
     joined: usize,
 }
 
@@ -73,26 +75,17 @@ impl Fragments {
         Self {
             neighbours: vec![[usize::MAX; 2]; n],
             degree: vec![0; n],
-            root: (0..n).collect(),
+            sets: UnionFind::new(n),
             joined: 0,
         }
     }
 
-    fn find(&mut self, mut v: usize) -> usize {
-        while self.root[v] != v {
-            self.root[v] = self.root[self.root[v]];
-            v = self.root[v];
-        }
-        v
-    }
-
     fn can_join(&mut self, a: usize, b: usize) -> bool {
-        self.degree[a] < 2 && self.degree[b] < 2 && self.find(a) != self.find(b)
+        self.degree[a] < 2 && self.degree[b] < 2 && self.sets.find_mut(a) != self.sets.find_mut(b)
     }
 
     fn join(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        self.root[ra] = rb;
+        self.sets.union(a, b);
         for (u, v) in [(a, b), (b, a)] {
             self.neighbours[u][self.degree[u]] = v;
             self.degree[u] += 1;
@@ -124,10 +117,10 @@ impl Fragments {
         while self.joined < n - 1 {
             let a = (0..n).find(|&v| self.degree[v] < 2).expect("a free end");
             let far = self.other_end(a);
-            let home = self.find(a);
+            let home = self.sets.find_mut(a);
             let mut nearest: Option<(f64, usize)> = None;
             for v in 0..n {
-                if self.degree[v] < 2 && self.find(v) != home {
+                if self.degree[v] < 2 && self.sets.find_mut(v) != home {
                     let c = cost(far, v);
                     if nearest.is_none_or(|(best, _)| c < best) {
                         nearest = Some((c, v));

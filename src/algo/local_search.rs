@@ -24,6 +24,16 @@ pub enum Ends {
     },
 }
 
+impl Ends {
+    /// The path's last node; `None` for a cycle.
+    pub fn end(self) -> Option<usize> {
+        match self {
+            Ends::Cycle => None,
+            Ends::Path { end } => Some(end),
+        }
+    }
+}
+
 /// Cost of an order (node 0 first), including the closing step of a cycle.
 pub fn order_cost(order: &[usize], ends: Ends, cost: &impl Fn(usize, usize) -> f64) -> f64 {
     let mut c: f64 = order.windows(2).map(|w| cost(w[0], w[1])).sum();
@@ -71,11 +81,7 @@ pub fn good_order(
         improve(&mut order, ends, &cost, until);
         order
     } else {
-        let end = match ends {
-            Ends::Cycle => None,
-            Ends::Path { end } => Some(end),
-        };
-        greedy_order(&lists, &cost, end)
+        greedy_order(&lists, &cost, ends.end())
     };
     improve_order(&order, ends, &cost, &lists, kicks, seed, until)
 }
@@ -94,11 +100,8 @@ pub fn improve_order(
     until: crate::cancel::Until,
 ) -> Vec<usize> {
     use rayon::prelude::*;
-    let fixed = match ends {
-        Ends::Cycle => None,
-        // The path's closing step (end, 0) stays: the cycle less it is the path.
-        Ends::Path { end } => Some((end, 0)),
-    };
+    // The path's closing step (end, 0) stays: the cycle less it is the path.
+    let fixed = ends.end().map(|end| (end, 0));
     let per_search = kicks.div_ceil(SEARCHES);
     // The full passes on each search's tour, or on the best only (see FULL_PASSES_UP_TO).
     let each_passes = order.len() <= FULL_PASSES_UP_TO;
@@ -143,10 +146,7 @@ fn trivial(n: usize, ends: Ends) -> Vec<usize> {
 }
 
 fn nearest_neighbour(n: usize, ends: Ends, cost: &impl Fn(usize, usize) -> f64) -> Vec<usize> {
-    let end = match ends {
-        Ends::Path { end } => Some(end),
-        Ends::Cycle => None,
-    };
+    let end = ends.end();
     let mut seen = vec![false; n];
     seen[0] = true;
     if let Some(e) = end {

@@ -177,10 +177,7 @@ impl OneTrees {
         }
         // Node 0's two edges: the closing step of a path and its cheapest other edge, or
         // the two cheapest edges of a cycle.
-        let forced = match self.ends {
-            Ends::Cycle => None,
-            Ends::Path { end } => Some(end),
-        };
+        let forced = self.ends.end();
         let (mut first, mut second) = ((f64::INFINITY, 0), (f64::INFINITY, 0));
         for u in 1..n {
             if Some(u) == forced {
