@@ -223,7 +223,7 @@ pub struct PlanArgs {
     pub no_lp_bound: bool,
     /// Cut families of the reduced engine's branch and cut, comma-separated: subtours (always
     /// separated), fast-blossoms, exact-blossoms, block-combs, tightening, local-cuts; default
-    /// (all but exact blossoms) or all.
+    /// or all (both every family).
     #[arg(long, default_value = "default", value_parser = parse_cuts)]
     pub cuts: CutFamilies,
     /// Print one JSON object instead of the summary.

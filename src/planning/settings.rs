@@ -157,7 +157,7 @@ pub struct SolveSettings {
     #[serde(skip)]
     pub cancel: Option<CancelToken>,
     /// The cut families the reduced engine's branch and cut separates beyond subtours.
-    /// Default: [`CutFamilies::default`] (all but exact blossoms).
+    /// Default: [`CutFamilies::default`] (every family).
     pub cuts: CutFamilies,
 }
 

@@ -84,10 +84,10 @@ impl Cut {
 /// Which cut families the branch and cut separates beyond subtour elimination (always on:
 /// without it the LP bounds nothing).
 ///
-/// Defaults: every family on but exact blossoms (see `formulations/README.md`, "Cut
-/// families at the root", for what each closes and costs): at the root they close a little
-/// more of the gap in far more time, and every node's LP then carries their rows (pr1002
-/// proven in 70 s without them, not in 600 s with them; rat195 in 2.8 s against 11.6 s).
+/// Defaults: every family on (see `formulations/README.md`, "Cut families at the root", for
+/// what each closes and costs). Exact blossoms stop at the root once they tail off (the
+/// branch and cut's `EXACT_TAIL_ROUNDS`): run to the end of the root, they kept pr1002's
+/// root from ending within 600 s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct CutFamilies {
     /// Padberg and Hong's blossom heuristic ([`fast_blossom`]).
@@ -108,7 +108,7 @@ impl Default for CutFamilies {
     fn default() -> Self {
         CutFamilies {
             fast_blossoms: true,
-            exact_blossoms: false,
+            exact_blossoms: true,
             block_combs: true,
             tightening: true,
             local_cuts: true,
@@ -136,8 +136,8 @@ impl CutFamilies {
     };
 
     /// The families named in `text`, comma-separated, from `subtours`, `fast-blossoms`,
-    /// `exact-blossoms`, `block-combs`, `tightening`, `local-cuts`, `default` (all but exact
-    /// blossoms) and `all` (subtours are always separated; `subtours` alone turns the others
+    /// `exact-blossoms`, `block-combs`, `tightening`, `local-cuts`, `default` and `all` (both
+    /// every family; subtours are always separated, and `subtours` alone turns the others
     /// off).
     ///
     /// ```
@@ -145,7 +145,7 @@ impl CutFamilies {
     /// let only_fast = CutFamilies::parse("subtours,fast-blossoms").unwrap();
     /// assert!(only_fast.fast_blossoms && !only_fast.exact_blossoms);
     /// assert_eq!(CutFamilies::parse("default").unwrap(), CutFamilies::default());
-    /// assert!(CutFamilies::parse("default,exact-blossoms").unwrap() == CutFamilies::ALL);
+    /// assert_eq!(CutFamilies::parse("all").unwrap(), CutFamilies::ALL);
     /// assert!(CutFamilies::parse("odd-cycles").is_err());
     /// ```
     pub fn parse(text: &str) -> Result<CutFamilies> {

@@ -67,7 +67,24 @@ pub(super) struct CutLp<'a> {
     local_cuts_on: Option<bool>,
     /// The root LP value at which local cuts last found nothing (not tried again there).
     local_cuts_dry_at: Option<f64>,
+    /// The root LP value at each exact blossom separation so far (see [`EXACT_TAIL_ROUNDS`]).
+    exact_at: Vec<f64>,
+    /// Whether exact blossoms tailed off: not separated again.
+    exact_tailed: bool,
 }
+
+/// Exact blossom rounds over which the root's bound must close at least
+/// [`EXACT_TAIL_SHARE`] of its gap to the incumbent, or exact blossoms stop for the rest of
+/// the search (tailing off, as Concorde's cutting loop stops a family that no longer moves the
+/// bound). Without the rule (`--cuts all` before it, one run each): pr1002's root rose by
+/// under 1 % of its gap a round for 160 rounds (0.43 of it in 200 s) and did not end, so the
+/// search never branched; d657's closed 13 % of its gap in 10 rounds and was proven in 187 s
+/// (316 s without exact blossoms). With it, at 5 % over 5 rounds: pr1002 64.3 s (65.0 s
+/// without exact blossoms), d657 210 s; at 2 %, 87.8 and 197 s.
+pub const EXACT_TAIL_ROUNDS: usize = 5;
+
+/// The share of the gap [`EXACT_TAIL_ROUNDS`] exact blossom rounds must close.
+pub const EXACT_TAIL_SHARE: f64 = 0.05;
 
 /// The least relative gap between the incumbent and the root LP, when the other families
 /// first find nothing there, at which the root separates local cuts. On pr76 (0.83 % there)
@@ -155,6 +172,8 @@ impl<'a> CutLp<'a> {
             memory_stopped: false,
             local_cuts_on: None,
             local_cuts_dry_at: None,
+            exact_at: Vec::new(),
+            exact_tailed: false,
         }
     }
 
@@ -262,7 +281,8 @@ impl<'a> CutLp<'a> {
         incumbent: Option<f64>,
         objective: f64,
     ) -> Result<Vec<Cut>> {
-        if self.families.exact_blossoms {
+        if self.families.exact_blossoms && !self.exact_tails_off(incumbent, objective) {
+            self.exact_at.push(objective);
             let found = exact_blossoms(self.tg, pieces);
             if !found.is_empty() {
                 return Ok(found);
@@ -282,6 +302,13 @@ impl<'a> CutLp<'a> {
             self.local_cuts_dry_at = Some(objective);
         }
         Ok(found)
+    }
+
+    /// Whether exact blossoms have tailed off at a root LP value `objective` ([`tails_off`]
+    /// on the values they ran at); once they have, for the rest of the search.
+    fn exact_tails_off(&mut self, incumbent: Option<f64>, objective: f64) -> bool {
+        self.exact_tailed = self.exact_tailed || tails_off(&self.exact_at, incumbent, objective);
+        self.exact_tailed
     }
 
     /// After a round of cuts: solve again, or stop at the deadline or the memory limit (the
@@ -504,10 +531,40 @@ impl<'a> CutLp<'a> {
 
 /// A node whose LP is infeasible (with the safe bound of its dual ray, if any), or stopped,
 /// with the bound `proven` its LPs gave.
+/// Whether a family run at the LP values `history` has tailed off at `objective`: the last
+/// [`EXACT_TAIL_ROUNDS`] rounds closed less than [`EXACT_TAIL_SHARE`] of the gap to the
+/// `incumbent` there was before them (never without an incumbent or that many rounds).
+fn tails_off(history: &[f64], incumbent: Option<f64>, objective: f64) -> bool {
+    let (Some(ub), Some(at)) = (incumbent, history.len().checked_sub(EXACT_TAIL_ROUNDS)) else {
+        return false;
+    };
+    let then = history[at];
+    objective - then < EXACT_TAIL_SHARE * (ub - then)
+}
+
 fn infeasible(proven: f64, safe: Option<f64>) -> NodeLp {
     NodeLp::Closed {
         proven,
         safe,
         why: "a node's LP was infeasible without a dual ray that proves it",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_family_tails_off_when_its_last_rounds_close_little_of_the_gap() {
+        // Gap 100 to the incumbent 200 five rounds ago: closing 4 of it tails off, 6 does not.
+        let history = [100.0, 101.0, 102.0, 103.0, 104.0];
+        assert!(tails_off(&history, Some(200.0), 104.0));
+        assert!(!tails_off(&history, Some(200.0), 106.0));
+        // The window is the last EXACT_TAIL_ROUNDS rounds: an early jump does not count.
+        let later = [0.0, 100.0, 101.0, 102.0, 103.0, 104.0];
+        assert!(tails_off(&later, Some(200.0), 104.0));
+        // Too few rounds, or no incumbent: never.
+        assert!(!tails_off(&history[1..], Some(200.0), 104.0));
+        assert!(!tails_off(&history, None, 100.0));
     }
 }
