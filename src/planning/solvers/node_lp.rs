@@ -271,8 +271,8 @@ impl<'a> CutLp<'a> {
     }
 
     /// Cuts violated at a root point of LP value `objective` that the cheap families meet:
-    /// exact blossoms, or if none, local cuts (each when the families ask for it). Local cuts
-    /// only if the gap to the `incumbent` is at least [`LOCAL_CUTS_GAP`] when they are first
+    /// exact blossoms (until they tail off, [`CutLp::exact_tails_off`]), or if none, local
+    /// cuts (each when the families ask for it). Local cuts only if the gap to the `incumbent` is at least [`LOCAL_CUTS_GAP`] when they are first
     /// asked for (then until the root ends), and not again at a value where they found
     /// nothing.
     fn separate_at_root(
