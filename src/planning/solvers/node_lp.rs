@@ -272,9 +272,9 @@ impl<'a> CutLp<'a> {
 
     /// Cuts violated at a root point of LP value `objective` that the cheap families meet:
     /// exact blossoms (until they tail off, [`CutLp::exact_tails_off`]), or if none, local
-    /// cuts (each when the families ask for it). Local cuts only if the gap to the `incumbent` is at least [`LOCAL_CUTS_GAP`] when they are first
-    /// asked for (then until the root ends), and not again at a value where they found
-    /// nothing.
+    /// cuts (each when the families ask for it). Local cuts only if the gap to the
+    /// `incumbent` is at least [`LOCAL_CUTS_GAP`] when they are first asked for (then until
+    /// the root ends), and not again at a value where they found nothing.
     fn separate_at_root(
         &mut self,
         pieces: &[f64],
