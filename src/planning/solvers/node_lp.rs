@@ -529,11 +529,10 @@ impl<'a> CutLp<'a> {
     }
 }
 
-/// A node whose LP is infeasible (with the safe bound of its dual ray, if any), or stopped,
-/// with the bound `proven` its LPs gave.
-/// Whether a family run at the LP values `history` has tailed off at `objective`: the last
-/// [`EXACT_TAIL_ROUNDS`] rounds closed less than [`EXACT_TAIL_SHARE`] of the gap to the
-/// `incumbent` there was before them (never without an incumbent or that many rounds).
+/// Whether exact blossoms, separated at the root LP values `history`, have tailed off at
+/// `objective`: the last [`EXACT_TAIL_ROUNDS`] rounds closed less than [`EXACT_TAIL_SHARE`]
+/// of the gap to the `incumbent` there was before them (never without an incumbent or that
+/// many rounds).
 fn tails_off(history: &[f64], incumbent: Option<f64>, objective: f64) -> bool {
     let (Some(ub), Some(at)) = (incumbent, history.len().checked_sub(EXACT_TAIL_ROUNDS)) else {
         return false;
@@ -542,6 +541,8 @@ fn tails_off(history: &[f64], incumbent: Option<f64>, objective: f64) -> bool {
     objective - then < EXACT_TAIL_SHARE * (ub - then)
 }
 
+/// A node whose LP is infeasible (with the safe bound of its dual ray, if any), or stopped,
+/// with the bound `proven` its LPs gave.
 fn infeasible(proven: f64, safe: Option<f64>) -> NodeLp {
     NodeLp::Closed {
         proven,
@@ -555,7 +556,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_family_tails_off_when_its_last_rounds_close_little_of_the_gap() {
+    fn exact_blossoms_tail_off_when_their_last_rounds_close_little_of_the_gap() {
         // Gap 100 to the incumbent 200 five rounds ago: closing 4 of it tails off, 6 does not.
         let history = [100.0, 101.0, 102.0, 103.0, 104.0];
         assert!(tails_off(&history, Some(200.0), 104.0));
