@@ -1,16 +1,20 @@
 //! A good tour fast, for an upper bound: nearest neighbour and full 2-opt and Or-opt passes
 //! (above [`FULL_PASSES_UP_TO`] nodes the greedy-edge tour, [`super::greedy_tour`], instead),
-//! then iterated local search with double-bridge kicks and Lin-Kernighan and Or-opt moves on
-//! neighbour lists ([`super::neighbour_ils`]), then the full passes again. A heuristic: no
-//! optimality claim.
+//! then iterated local search with double-bridge kicks and Lin-Kernighan and Or-opt moves
+//! towards each node's alpha-nearest nodes ([`super::alpha_nearness`], under the penalties of
+//! a 1-tree ascent, as in Helsgaun's LKH; [`super::neighbour_ils`]), then the full passes
+//! again. A heuristic: no optimality claim.
 //! Costs are a symmetric closure; the order starts at node 0 and, for a path, ends at a fixed
 //! node.
 //!
-//! Complexity: `O(n^2)` for the lists and for each improving full pass; `kicks` kicks of a few
-//! local moves each. Deterministic for a given `seed`.
+//! Complexity: `O(n^2)` for the lists, for each of the ascent's [`ALPHA_ASCENT`] 1-trees and
+//! for each improving full pass; `kicks` kicks of a few local moves each. Deterministic for a
+//! given `seed`.
 
+use super::alpha_nearness::alpha_lists;
 use super::greedy_tour::greedy_order;
 use super::neighbour_ils::{improve_cycle, nearest_lists};
+use super::one_tree::one_tree_ascent;
 
 /// Where the order ends: back at node 0 (a cycle) or at a fixed node (a path from 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,8 +65,9 @@ pub const FULL_PASSES_UP_TO: usize = 1200;
 
 /// A locally optimal order of nodes `0..n` (node 0 first; the path's end last): the start
 /// of [`FULL_PASSES_UP_TO`], then `kicks` double-bridge kicks shared by [`SEARCHES`]
-/// searches in parallel, stopping early at `until` (deterministic without it), then full
-/// 2-opt and Or-opt.
+/// searches in parallel towards each node's [`ALPHA_CANDIDATES`] alpha-nearest nodes (its
+/// nearest where the costs hold no 1-tree), stopping early at `until` (deterministic without
+/// it), then full 2-opt and Or-opt.
 pub fn good_order(
     n: usize,
     ends: Ends,
@@ -83,7 +88,36 @@ pub fn good_order(
     } else {
         greedy_order(&lists, &cost, ends.end())
     };
+    let lists = alpha_candidates(n, ends, &cost, &order, until).unwrap_or(lists);
     improve_order(&order, ends, &cost, &lists, kicks, seed, until)
+}
+
+/// Candidates a node in the kicked searches: its nodes of least alpha-nearness.
+pub const ALPHA_CANDIDATES: usize = 8;
+
+/// 1-trees of the subgradient ascent whose penalties the alpha-nearness is taken under.
+/// Measured with `good_order` alone on the TSPLIB distances, 40 kicks a node, against each
+/// node's 10 nearest as the candidates: seed 0, the first tour's mean excess over the optimum
+/// fell from 0.18 % to 0.086 % on the 18 instances of 1,002 to 2,392 cities (d1655 0.33 % to
+/// 0.014 %, fl1400 0.85 % to 0.18 %; worse on u1817, 0.26 % to 0.36 %, and pr2392, 0.15 % to
+/// 0.21 %) and from 0.031 % to 0.009 % on 13 of 225 to 783; seeds 1 and 2 on ten of the
+/// first, from 0.30 % to 0.12 % (worse on pr2392 and u1432). 300 1-trees take 4 s on 2,392
+/// cities.
+pub const ALPHA_ASCENT: usize = 300;
+
+/// Each node's [`ALPHA_CANDIDATES`] nodes of least alpha-nearness ([`alpha_lists`]) under
+/// the penalties of [`ALPHA_ASCENT`] 1-trees scaled by `order`'s cost; `None` if the finite
+/// costs hold no 1-tree (then the nearest neighbours serve).
+fn alpha_candidates(
+    n: usize,
+    ends: Ends,
+    cost: &impl Fn(usize, usize) -> f64,
+    order: &[usize],
+    until: crate::cancel::Until,
+) -> Option<Vec<Vec<usize>>> {
+    let upper = order_cost(order, ends, cost);
+    let (_, pi) = one_tree_ascent(n, ends, cost, upper, ALPHA_ASCENT, until)?;
+    alpha_lists(n, cost, &pi, ALPHA_CANDIDATES)
 }
 
 /// The best of [`SEARCHES`] kicked searches from `order` (node 0 first; the path's end last),

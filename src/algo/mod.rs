@@ -1,5 +1,6 @@
 //! Graph algorithms, one a file, with costs passed as closures.
 
+pub mod alpha_nearness;
 pub mod blocks;
 pub mod cost;
 pub mod dijkstra;

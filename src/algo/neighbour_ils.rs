@@ -3,7 +3,8 @@
 //! and McGeoch, "The traveling salesman problem: a case study in local optimization", 1997).
 //!
 //! Lin-Kernighan moves (chains of up to eight 2-opt steps) and Or-opt moves are only
-//! tried towards a node's `K` cheapest neighbours, and only
+//! tried towards a node's candidates (its cheapest neighbours, or its alpha-nearest nodes as
+//! [`super::local_search`] gives them), and only
 //! from nodes whose surroundings changed (don't-look bits), so a kick (a random segment swap,
 //! the double bridge of Martin, Otto and Felten, 1991, kept local) costs about the moves it
 //! triggers rather than a full `O(n^2)` pass: thousands of kicks a second where a full pass

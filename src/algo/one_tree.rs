@@ -58,12 +58,25 @@ pub fn one_tree_bound(
     max_iterations: usize,
     until: Until,
 ) -> Option<OneTreeBound> {
+    one_tree_ascent(n, ends, cost, upper, max_iterations, until).map(|(bound, _)| bound)
+}
+
+/// [`one_tree_bound`] with the penalties `π` of its best 1-tree.
+pub fn one_tree_ascent(
+    n: usize,
+    ends: Ends,
+    cost: impl Fn(usize, usize) -> f64,
+    upper: f64,
+    max_iterations: usize,
+    until: Until,
+) -> Option<(OneTreeBound, Vec<f64>)> {
     if n < 3 || !upper.is_finite() {
         return None;
     }
     let mut trees = OneTrees::new(n, ends);
     let mut pi = vec![0.0; n];
     let mut previous = vec![0.0; n];
+    let mut best_pi = vec![0.0; n];
     let mut best = f64::NEG_INFINITY;
     let mut step = FIRST_STEP;
     let mut stale = 0;
@@ -77,6 +90,7 @@ pub fn one_tree_bound(
         iterations += 1;
         if value > best {
             best = value;
+            best_pi.copy_from_slice(&pi);
             stale = 0;
         } else {
             stale += 1;
@@ -104,11 +118,12 @@ pub fn one_tree_bound(
     }
     // Sums of n floating-point terms: keep clear of their rounding.
     let scale: f64 = upper.abs().max(1.0);
-    Some(OneTreeBound {
+    let bound = OneTreeBound {
         bound: best - 1e-9 * scale,
         iterations,
         is_tour,
-    })
+    };
+    Some((bound, best_pi))
 }
 
 /// Buffers of the least 1-tree under penalties, kept across iterations.
