@@ -100,8 +100,8 @@ pub const ALPHA_CANDIDATES: usize = 8;
 /// node's 10 nearest as the candidates: seed 0, the first tour's mean excess over the optimum
 /// fell from 0.18 % to 0.086 % on the 18 instances of 1,002 to 2,392 cities (d1655 0.33 % to
 /// 0.014 %, fl1400 0.85 % to 0.18 %; worse on u1817, 0.26 % to 0.36 %, and pr2392, 0.15 % to
-/// 0.21 %) and from 0.031 % to 0.009 % on 13 of 225 to 783; seeds 1 and 2 on ten of the
-/// first, from 0.30 % to 0.12 % (worse on pr2392 and u1432). 300 1-trees take 4 s on 2,392
+/// 0.21 %) and from 0.031 % to 0.009 % on 13 instances of 225 to 783 cities; seeds 1 and 2
+/// on ten of the first 18, from 0.30 % to 0.12 % (worse on pr2392 and u1432). 300 1-trees take 4 s on 2,392
 /// cities.
 pub const ALPHA_ASCENT: usize = 300;
 
