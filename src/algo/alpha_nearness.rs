@@ -9,8 +9,10 @@
 //! for the two). On clustered instances the nearest neighbours of a node all lie in its
 //! cluster, while the edges between clusters that good tours need are near in `α`.
 //!
-//! Complexity: `O(n^2)` time (Prim, then each node's `β` row in one pass over the tree in
+//! Complexity: `O(n^2)` time (Prim, [`super::one_tree`]'s spanning tree, then each node's `β` row in one pass over the tree in
 //! the order Prim added its nodes), `O(n)` memory beside the `k` candidates a node.
+
+use super::one_tree::SpanningTree;
 
 /// Each node's `k` nodes of least `α` under penalties `pi` (ties by cost, then index),
 /// cheapest cost first (as neighbour lists of [`super::neighbour_ils`] must be); `cost`
@@ -35,7 +37,8 @@ pub fn alpha_lists(
         return Some(vec![Vec::new(); n]);
     }
     let w = |a: usize, b: usize| cost(a, b) + pi[a] + pi[b];
-    let tree = Tree::least(n, &w)?;
+    let mut tree = SpanningTree::new(n);
+    tree.solve(w)?;
     let second = second_cheapest_at_zero(n, &w);
     if !second.is_finite() {
         return None;
@@ -57,7 +60,7 @@ pub fn alpha_lists(
         if a == 0 {
             row.extend((1..n).map(|b| (alpha(w(0, b), second), cost(0, b), b)));
         } else {
-            tree.heaviest_on_paths_from(a, &w, &mut beta, &mut mark);
+            heaviest_on_paths_from(&tree, a, &w, &mut beta, &mut mark);
             row.push((alpha(w(a, 0), second), cost(a, 0), 0));
             row.extend(
                 (1..n)
@@ -102,73 +105,29 @@ fn second_cheapest_at_zero(n: usize, w: &impl Fn(usize, usize) -> f64) -> f64 {
     second
 }
 
-/// The least spanning tree on nodes `1..n`: each node's parent and the order Prim added the
-/// nodes in (a parent before its children).
-struct Tree {
-    parent: Vec<usize>,
-    order: Vec<usize>,
-}
-
-impl Tree {
-    /// Prim's algorithm on the dense weights from node 1: `O(n^2)`; `None` if the finite
-    /// weights do not connect the nodes.
-    fn least(n: usize, w: &impl Fn(usize, usize) -> f64) -> Option<Tree> {
-        let mut key = vec![f64::INFINITY; n];
-        let mut parent = vec![usize::MAX; n];
-        let mut in_tree = vec![false; n];
-        let mut order = Vec::with_capacity(n - 1);
-        let mut next = 1;
-        for step in 1..n {
-            let v = next;
-            if step > 1 && !key[v].is_finite() {
-                return None;
-            }
-            in_tree[v] = true;
-            order.push(v);
-            let mut least = f64::INFINITY;
-            next = usize::MAX;
-            for u in 1..n {
-                if in_tree[u] {
-                    continue;
-                }
-                let c = w(v, u);
-                if c < key[u] {
-                    key[u] = c;
-                    parent[u] = v;
-                }
-                if next == usize::MAX || key[u] < least {
-                    least = key[u];
-                    next = u;
-                }
-            }
-        }
-        Some(Tree { parent, order })
+/// `beta[b]`: the heaviest edge on `tree`'s path from `a` to each node `b >= 1` (`-inf` at
+/// `a`). The path from `a` to the root first, then every other node from its parent in
+/// Prim's order; `mark` tells the nodes of `a`'s path (holding `a`). `O(n)`.
+fn heaviest_on_paths_from(
+    tree: &SpanningTree,
+    a: usize,
+    w: &impl Fn(usize, usize) -> f64,
+    beta: &mut [f64],
+    mark: &mut [usize],
+) {
+    beta[a] = f64::NEG_INFINITY;
+    mark[a] = a;
+    let mut u = a;
+    while tree.parent[u] != usize::MAX {
+        let up = tree.parent[u];
+        beta[up] = beta[u].max(w(u, up));
+        mark[up] = a;
+        u = up;
     }
-
-    /// `beta[b]`: the heaviest edge on the tree path from `a` to each node `b >= 1`
-    /// (`-inf` at `a`). The path from `a` to the root first, then every other node from its
-    /// parent in Prim's order; `mark` tells the nodes of `a`'s path (holding `a`). `O(n)`.
-    fn heaviest_on_paths_from(
-        &self,
-        a: usize,
-        w: &impl Fn(usize, usize) -> f64,
-        beta: &mut [f64],
-        mark: &mut [usize],
-    ) {
-        beta[a] = f64::NEG_INFINITY;
-        mark[a] = a;
-        let mut u = a;
-        while self.parent[u] != usize::MAX {
-            let up = self.parent[u];
-            beta[up] = beta[u].max(w(u, up));
-            mark[up] = a;
-            u = up;
-        }
-        for &b in &self.order {
-            if mark[b] != a {
-                let up = self.parent[b];
-                beta[b] = beta[up].max(w(up, b));
-            }
+    for &b in &tree.order {
+        if mark[b] != a {
+            let up = tree.parent[b];
+            beta[b] = beta[up].max(w(up, b));
         }
     }
 }

@@ -80,15 +80,19 @@ pub fn good_order(
         return trivial(n, ends);
     }
     let all: Vec<usize> = (0..n).collect();
-    let lists = nearest_lists(&all, &cost);
-    let order = if n <= FULL_PASSES_UP_TO {
-        let mut order = nearest_neighbour(n, ends, &cost);
-        improve(&mut order, ends, &cost, until);
-        order
-    } else {
-        greedy_order(&lists, &cost, ends.end())
+    // The nearest lists only where the greedy start needs them, or the alpha lists fail.
+    let nearest = (n > FULL_PASSES_UP_TO).then(|| nearest_lists(&all, &cost));
+    let order = match &nearest {
+        None => {
+            let mut order = nearest_neighbour(n, ends, &cost);
+            improve(&mut order, ends, &cost, until);
+            order
+        }
+        Some(lists) => greedy_order(lists, &cost, ends.end()),
     };
-    let lists = alpha_candidates(n, ends, &cost, &order, until).unwrap_or(lists);
+    let lists = alpha_candidates(n, ends, &cost, &order, until)
+        .or(nearest)
+        .unwrap_or_else(|| nearest_lists(&all, &cost));
     improve_order(&order, ends, &cost, &lists, kicks, seed, until)
 }
 

@@ -126,39 +126,37 @@ pub fn one_tree_ascent(
     Some((bound, best_pi))
 }
 
-/// Buffers of the least 1-tree under penalties, kept across iterations.
-struct OneTrees {
-    n: usize,
-    ends: Ends,
+/// The least spanning tree on nodes `1..n` under dense weights, by Prim's algorithm from
+/// node 1 (`O(n^2)`), its buffers kept across solves; node 0 is left out (a 1-tree adds its
+/// two edges).
+pub(super) struct SpanningTree {
     key: Vec<f64>,
-    parent: Vec<usize>,
+    /// Each node's parent (`usize::MAX` at node 1 and node 0).
+    pub(super) parent: Vec<usize>,
     in_tree: Vec<bool>,
-    /// Each node's degree in the last 1-tree (the closing step of a path counted).
-    degree: Vec<u32>,
+    /// The nodes in the order Prim added them: a parent before its children.
+    pub(super) order: Vec<usize>,
 }
 
-impl OneTrees {
-    fn new(n: usize, ends: Ends) -> Self {
+impl SpanningTree {
+    /// Buffers for `n` nodes.
+    pub(super) fn new(n: usize) -> Self {
         Self {
-            n,
-            ends,
             key: vec![f64::INFINITY; n],
             parent: vec![usize::MAX; n],
             in_tree: vec![false; n],
-            degree: vec![0; n],
+            order: Vec::with_capacity(n),
         }
     }
 
-    /// The least 1-tree's cost under `cost + π` less `2 Σ π`, its degrees in `self.degree`;
-    /// `None` if the edges hold no 1-tree.
-    fn solve(&mut self, cost: &impl Fn(usize, usize) -> f64, pi: &[f64]) -> Option<f64> {
-        let n = self.n;
-        let weight = |a: usize, b: usize| cost(a, b) + pi[a] + pi[b];
+    /// The least tree on `1..n` under `weight`, its total weight (summed in Prim's order);
+    /// `None` if the finite weights do not connect those nodes.
+    pub(super) fn solve(&mut self, weight: impl Fn(usize, usize) -> f64) -> Option<f64> {
+        let n = self.key.len();
         self.key.fill(f64::INFINITY);
         self.parent.fill(usize::MAX);
         self.in_tree.fill(false);
-        self.degree.fill(0);
-        // Prim on 1..n, from node 1.
+        self.order.clear();
         let mut total = 0.0;
         let mut next = 1;
         self.key[1] = 0.0;
@@ -168,11 +166,8 @@ impl OneTrees {
                 return None;
             }
             self.in_tree[v] = true;
+            self.order.push(v);
             total += self.key[v];
-            if self.parent[v] != usize::MAX {
-                self.degree[v] += 1;
-                self.degree[self.parent[v]] += 1;
-            }
             let mut least = f64::INFINITY;
             next = usize::MAX;
             for u in 1..n {
@@ -188,6 +183,43 @@ impl OneTrees {
                     least = self.key[u];
                     next = u;
                 }
+            }
+        }
+        Some(total)
+    }
+}
+
+/// Buffers of the least 1-tree under penalties, kept across iterations.
+struct OneTrees {
+    n: usize,
+    ends: Ends,
+    tree: SpanningTree,
+    /// Each node's degree in the last 1-tree (the closing step of a path counted).
+    degree: Vec<u32>,
+}
+
+impl OneTrees {
+    fn new(n: usize, ends: Ends) -> Self {
+        Self {
+            n,
+            ends,
+            tree: SpanningTree::new(n),
+            degree: vec![0; n],
+        }
+    }
+
+    /// The least 1-tree's cost under `cost + π` less `2 Σ π`, its degrees in `self.degree`;
+    /// `None` if the edges hold no 1-tree.
+    fn solve(&mut self, cost: &impl Fn(usize, usize) -> f64, pi: &[f64]) -> Option<f64> {
+        let n = self.n;
+        let weight = |a: usize, b: usize| cost(a, b) + pi[a] + pi[b];
+        let mut total = self.tree.solve(weight)?;
+        self.degree.fill(0);
+        for &v in &self.tree.order {
+            let up = self.tree.parent[v];
+            if up != usize::MAX {
+                self.degree[v] += 1;
+                self.degree[up] += 1;
             }
         }
         // Node 0's two edges: the closing step of a path and its cheapest other edge, or
